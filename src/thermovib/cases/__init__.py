@@ -1,0 +1,146 @@
+"""Case files (TOML) and the embedded presets.
+
+A case file has a ``[case]`` table (name, description, provenance) and one table per section of
+:class:`thermovib.config.SolarArray`. Keys are the dataclass field names in SI units, except
+angles, which are given in degrees under ``<name>_deg``. Unknown, missing and mistyped keys are
+refused with an :class:`~thermovib.errors.InputError` naming the key.
+"""
+from __future__ import annotations
+
+import math
+import tomllib
+from dataclasses import fields
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+from thermovib.config import SECTIONS, SolarArray
+from thermovib.errors import InputError
+
+_CASE_KEYS = {"name", "description", "provenance"}
+
+
+def preset_names() -> list[str]:
+    """Names of the embedded presets (``ssf``, ...)."""
+    return sorted(p.name[:-5] for p in resources.files(__name__).iterdir() if p.name.endswith(".toml"))
+
+
+def _toml_key(spec) -> str:
+    return spec.name + "_deg" if spec.metadata["unit"] == "rad" else spec.name
+
+
+def case_from_mapping(data: dict[str, Any], source: str = "<case>") -> SolarArray:
+    """Build a :class:`SolarArray` from parsed case-file data, refusing anything malformed."""
+    allowed_tables = {"case", *SECTIONS}
+    for table in data:
+        if table not in allowed_tables:
+            raise InputError(f"{source}: [{table}]: unknown table; allowed: {', '.join(sorted(allowed_tables))}")
+    meta = data.get("case", {})
+    if not isinstance(meta, dict):
+        raise InputError(f"{source}: case: must be a table")
+    for key, value in meta.items():
+        if key not in _CASE_KEYS:
+            raise InputError(f"{source}: case.{key}: unknown key; allowed: {', '.join(sorted(_CASE_KEYS))}")
+        if not isinstance(value, str):
+            raise InputError(f"{source}: case.{key} = {value!r}: must be a string")
+    sections = {}
+    for table, kind in SECTIONS.items():
+        raw = data.get(table)
+        if raw is None:
+            raise InputError(f"{source}: [{table}]: missing table")
+        if not isinstance(raw, dict):
+            raise InputError(f"{source}: {table}: must be a table")
+        specs = {_toml_key(spec): spec for spec in fields(kind)}
+        for key in raw:
+            if key not in specs:
+                raise InputError(f"{source}: {table}.{key}: unknown key; allowed: {', '.join(specs)}")
+        values = {}
+        for key, spec in specs.items():
+            if key not in raw:
+                raise InputError(f"{source}: {table}.{key}: missing key ({spec.metadata['description']})")
+            value = raw[key]
+            if isinstance(value, bool) or not isinstance(value, (int, float)):
+                raise InputError(f"{source}: {table}.{key} = {value!r}: must be a number")
+            values[spec.name] = math.radians(value) if key.endswith("_deg") else float(value)
+        try:
+            sections[table] = kind(**values)
+        except InputError as error:
+            raise InputError(f"{source}: {error}") from None
+    try:
+        return SolarArray(
+            **sections,
+            name=meta.get("name", Path(source).stem),
+            description=meta.get("description", ""),
+            provenance=meta.get("provenance", "").strip(),
+        )
+    except InputError as error:
+        raise InputError(f"{source}: {error}") from None
+
+
+def load_case(name_or_path: str | Path = "ssf") -> SolarArray:
+    """Load an embedded preset by name, or a TOML case file by path.
+
+    Parameters
+    ----------
+    name_or_path : str or Path
+        A preset name (see :func:`preset_names`) or the path of a ``.toml`` case file.
+
+    Returns
+    -------
+    SolarArray
+        The validated array model.
+
+    Examples
+    --------
+    >>> load_case("ssf").truss.length
+    32.92
+    """
+    text: str
+    source = str(name_or_path)
+    if isinstance(name_or_path, str) and name_or_path in preset_names():
+        text = resources.files(__name__).joinpath(f"{name_or_path}.toml").read_text(encoding="utf-8")
+        source = f"preset {name_or_path}"
+    else:
+        path = Path(name_or_path)
+        if not path.is_file():
+            raise InputError(
+                f"case = {source!r}: no such preset or file; presets: {', '.join(preset_names())}"
+            )
+        try:
+            text = path.read_text(encoding="utf-8")
+        except (OSError, UnicodeDecodeError) as error:
+            raise InputError(f"case = {source!r}: cannot be read ({error})") from None
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as error:
+        raise InputError(f"{source}: malformed TOML: {error}") from None
+    return case_from_mapping(data, source)
+
+
+def _toml_string(text: str) -> str:
+    if "\n" in text:
+        return '"""\n' + text.replace("\\", "\\\\").replace('"""', '\\"\\"\\"') + '\n"""'
+    return '"' + text.replace("\\", "\\\\").replace('"', '\\"') + '"'
+
+
+def case_to_toml(array: SolarArray) -> str:
+    """The array as a case file that :func:`load_case` reads back to an equal array."""
+    lines = [
+        "# thermovib case file: SI units; angles in degrees (keys ending _deg).",
+        "",
+        "[case]",
+        f"name = {_toml_string(array.name)}",
+        f"description = {_toml_string(array.description)}",
+        f"provenance = {_toml_string(array.provenance)}",
+    ]
+    for table in SECTIONS:
+        obj = getattr(array, table)
+        lines += ["", f"[{table}]"]
+        for spec in fields(obj):
+            value = getattr(obj, spec.name)
+            unit = spec.metadata["unit"]
+            if unit == "rad":
+                value, unit = math.degrees(value), "deg"
+            entry = f"{_toml_key(spec)} = {value!r}"
+            lines.append(f"{entry:<40}# {spec.metadata['symbol']} [{unit or '-'}] {spec.metadata['description']}")
+    return "\n".join(lines) + "\n"
