@@ -1,0 +1,38 @@
+"""``thermovib modes``: flexural, torsional and blanket modes (Eqs. 14-20, Figs. 7-9)."""
+from __future__ import annotations
+
+from thermovib.cli._common import add_case_option, add_json_option, emit, finite_float, load, require, table
+
+
+def register(subparsers) -> None:
+    parser = subparsers.add_parser("modes", help="natural frequencies of the three mode families and buckling loads")
+    add_case_option(parser)
+    add_json_option(parser)
+    selection = parser.add_mutually_exclusive_group()
+    selection.add_argument("--count", type=int, help="the first N modes of each family (default 3)")
+    selection.add_argument("--below", type=finite_float("--below"), metavar="HZ",
+                           help="every mode of every family below HZ")
+    parser.set_defaults(handler=_run)
+
+
+def _run(arguments) -> int:
+    from thermovib.structure.modes import free_vibration
+
+    if arguments.count is not None:
+        require(arguments.count >= 1, f"--count = {arguments.count}: must be >= 1")
+    if arguments.below is not None:
+        require(arguments.below > 0, f"--below = {arguments.below} Hz: must be > 0")
+    count = arguments.count if arguments.count is not None or arguments.below is not None else 3
+    result = free_vibration(load(arguments), count=count, below_hz=arguments.below)
+
+    def render(data):
+        rows = []
+        for mode in data["modes"]:
+            label = f"m={mode['m']}, n={mode['n']} (x{mode['multiplicity']})" if mode["family"] == "blanket" else ""
+            rows.append((mode["family"], mode["index"], f"{mode['frequency_hz']:.5f}", f"{mode['period_s']:.4f}", label))
+        return (table(["family", "index", "frequency [Hz]", "period [s]", "blanket (m, n)"], rows)
+                + f"\nEuler buckling load P_cr = {data['euler_buckling_load_n']:.6g} N (Eq. 14); "
+                  f"P = {data['axial_load_n']:.6g} N is {100 * data['load_ratio']:.3f} % of it")
+
+    emit(result.to_dict(), arguments.json, render)
+    return 0

@@ -1,0 +1,34 @@
+"""``thermovib shadow``: SHAD across the shadowed longeron (Eqs. 2-4, Fig. 3)."""
+from __future__ import annotations
+
+import math
+
+from thermovib.cli._common import add_case_option, add_json_option, emit, finite_float, load, require, table
+
+
+def register(subparsers) -> None:
+    parser = subparsers.add_parser("shadow", help="solar attenuation factor SHAD across a shadowed longeron")
+    add_case_option(parser)
+    add_json_option(parser)
+    parser.add_argument("--angle-deg", type=finite_float("--angle-deg"), default=0.0,
+                        help="angle between the sun line and the plane of the two longerons [deg] (default 0)")
+    parser.add_argument("--points", type=int, default=21, help="positions across the member (default 21)")
+    parser.set_defaults(handler=_run)
+
+
+def _run(arguments) -> int:
+    from thermovib.geometry.shadow import shadow_profile
+
+    require(abs(arguments.angle_deg) < 90, f"--angle-deg = {arguments.angle_deg}: must be in (-90, 90) deg")
+    require(2 <= arguments.points <= 100000, f"--points = {arguments.points}: must be in [2, 100000]")
+    profile = shadow_profile(load(arguments), cant_angle=math.radians(arguments.angle_deg), points=arguments.points)
+
+    def render(data):
+        rows = [(f"{p['y_over_d']:.3f}", f"{p['shad']:.4f}") for p in data["profile"]]
+        return (f"D/d = {data['spacing_ratio']:.4g}, angle = {data['cant_angle_deg']:.4g} deg\n"
+                + table(["y_p/d", "SHAD"], rows)
+                + f"\nwidth-averaged SHAD = {data['width_averaged_shad']:.4f} "
+                  f"({100 * (1 - data['width_averaged_shad']):.1f} % reduction of the solar flux)")
+
+    emit(profile.to_dict(), arguments.json, render)
+    return 0
