@@ -1,0 +1,1 @@
+"""The self-contained report of every analysis for a case (``thermovib report``)."""

@@ -1,0 +1,1 @@
+"""Design-space sweeps: vectorised batch kernels, sweep specs, chunked resumable runs, Dask."""

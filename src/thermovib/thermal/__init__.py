@@ -1,0 +1,1 @@
+"""Lumped longeron thermal models (Eqs. 24, 26, 27)."""
