@@ -1,0 +1,4 @@
+"""``python -m thermovib``: the command-line interface."""
+from thermovib.cli import run
+
+run()

@@ -1,0 +1,138 @@
+"""CLI of the foundation commands: case, shadow, modes; error paths exit 2 with one line."""
+import json
+import os
+import subprocess
+import sys
+import tomllib
+
+import pytest
+
+from thermovib.cli import main
+
+
+def run(args, capsys):
+    code = main(args)
+    captured = capsys.readouterr()
+    return code, captured.out, captured.err
+
+
+def test_case_show_round_trips(tmp_path, capsys):
+    code, out, _ = run(["case", "show", "ssf"], capsys)
+    assert code == 0
+    data = tomllib.loads(out)
+    assert data["truss"]["length"] == 32.92
+    assert data["sun"]["radius"] == 6.957e8
+    path = tmp_path / "mine.toml"
+    path.write_text(out)
+    code, out_again, _ = run(["case", "show", str(path)], capsys)
+    assert code == 0 and out_again == out
+
+
+def test_modes_json_keys_and_figs_7_to_9(capsys):
+    code, out, _ = run(["modes", "--json"], capsys)
+    assert code == 0
+    data = json.loads(out)
+    assert set(data) >= {"modes", "euler_buckling_load_n", "thermovib_version", "case"}
+    families = [m["family"] for m in data["modes"]]
+    assert families.count("flexural") == families.count("torsional") == families.count("blanket") == 3
+    frequencies = [m["frequency_hz"] for m in data["modes"]]
+    assert frequencies == sorted(frequencies)
+    for mode in data["modes"]:
+        assert set(mode) >= {"family", "index", "frequency_hz", "period_s"}
+        if mode["family"] == "blanket":
+            assert {"m", "n"} <= set(mode)
+    by_family = {(m["family"], m["index"]): m["frequency_hz"] for m in data["modes"]}
+    # Figs. 7a and 8a to the printed digit.
+    assert round(by_family[("flexural", 1)], 3) == 0.115
+    assert round(by_family[("torsional", 1)], 3) == 0.114
+    assert data["euler_buckling_load_n"] == pytest.approx(43905.3, rel=1e-5)
+
+
+def test_modes_below(capsys):
+    code, out, _ = run(["modes", "--below", "0.3", "--json"], capsys)
+    assert code == 0
+    data = json.loads(out)
+    assert all(m["frequency_hz"] < 0.3 for m in data["modes"])
+    assert {m["family"] for m in data["modes"]} == {"flexural", "torsional", "blanket"}
+
+
+def test_modes_text_table(capsys):
+    code, out, _ = run(["modes", "--count", "2"], capsys)
+    assert code == 0
+    assert "flexural" in out and "torsional" in out and "Euler buckling load" in out
+
+
+def test_shadow_json(capsys):
+    code, out, _ = run(["shadow", "--json"], capsys)
+    assert code == 0
+    data = json.loads(out)
+    assert 0.115 <= data["width_averaged_shad"] < 0.125
+    assert {"y_over_d", "shad"} == set(data["profile"][0])
+
+
+def _case_with(tmp_path, edit):
+    from thermovib import case_to_toml, load_case
+
+    text = edit(case_to_toml(load_case("ssf")))
+    path = tmp_path / "bad.toml"
+    path.write_text(text)
+    return path
+
+
+@pytest.mark.parametrize(
+    "edit, fragment",
+    [
+        (lambda t: t.replace("tension_x = 75.92", "tension_x = -75.92"), "blanket.tension_x = -75.92 N/m: must be > 0"),
+        (lambda t: t.replace("[spreader_bar]", "[spreader_bar]\ncolour = 3.0"), "spreader_bar.colour: unknown key"),
+        (lambda t: t.replace("axial_load = 667.2", "axial_load = 5e4"), "below the Euler buckling load"),
+        (lambda t: t.replace("emissivity = 0.8", "emissivity = 1.2"), "longeron.emissivity = 1.2: must be in (0, 1]"),
+        (lambda t: t.replace("mass = 76.35", "mass = \"heavy\""), "spreader_bar.mass = 'heavy': must be a number"),
+        (lambda t: t.replace("width = 4.394", ""), "blanket.width: missing key"),
+        (lambda t: t.replace("[truss]", "[truss"), "malformed TOML"),
+        (lambda t: t.replace("radius = 695700000.0", "radius = 2e11"), "sun.radius = 2e+11 m: must be < sun.distance"),
+        (lambda t: t.replace("length = 32.92", "length = nan"), "truss.length = nan: must be finite"),
+        (lambda t: t.replace("cant_angle_deg = 10.0", "cant_angle_deg = 95.0"), "truss.cant_angle = 95 deg"),
+    ],
+)
+def test_bad_case_file_one_line_exit_2(tmp_path, capsys, edit, fragment):
+    path = _case_with(tmp_path, edit)
+    before = set(os.listdir(tmp_path))
+    code, out, err = run(["modes", "--case", str(path)], capsys)
+    assert code == 2
+    assert out == ""
+    assert fragment in err
+    assert err.count("\n") == 1 and "Traceback" not in err
+    assert set(os.listdir(tmp_path)) == before
+
+
+@pytest.mark.parametrize(
+    "args, fragment",
+    [
+        (["modes", "--count", "0"], "--count = 0: must be >= 1"),
+        (["modes", "--below", "-1"], "--below = -1.0 Hz: must be > 0"),
+        (["modes", "--count", "x"], "invalid int value"),
+        (["modes", "--case", "nonexistent"], "no such preset or file"),
+        (["shadow", "--angle-deg", "90"], "--angle-deg = 90.0: must be in (-90, 90) deg"),
+        (["modes", "--count", "2", "--below", "1"], "not allowed with argument"),
+    ],
+)
+def test_bad_options_one_line_exit_2(capsys, args, fragment):
+    code, out, err = None, None, None
+    try:
+        code, out, err = run(args, capsys)
+    except SystemExit as exit_:  # argparse usage errors exit through SystemExit
+        code = exit_.code
+        captured = capsys.readouterr()
+        out, err = captured.out, captured.err
+    assert code == 2
+    assert fragment in err
+    assert err.count("\n") == 1 and "Traceback" not in err
+
+
+def test_installed_command_exit_code(tmp_path):
+    # The console script, as a user runs it: bad input gives exit code 2 and no traceback.
+    path = _case_with(tmp_path, lambda t: t.replace("tension_x = 75.92", "tension_x = -1.0"))
+    result = subprocess.run([sys.executable, "-m", "thermovib", "modes", "--case", str(path)],
+                            capture_output=True, text=True)
+    assert result.returncode == 2
+    assert result.stdout == "" and result.stderr.startswith("thermovib: error: ") and "Traceback" not in result.stderr
