@@ -24,7 +24,8 @@ def plot_mode_set(mode_set, axes=None, points: int = 201):
             y = np.linspace(blanket.separation, blanket.separation + blanket.width, 41)
             grid_x, grid_y = np.meshgrid(x, y)
             shape = mode.shape(grid_x, grid_y)
-            ax.contourf(grid_x / length, grid_y, shape, levels=21, cmap="RdBu_r")
+            ax.pcolormesh(grid_x / length, grid_y, shape, cmap="RdBu_r", vmin=-1, vmax=1, shading="auto",
+                          rasterized=True)
             ax.set_ylabel("y [m]")
             label = f"m = {mode.axial_order}, n = {mode.transverse_order}"
         else:
