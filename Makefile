@@ -24,7 +24,7 @@ install: $(VENV)/.installed
 install-test: $(VENV)/.installed-test
 
 demo: install
-	$(BIN)/thermovib modes --case ssf
+	$(BIN)/thermovib report --case ssf --out thermovib-report
 
 test: install-test
 	$(BIN)/python -m pytest

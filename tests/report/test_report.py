@@ -1,0 +1,187 @@
+"""``thermovib report`` on the SSF case: files, numbers, self-containment, browser rendering, atomicity."""
+import json
+import os
+import re
+import shutil
+import signal
+import subprocess
+import sys
+import time
+import xml.etree.ElementTree as ElementTree
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from thermovib.report.build import ReportError, Section, build_report
+
+
+@pytest.fixture(scope="module")
+def report(tmp_path_factory, ssf):
+    folder = tmp_path_factory.mktemp("report") / "thermovib-report"
+    build_report(ssf, folder, quiet=True)
+    return folder
+
+
+@pytest.fixture(scope="module")
+def results(report):
+    return json.loads((report / "results.json").read_text())
+
+
+def test_results_json_records_version_and_case(results, ssf):
+    import thermovib
+
+    assert results["thermovib_version"] == thermovib.__version__
+    assert results["case"]["truss"]["length"] == ssf.truss.length
+    assert results["case"]["sun"]["radius"] == ssf.sun.radius
+
+
+def test_results_equal_library_values(results, ssf):
+    from thermovib.geometry.shadow import member_shadow_factor
+    from thermovib.structure.modes import blanket_modes, flexural_modes, torsional_modes
+
+    assert results["shadow"]["width_averaged_shad"] == member_shadow_factor(ssf)
+    assert results["modes"]["flexural_hz"] == flexural_modes(ssf, count=3).frequencies_hz.tolist()
+    assert results["modes"]["torsional_hz"] == torsional_modes(ssf, count=3).frequencies_hz.tolist()
+    assert results["modes"]["blanket_hz"] == blanket_modes(ssf, count=3).frequencies_hz.tolist()
+    assert results["modes"]["euler_buckling_load_n"] == ssf.truss.euler_buckling_load
+
+
+def test_every_figure_file_is_valid(report, results):
+    import matplotlib.image
+
+    figures = results["report"]["figures"]
+    assert len(figures) >= 4
+    for name, files in figures.items():
+        png, svg, data = (report / files[kind] for kind in ("png", "svg", "csv"))
+        assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n", name
+        pixels = matplotlib.image.imread(png)
+        assert pixels.shape[0] > 100 and pixels.shape[1] > 100 and np.std(pixels) > 0.01, name
+        root = ElementTree.parse(svg).getroot()
+        assert root.tag.endswith("svg"), name
+        lines = data.read_text().splitlines()
+        assert len(lines) >= 2 and lines[0].strip(), name
+
+
+def test_html_references_nothing_outside_itself(report):
+    page = (report / "index.html").read_text()
+    references = re.findall(r'(?:src|href)\s*=\s*"([^"]*)"', page) + re.findall(r"url\(([^)]*)\)", page)
+    assert references, "expected embedded figures and anchors"
+    for reference in references:
+        assert reference.startswith("data:") or reference.startswith("#"), reference[:80]
+    assert "<script" not in page.lower()
+
+
+def test_html_holds_every_figure(report, results):
+    page = (report / "index.html").read_text()
+    for name in results["report"]["figures"]:
+        assert f'data-figure="{name}"' in page
+
+
+def _chromium():
+    return shutil.which("chromium") or shutil.which("chromium-browser")
+
+
+@pytest.mark.browser
+@pytest.mark.skipif(_chromium() is None and not os.environ.get("CI"), reason="chromium not installed (CI installs it)")
+def test_page_renders_in_headless_chromium(report, results, tmp_path):
+    browser = _chromium()
+    assert browser, "CI must install the Debian chromium package"
+    flags = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+             "--disable-background-networking", "--disable-component-update", "--disable-sync",
+             "--hide-scrollbars", f"--user-data-dir={tmp_path / 'profile'}"]
+    url = (report / "index.html").as_uri()
+    shot = tmp_path / "page.png"
+    subprocess.run([browser, *flags, "--window-size=1200,2000", f"--screenshot={shot}", url],
+                   check=True, capture_output=True, timeout=120)
+    import matplotlib.image
+
+    pixels = matplotlib.image.imread(shot)
+    assert pixels.shape[0] >= 1000
+    assert np.std(pixels[..., :3]) > 0.05, "screenshot is blank"
+    dom = subprocess.run([browser, *flags, "--dump-dom", url], check=True, capture_output=True,
+                         text=True, timeout=120).stdout
+    for name in results["report"]["figures"]:
+        assert f'data-figure="{name}"' in dom
+    # Every embedded image decoded: the DOM keeps them, and none is a broken reference.
+    assert dom.count("<img") == len(results["report"]["figures"])
+
+
+def test_failed_step_keeps_previous_report(tmp_path, ssf):
+    from thermovib.report.steps import inputs_step
+    from thermovib.errors import ConvergenceError
+
+    target = tmp_path / "out"
+    build_report(ssf, target, quiet=True, steps=[("inputs", "case inputs", inputs_step)])
+    before = (target / "index.html").read_text()
+
+    def failing(array, context):
+        raise ConvergenceError("series did not converge")
+
+    with pytest.raises(ReportError, match="step 'broken analysis' failed: ConvergenceError: series did not converge"):
+        build_report(ssf, target, quiet=True, steps=[("inputs", "case inputs", inputs_step),
+                                                     ("broken", "broken analysis", failing)])
+    assert (target / "index.html").read_text() == before
+    assert [p.name for p in tmp_path.iterdir()] == ["out"]
+
+
+def _start_report(target: Path):
+    return subprocess.Popen([sys.executable, "-m", "thermovib", "report", "--out", str(target)],
+                            stderr=subprocess.PIPE, stdout=subprocess.PIPE, text=True)
+
+
+def _wait_for_workspace(process, parent: Path, timeout: float = 60.0):
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        if any(p.name.startswith(".out.tmp-") for p in parent.iterdir()):
+            return True
+        if process.poll() is not None:
+            return False
+        time.sleep(0.02)
+    return False
+
+
+@pytest.mark.parametrize("signum", [signal.SIGTERM, signal.SIGINT])
+def test_interrupted_report_leaves_nothing(tmp_path, signum):
+    target = tmp_path / "out"
+    process = _start_report(target)
+    assert _wait_for_workspace(process, tmp_path), process.communicate()
+    process.send_signal(signum)
+    process.communicate(timeout=60)
+    assert process.returncode != 0
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_killed_report_leaves_previous_and_next_run_cleans_up(tmp_path, ssf):
+    from thermovib.report.steps import inputs_step
+
+    target = tmp_path / "out"
+    build_report(ssf, target, quiet=True, steps=[("inputs", "case inputs", inputs_step)])
+    before = (target / "index.html").read_text()
+    process = _start_report(target)
+    assert _wait_for_workspace(process, tmp_path), process.communicate()
+    process.kill()  # SIGKILL: no clean-up possible in the process itself
+    process.communicate(timeout=60)
+    assert (target / "index.html").read_text() == before  # the previous report is intact
+    build_report(ssf, target, quiet=True, steps=[("inputs", "case inputs", inputs_step)])
+    assert [p.name for p in tmp_path.iterdir()] == ["out"]  # the stale workspace is gone
+
+
+def test_report_cli_prints_location_and_progress(tmp_path):
+    target = tmp_path / "r"
+    result = subprocess.run([sys.executable, "-m", "thermovib", "report", "--out", str(target)],
+                            capture_output=True, text=True, timeout=600)
+    assert result.returncode == 0, result.stderr
+    assert result.stdout.strip() == str(target.resolve() / "index.html")
+    assert re.search(r"\[1/\d+\] case inputs: \d+\.\d\d s \(elapsed", result.stderr)
+    quiet = subprocess.run([sys.executable, "-m", "thermovib", "report", "--quiet", "--out", str(target)],
+                           capture_output=True, text=True, timeout=600)
+    assert quiet.returncode == 0 and quiet.stderr == ""
+
+
+def test_report_bad_case_exit_2_writes_nothing(tmp_path):
+    result = subprocess.run([sys.executable, "-m", "thermovib", "report", "--case", str(tmp_path / "none.toml"),
+                             "--out", str(tmp_path / "r")], capture_output=True, text=True)
+    assert result.returncode == 2
+    assert result.stderr.count("\n") == 1 and "Traceback" not in result.stderr
+    assert list(tmp_path.iterdir()) == []
