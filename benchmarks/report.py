@@ -1,0 +1,50 @@
+"""Benchmark the SSF report: the whole run as a cold process, and each analysis step in it.
+
+Prints wall-clock seconds and ratios against a baseline measured in the same run: a cold
+process that only imports thermovib and matplotlib (the fixed cost every command pays). Run it
+with ``python benchmarks/report.py [--repeat N]``; it writes into a temporary folder.
+"""
+from __future__ import annotations
+
+import argparse
+import re
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+
+def cold(command: list[str]) -> tuple[float, str]:
+    started = time.perf_counter()
+    result = subprocess.run(command, capture_output=True, text=True, check=True)
+    return time.perf_counter() - started, result.stderr
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeat", type=int, default=3, help="cold runs of each (median reported)")
+    parser.add_argument("--case", default="ssf")
+    arguments = parser.parse_args()
+
+    baseline = [cold([sys.executable, "-c", "import thermovib, matplotlib.pyplot"])[0] for _ in range(arguments.repeat)]
+    totals, steps = [], {}
+    with tempfile.TemporaryDirectory() as folder:
+        for _ in range(arguments.repeat):
+            seconds, stderr = cold([sys.executable, "-m", "thermovib", "report", "--case", arguments.case,
+                                    "--out", str(Path(folder) / "report")])
+            totals.append(seconds)
+            for title, step_seconds in re.findall(r"\[\d+/\d+\] (.+?): (\d+\.\d+) s", stderr):
+                steps.setdefault(title, []).append(float(step_seconds))
+    base, total = statistics.median(baseline), statistics.median(totals)
+    print(f"baseline (cold import of thermovib + matplotlib): {base:.3f} s")
+    print(f"report, cold process ({arguments.case}):            {total:.3f} s  = {total / base:.1f} x baseline")
+    print(f"{'step':<45} {'seconds':>8} {'x baseline':>11} {'share':>7}")
+    for title, values in steps.items():
+        value = statistics.median(values)
+        print(f"{title:<45} {value:8.3f} {value / base:11.2f} {100 * value / total:6.1f}%")
+
+
+if __name__ == "__main__":
+    main()
