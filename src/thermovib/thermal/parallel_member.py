@@ -1,0 +1,332 @@
+"""Front and rear longeron temperatures under parallel-member shadowing (Eqs. 25-28, 36).
+
+With the sun in the plane of two longerons, the rear one lies in the front one's shadow and
+receives the fraction SHAD of the normal flux q_n = q_s cos(theta_s - w_b') (Eq. 25). Each
+longeron is isothermal over its section and exchanges heat only by absorption and radiation,
+per unit length (Eq. 24 for one member; Eq. 26 is front minus rear):
+
+    rho c d dT_f/dt = alpha q_n        - 4 sigma epsilon T_f^4
+    rho c d dT_r/dt = alpha SHAD q_n   - 4 sigma epsilon T_r^4
+
+Without radiation (the first minutes after the night-to-day transition, Eq. 27) the
+difference grows at the constant rate alpha (1 - SHAD) q_n / (rho c d). The difference bends
+the truss through the thermal moment of Eq. (28).
+
+SHAD: the sun lies in the plane of the longerons whatever the truss cant angle (that is what
+parallel-member shadowing means), so the default is the aligned, width-averaged SHAD of
+:func:`thermovib.geometry.shadow.member_shadow_factor` (0.1182 for SSF); the cant angle gamma
+enters only through the cos(gamma) of Eq. (28).
+
+The initial temperature at the end of eclipse is not given in the paper (Eq. 27 needs none).
+:func:`end_of_eclipse_temperature` supplies a documented default for the radiation model.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from thermovib.config import STEFAN_BOLTZMANN, SolarArray
+from thermovib.errors import ConvergenceError, InputError
+
+DEFAULT_ECLIPSE_DURATION = 2160.0
+"""Eclipse length used for the default initial temperature [s]: 36 min, the longest eclipse of
+a circular orbit at the SSF altitude of about 400 km (cylindrical Earth shadow, sun in the
+orbit plane: a fraction asin(R_E / (R_E + h)) / pi = 0.39 of the 92.6-min period)."""
+
+
+def _rear_shadow_factor(array: SolarArray, shadow_factor: float | None) -> float:
+    if shadow_factor is None:
+        from thermovib.geometry.shadow import member_shadow_factor
+
+        return member_shadow_factor(array)
+    if isinstance(shadow_factor, bool) or not isinstance(shadow_factor, (int, float)) or not 0 <= shadow_factor < 1:
+        raise InputError(f"shadow_factor = {shadow_factor!r}: must be in [0, 1) (SHAD of the rear longeron)")
+    return float(shadow_factor)
+
+
+def _cant(array: SolarArray, cant_angle: float | None) -> float:
+    if cant_angle is None:
+        return array.truss.cant_angle
+    if isinstance(cant_angle, bool) or not isinstance(cant_angle, (int, float)) or not abs(cant_angle) < math.pi / 2:
+        raise InputError(f"cant_angle = {cant_angle!r} rad: must be in (-90, 90) deg")
+    return float(cant_angle)
+
+
+def check_solar_angle(solar_angle) -> float:
+    """``solar_angle`` as a float after checking |theta_s| < 90 deg (the lit side faces the sun)."""
+    if isinstance(solar_angle, bool) or not isinstance(solar_angle, (int, float)) or not math.isfinite(solar_angle):
+        raise InputError(f"solar_angle = {solar_angle!r}: must be a finite angle [rad]")
+    if not abs(solar_angle) < math.pi / 2:
+        raise InputError(f"solar_angle = {math.degrees(solar_angle):.6g} deg: must be in (-90, 90) deg")
+    return float(solar_angle)
+
+
+def _heat_capacity_per_area(array: SolarArray) -> float:
+    """rho c d [J/(m^2 K)]: heat capacity per unit absorbing area of a longeron (Eq. 24)."""
+    longeron = array.longeron
+    return longeron.density * longeron.specific_heat * array.truss.longeron_width
+
+
+def heating_rate_difference(array: SolarArray, shadow_factor: float | None = None) -> float:
+    """alpha (1 - SHAD) q_s / (rho c d) [K/s]: growth rate of Delta T at normal incidence, no radiation.
+
+    Notes
+    -----
+    The coefficient of Eq. (27); equal to T_R / tau by Eqs. (36a, 36d).
+    """
+    shad = _rear_shadow_factor(array, shadow_factor)
+    return array.longeron.absorptivity * (1.0 - shad) * array.sun.flux / _heat_capacity_per_area(array)
+
+
+def radiation_temperature(array: SolarArray, shadow_factor: float | None = None) -> float:
+    """Shaded-longeron radiation temperature T_R [K] (Eq. 36d).
+
+    Parameters
+    ----------
+    array : SolarArray
+    shadow_factor : float, optional
+        SHAD of the rear longeron [-], in [0, 1). Default: the aligned width-averaged value
+        :func:`~thermovib.geometry.shadow.member_shadow_factor` (module docstring).
+
+    Returns
+    -------
+    float
+        T_R = [alpha (1 - SHAD) q_s / (4 sigma epsilon)]^(1/4) [K].
+
+    Notes
+    -----
+    T_R^4 = T_f,eq^4 - T_r,eq^4: the front and rear sunlit equilibria of Eq. (26) at normal
+    incidence differ by T_R in the fourth power.
+    """
+    shad = _rear_shadow_factor(array, shadow_factor)
+    longeron = array.longeron
+    return (longeron.absorptivity * (1.0 - shad) * array.sun.flux
+            / (4.0 * STEFAN_BOLTZMANN * longeron.emissivity)) ** 0.25
+
+
+def thermal_time_constant(array: SolarArray, shadow_factor: float | None = None) -> float:
+    """Thermal response time tau = rho c d / (4 sigma epsilon T_R^3) [s] (Eq. 36a).
+
+    ``shadow_factor`` as in :func:`radiation_temperature`.
+    """
+    temperature = radiation_temperature(array, shadow_factor)
+    return _heat_capacity_per_area(array) / (4.0 * STEFAN_BOLTZMANN * array.longeron.emissivity * temperature**3)
+
+
+def thermal_moment(array: SolarArray, temperature_difference, cant_angle: float | None = None):
+    """Thermal bending moment about y of the four-longeron truss, M_T [N m] (Eq. 28).
+
+    Parameters
+    ----------
+    array : SolarArray
+    temperature_difference : array_like
+        Delta T = T_f - T_r [K].
+    cant_angle : float, optional
+        Truss cant angle gamma [rad]; default ``array.truss.cant_angle``.
+
+    Returns
+    -------
+    numpy.ndarray or float
+        M_T = E alpha_T D A cos(gamma) Delta T / 4 [N m], with E = EI / I, I = A D^2 / 4
+        (NOTES.md), i.e. M_T = EI alpha_T cos(gamma) Delta T / D.
+    """
+    truss = array.truss
+    gamma = _cant(array, cant_angle)
+    factor = (truss.longeron_modulus * array.longeron.thermal_expansion * truss.longeron_spacing
+              * truss.longeron_area * math.cos(gamma) / 4.0)
+    result = factor * np.asarray(temperature_difference, dtype=float)
+    return float(result) if result.ndim == 0 else result
+
+
+def temperature_difference_without_radiation(array: SolarArray, time, *, solar_angle: float,
+                                             shadow_factor: float | None = None):
+    """Delta T(t) of Eq. (27) for an undeformed truss (w_b' = 0), Delta T(0) = 0 [K].
+
+    Parameters
+    ----------
+    time : array_like
+        Time since the night-to-day transition [s], >= 0.
+    solar_angle : float
+        Inclination theta_s of the solar vector from the normal [rad], |theta_s| < 90 deg.
+
+    Returns
+    -------
+    numpy.ndarray or float
+        alpha (1 - SHAD) q_s cos(theta_s) t / (rho c d) [K].
+    """
+    theta = check_solar_angle(solar_angle)
+    time = _check_times(time)
+    result = heating_rate_difference(array, shadow_factor) * math.cos(theta) * time
+    return float(result) if result.ndim == 0 else result
+
+
+def longeron_heating_rates(array: SolarArray, front, rear, normal_flux, shadow_factor: float):
+    """dT_f/dt and dT_r/dt [K/s] of the front and rear longerons (the two equations behind Eq. 26).
+
+    Parameters
+    ----------
+    front, rear : array_like
+        Longeron temperatures T_f, T_r [K].
+    normal_flux : array_like
+        Normal solar flux q_n on the front longeron [W/m^2] (Eq. 25).
+    shadow_factor : float
+        SHAD of the rear longeron [-].
+    """
+    longeron = array.longeron
+    capacity = _heat_capacity_per_area(array)
+    emission = 4.0 * STEFAN_BOLTZMANN * longeron.emissivity
+    absorbed = longeron.absorptivity * np.asarray(normal_flux, dtype=float)
+    front, rear = np.asarray(front, dtype=float), np.asarray(rear, dtype=float)
+    return ((absorbed - emission * front**4) / capacity,
+            (shadow_factor * absorbed - emission * rear**4) / capacity)
+
+
+def sunlit_equilibrium_temperature(array: SolarArray, *, shadow_factor: float = 1.0, solar_angle: float = 0.0) -> float:
+    """Equilibrium temperature of a longeron receiving SHAD q_s cos(theta_s) [K] (Eq. 24 at rest)."""
+    theta = check_solar_angle(solar_angle)
+    if not 0 <= shadow_factor <= 1:
+        raise InputError(f"shadow_factor = {shadow_factor!r}: must be in [0, 1]")
+    longeron = array.longeron
+    return (longeron.absorptivity * shadow_factor * array.sun.flux * math.cos(theta)
+            / (4.0 * STEFAN_BOLTZMANN * longeron.emissivity)) ** 0.25
+
+
+def end_of_eclipse_temperature(array: SolarArray, eclipse_duration: float = DEFAULT_ECLIPSE_DURATION) -> float:
+    """Default longeron temperature at the night-to-day transition [K].
+
+    A longeron at the unshadowed sunlit equilibrium (alpha q_s / 4 sigma epsilon)^(1/4) enters
+    eclipse and cools by radiation alone for ``eclipse_duration`` (Earth infrared and albedo are
+    neglected, as throughout the paper):
+    T = (T_eq^-3 + 12 sigma epsilon t_e / (rho c d))^(-1/3).
+
+    Parameters
+    ----------
+    eclipse_duration : float, optional
+        Eclipse length t_e [s], >= 0 (default :data:`DEFAULT_ECLIPSE_DURATION`).
+
+    Notes
+    -----
+    Front and rear longerons are both in the dark during eclipse, so they start equal:
+    Delta T(0) = 0 as the paper requires after Eq. (26).
+    """
+    if isinstance(eclipse_duration, bool) or not isinstance(eclipse_duration, (int, float)) \
+            or not (math.isfinite(eclipse_duration) and eclipse_duration >= 0):
+        raise InputError(f"eclipse_duration = {eclipse_duration!r} s: must be finite and >= 0")
+    equilibrium = sunlit_equilibrium_temperature(array)
+    cooling = 12.0 * STEFAN_BOLTZMANN * array.longeron.emissivity / _heat_capacity_per_area(array)
+    return (equilibrium**-3 + cooling * eclipse_duration) ** (-1.0 / 3.0)
+
+
+def _check_times(time) -> np.ndarray:
+    time = np.asarray(time, dtype=float)
+    if not np.all(np.isfinite(time)) or np.any(time < 0):
+        raise InputError("time: must be finite and >= 0 s")
+    return time
+
+
+def check_temperature(value, name: str = "initial_temperature") -> float:
+    """A temperature [K] after checking it is finite and > 0."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not (math.isfinite(value) and value > 0):
+        raise InputError(f"{name} = {value!r} K: must be finite and > 0")
+    return float(value)
+
+
+@dataclass(frozen=True)
+class LongeronTemperatures:
+    """Front and rear longeron temperatures of an undeformed truss after sunrise (Eq. 26).
+
+    Attributes
+    ----------
+    time : numpy.ndarray
+        Time since the night-to-day transition [s].
+    front, rear : numpy.ndarray
+        T_f, T_r [K].
+    solar_angle : float
+        theta_s [rad].
+    shadow_factor : float
+        SHAD of the rear longeron [-].
+    initial_temperature : float
+        T_f(0) = T_r(0) [K].
+    case : dict
+    """
+
+    time: np.ndarray
+    front: np.ndarray
+    rear: np.ndarray
+    solar_angle: float
+    shadow_factor: float
+    initial_temperature: float
+    case: dict[str, Any] = field(repr=False, default_factory=dict)
+
+    @property
+    def difference(self) -> np.ndarray:
+        """Delta T = T_f - T_r [K]."""
+        return self.front - self.rear
+
+    def to_dict(self) -> dict[str, Any]:
+        from thermovib.results import provenance
+
+        return {
+            "solar_angle_deg": math.degrees(self.solar_angle),
+            "shadow_factor": self.shadow_factor,
+            "initial_temperature_k": self.initial_temperature,
+            "history": [
+                {"time_s": float(t), "front_k": float(f), "rear_k": float(r), "difference_k": float(f - r)}
+                for t, f, r in zip(self.time, self.front, self.rear)
+            ],
+            **provenance(self.case),
+        }
+
+
+def longeron_temperatures(array: SolarArray, time, *, solar_angle: float, shadow_factor: float | None = None,
+                          initial_temperature: float | None = None, rtol: float = 1e-11) -> LongeronTemperatures:
+    """T_f(t), T_r(t) and Delta T(t) with radiation (Eq. 26) for an undeformed truss.
+
+    Parameters
+    ----------
+    time : array_like
+        Increasing output times [s], >= 0.
+    solar_angle : float
+        theta_s [rad], |theta_s| < 90 deg.
+    shadow_factor : float, optional
+        SHAD of the rear longeron; default as in :func:`radiation_temperature`.
+    initial_temperature : float, optional
+        T_f(0) = T_r(0) [K]; default :func:`end_of_eclipse_temperature`.
+    rtol : float, optional
+        Relative tolerance of the integrator.
+
+    Returns
+    -------
+    LongeronTemperatures
+
+    Raises
+    ------
+    ConvergenceError
+        If the integrator fails.
+    """
+    from scipy.integrate import solve_ivp
+
+    theta = check_solar_angle(solar_angle)
+    times = _check_times(np.atleast_1d(time))
+    if times.size and np.any(np.diff(times) <= 0):
+        raise InputError("time: must be strictly increasing")
+    shad = _rear_shadow_factor(array, shadow_factor)
+    start = end_of_eclipse_temperature(array) if initial_temperature is None else check_temperature(initial_temperature)
+    flux = array.sun.flux * math.cos(theta)
+
+    def rates(_, state):
+        return np.concatenate(longeron_heating_rates(array, state[:1], state[1:], flux, shad))
+
+    end = float(times[-1]) if times.size else 0.0
+    if end > 0:
+        solution = solve_ivp(rates, (0.0, end), [start, start], method="DOP853", t_eval=times,
+                             rtol=rtol, atol=rtol * start)
+        if not solution.success:
+            raise ConvergenceError(f"longeron temperatures: integrator failed ({solution.message})")
+        front, rear = solution.y
+    else:
+        front = rear = np.full(times.shape, start)
+    return LongeronTemperatures(times, np.asarray(front), np.asarray(rear), theta, shad, start, array.to_dict())
