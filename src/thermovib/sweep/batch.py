@@ -1,0 +1,818 @@
+"""Vectorised batch kernels: many designs at once, with no Python loop per design.
+
+A :class:`DesignBatch` holds one array per case parameter (every field of every section of
+:class:`~thermovib.config.SolarArray`, in SI units, angles in radians) and per analysis
+parameter (``solar_angle``, ``damping_ratio``). The kernels evaluate, for every design,
+
+* the width-averaged SHAD of the shadowed longeron (Eqs. 2-4, sun in the plane of the members);
+* the first N flexural and torsional natural frequencies (Eqs. 15-18);
+* the single-degree-of-freedom reduction K, M, omega_0 (Eqs. 30-31);
+* the flutter quantities T_R, tau, kappa, eta, eta_cr and the margin eta_cr / eta (Eqs. 36-37).
+
+Root finding is certified exactly as in :mod:`thermovib.structure.roots`, design by design but
+in array form: a Wittrick-Williams eigenvalue count J(omega) isolates the j-th root of every
+design by bisection, a bracketed solver (Chandrupatla's) refines it on the frequency equation
+with its denominators cleared (an entire function, so no pole can be returned), and the count is
+checked on both sides of the refined root. A design whose root cannot be certified is reported
+as failed; it never gets a silently wrong number.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, fields
+from typing import Any, Callable, Mapping
+
+import numpy as np
+
+from thermovib.config import _CHECKS, SECTIONS, STEFAN_BOLTZMANN, SolarArray, _format_value
+from thermovib.errors import ConvergenceError, InputError
+from thermovib.geometry.shadow import _breakpoints, _covered_area_function, _edge_heights
+
+ANALYSIS_PARAMETERS: dict[str, dict[str, str]] = {
+    "solar_angle": {"symbol": "theta_s", "unit": "rad", "check": "angle",
+                    "description": "inclination of the solar vector from the vertical (Fig. 6)"},
+    "damping_ratio": {"symbol": "zeta", "unit": "", "check": "damping",
+                      "description": "equivalent viscous damping ratio of the first flexural mode"},
+}
+"""Analysis parameters that are not part of a case (Eqs. 32a, 36b)."""
+
+_ANALYSIS_CHECKS = {**_CHECKS, "damping": (lambda v: 0 < v < 1, "must be in (0, 1)")}
+
+
+def case_parameters() -> dict[str, dict[str, str]]:
+    """Metadata (symbol, unit, description, check) of every case parameter, by dotted name."""
+    out = {}
+    for section, kind in SECTIONS.items():
+        for spec in fields(kind):
+            out[f"{section}.{spec.name}"] = dict(spec.metadata)
+    return out
+
+
+PARAMETERS: dict[str, dict[str, str]] = {**case_parameters(), **ANALYSIS_PARAMETERS}
+"""Every parameter a batch can vary: dotted case keys in SI units, and the analysis parameters."""
+
+# First clamped-clamped beam eigenvalue (lambda L)^2 (Blevins, Table 8-1), as in structure.modes.
+_CLAMPED_CLAMPED_LAMBDA_SQUARED = 4.730040744862704**2
+_QUADRATURE_NODES = 24
+_BLOCK = 8192  # designs per kernel pass: keeps the working set in cache
+
+
+# --------------------------------------------------------------------------------------------
+# Designs
+# --------------------------------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class DesignBatch:
+    """Arrays of designs: one float64 array of length ``size`` per parameter [SI units].
+
+    Build it with :meth:`from_case`: the parameters not varied take the base case's value.
+
+    Attributes
+    ----------
+    values : dict of str to numpy.ndarray
+        Dotted case keys (``"truss.length"``) and analysis parameters (``"solar_angle"`` [rad],
+        ``"damping_ratio"`` [-]), each of shape (size,).
+    size : int
+        Number of designs.
+    """
+
+    values: dict[str, np.ndarray]
+    size: int
+
+    @classmethod
+    def from_case(cls, base: SolarArray, varied: Mapping[str, Any] | None = None, *,
+                  solar_angle: float | None = None, damping_ratio: float | None = None) -> "DesignBatch":
+        """Designs that take ``base``'s values except for the ``varied`` arrays.
+
+        Parameters
+        ----------
+        base : SolarArray
+            The base case.
+        varied : mapping of str to array_like, optional
+            Parameter name (see :data:`PARAMETERS`; SI units, angles in radians) to values;
+            all arrays broadcast to one length.
+        solar_angle : float, optional
+            theta_s for every design not varying it [rad].
+        damping_ratio : float, optional
+            zeta for every design not varying it [-].
+        """
+        varied = dict(varied or {})
+        for name in varied:
+            if name not in PARAMETERS:
+                raise InputError(f"{name}: unknown parameter; allowed: {', '.join(PARAMETERS)}")
+        arrays = [np.atleast_1d(np.asarray(value, dtype=float)) for value in varied.values()]
+        for name, array in zip(varied, arrays):
+            if array.ndim != 1:
+                raise InputError(f"{name}: must be a one-dimensional array of designs, got shape {array.shape}")
+        try:
+            size = int(np.broadcast_shapes(*(a.shape for a in arrays))[0]) if arrays else 1
+        except ValueError:
+            raise InputError("varied parameters: arrays must all have the same length") from None
+        values: dict[str, np.ndarray] = {}
+        for section in SECTIONS:
+            obj = getattr(base, section)
+            for spec in fields(obj):
+                values[f"{section}.{spec.name}"] = np.full(size, getattr(obj, spec.name))
+        for name, value in (("solar_angle", solar_angle), ("damping_ratio", damping_ratio)):
+            if value is not None:
+                values[name] = np.full(size, float(value))
+        for name, array in zip(varied, arrays):
+            values[name] = np.ascontiguousarray(np.broadcast_to(array, (size,)), dtype=float)
+        return cls(values, size)
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        try:
+            return self.values[name]
+        except KeyError:
+            raise InputError(f"{name}: not set in this batch (give it in the base or as a varied parameter)") from None
+
+    def __len__(self) -> int:
+        return self.size
+
+    def take(self, index) -> "DesignBatch":
+        """The designs at ``index`` (integer array, slice or boolean mask)."""
+        values = {name: array[index] for name, array in self.values.items()}
+        size = len(next(iter(values.values())))
+        return DesignBatch(values, size)
+
+
+def validate(batch: DesignBatch) -> np.ndarray:
+    """Why each design is invalid: an object array of one-line reasons, ``None`` where valid.
+
+    The checks are those of the dataclasses of :mod:`thermovib.config` (and of the analysis
+    parameters), with the same messages: ranges of every field, longeron spacing above its
+    width, axial load below the Euler buckling load (Eq. 14), sun radius below its distance.
+    """
+    reasons = np.full(batch.size, None, dtype=object)
+
+    def flag(bad: np.ndarray, message: Callable[[int], str]) -> None:
+        for index in np.flatnonzero(bad & (reasons == None)):  # noqa: E711 - elementwise
+            reasons[index] = message(index)
+
+    for name, meta in PARAMETERS.items():
+        if name not in batch.values:
+            continue
+        values = batch.values[name]
+        flag(~np.isfinite(values), lambda i, n=name: f"{n} = {batch.values[n][i]}: must be finite")
+        check, allowed = _ANALYSIS_CHECKS[meta["check"]]
+        with np.errstate(invalid="ignore"):
+            bad = ~check(values) & np.isfinite(values)
+        flag(bad, lambda i, n=name, u=meta["unit"], a=allowed: f"{n} = {_format_value(batch.values[n][i], u)}: {a}")
+    spacing, width = batch["truss.longeron_spacing"], batch["truss.longeron_width"]
+    flag(spacing <= width, lambda i: f"truss.longeron_spacing = {spacing[i]:.6g} m: must be > truss.longeron_width = "
+                                     f"{width[i]:.6g} m (longerons may not overlap)")
+    buckling = euler_buckling_load(batch)
+    load = batch["truss.axial_load"]
+    flag(load >= buckling, lambda i: f"truss.axial_load = {load[i]:.6g} N: must be below the Euler buckling load "
+                                     f"{buckling[i]:.6g} N of Eq. (14) (a buckled truss has no modes)")
+    radius, distance = batch["sun.radius"], batch["sun.distance"]
+    flag(radius >= distance, lambda i: f"sun.radius = {radius[i]:.6g} m: must be < sun.distance = {distance[i]:.6g} m")
+    return reasons
+
+
+def euler_buckling_load(batch: DesignBatch) -> np.ndarray:
+    """P_cr = pi^2 EI / L^2 [N] of every design (Eq. 14, n = 1)."""
+    return math.pi**2 * batch["truss.flexural_stiffness"] / batch["truss.length"] ** 2
+
+
+# --------------------------------------------------------------------------------------------
+# Shadowing: Eqs. (2)-(4)
+# --------------------------------------------------------------------------------------------
+
+_GAUSS_SHADOW = np.polynomial.legendre.leggauss(24)
+
+
+def width_averaged_shadow(batch: DesignBatch, cant_angle=0.0) -> np.ndarray:
+    """Width-averaged SHAD of the shadowed longeron of every design [-].
+
+    Parameters
+    ----------
+    batch : DesignBatch
+    cant_angle : array_like, optional
+        Angle between the sun line and the plane of the two longerons [rad]; 0 (the default) is
+        the aligned case used by the thermal models (Eqs. 24, 26, 36d).
+
+    Notes
+    -----
+    The algorithm of :func:`thermovib.geometry.shadow.width_averaged_shadow_factor` (breakpoints
+    at the disk rim, smoothstep map, 24-point Gauss-Legendre per piece) with the sun's radius
+    and distance per design. Designs with the same (D/d, R_s, S, gamma) are evaluated once.
+    """
+    spacing_ratio = batch["truss.longeron_spacing"] / batch["truss.longeron_width"]
+    half_angle = np.arcsin(batch["sun.radius"] / batch["sun.distance"])
+    distance_ratio = batch["sun.distance"] / batch["sun.radius"]
+    cant = np.broadcast_to(np.asarray(cant_angle, dtype=float), spacing_ratio.shape)
+    keys = np.stack([spacing_ratio, half_angle, distance_ratio, cant], axis=1)
+    unique, inverse = np.unique(keys, axis=0, return_inverse=True)
+    return _width_average(*unique.T)[inverse.reshape(-1)]
+
+
+def _width_average(spacing_ratio, half_angle, distance_ratio, cant_angle) -> np.ndarray:
+    projection = distance_ratio / spacing_ratio  # Eq. (2), s / R_s
+    cuts = np.sort(np.concatenate([np.zeros((1,) + spacing_ratio.shape),
+                                   _breakpoints(spacing_ratio, cant_angle, half_angle, projection),
+                                   np.ones((1,) + spacing_ratio.shape)]), axis=0)
+    nodes, weights = _GAUSS_SHADOW
+    unit = 0.5 * (nodes + 1.0)
+    mapped = unit * unit * (3.0 - 2.0 * unit)
+    jacobian = 6.0 * unit * (1.0 - unit) * 0.5 * weights
+    total = np.zeros(spacing_ratio.shape)
+    column = lambda v: v[..., None]
+    for start, stop in zip(cuts[:-1], cuts[1:]):
+        span = stop - start
+        positions = column(start) + column(span) * mapped
+        upper, lower = _edge_heights(positions, column(spacing_ratio), column(cant_angle),
+                                     column(half_angle), column(projection))
+        covered = (_covered_area_function(upper) - _covered_area_function(lower)) / math.pi
+        total += span * np.sum(np.clip(1.0 - covered, 0.0, 1.0) * jacobian, axis=-1)
+    return total
+
+
+# --------------------------------------------------------------------------------------------
+# Flexure: Eqs. (15)-(16) and the Wittrick-Williams count
+# --------------------------------------------------------------------------------------------
+
+def _flexural_parameters(batch: DesignBatch) -> dict[str, np.ndarray]:
+    return {
+        "length": batch["truss.length"], "load": batch["truss.axial_load"],
+        "mass": batch["truss.mass_per_length"], "stiffness": batch["truss.flexural_stiffness"],
+        "tip_mass": batch["spreader_bar.mass"],
+        "tension": 2.0 * batch["blanket.width"] * batch["blanket.tension_x"],
+        "slowness": np.sqrt(batch["blanket.mass_per_area"] / batch["blanket.tension_x"]),
+    }
+
+
+def _torsional_parameters(batch: DesignBatch) -> dict[str, np.ndarray]:
+    separation, width = batch["blanket.separation"], batch["blanket.width"]
+    return {
+        "length": batch["truss.length"], "stiffness": batch["truss.torsional_stiffness"],
+        "torsion_slowness": np.sqrt(batch["truss.torsional_inertia_per_length"] / batch["truss.torsional_stiffness"]),
+        "tip_inertia": batch["spreader_bar.inertia"],
+        "tension": 2.0 / 3.0 * batch["blanket.tension_x"] * ((width + separation) ** 3 - separation**3),
+        "slowness": np.sqrt(batch["blanket.mass_per_area"] / batch["blanket.tension_x"]),
+    }
+
+
+def _wavenumbers(p, omega):
+    """delta, epsilon^2 of Eq. (15d) as corrected in NOTES.md (cancellation-free form)."""
+    load, stiffness = p["load"], p["stiffness"]
+    mass_omega2 = p["mass"] * omega * omega
+    discriminant = np.sqrt(load * load + 4.0 * mass_omega2 * stiffness)
+    delta = np.sqrt((discriminant + load) / (2.0 * stiffness))
+    epsilon2 = 2.0 * mass_omega2 / (discriminant + load)
+    return delta, epsilon2
+
+
+def _sinhc(epsilon, x):
+    """sinh(epsilon x) / epsilon (-> x as epsilon x -> 0)."""
+    product = epsilon * x
+    large = np.abs(product) > 1e-8
+    return np.where(large, np.sinh(product) / np.where(large, epsilon, 1.0), x * (1.0 + product * product / 6.0))
+
+
+def _beam_end(p, omega):
+    """sin, cos (delta L), sinh(eps L)/eps, cosh(eps L), delta, eps^2 at x = L."""
+    delta, epsilon2 = _wavenumbers(p, omega)
+    epsilon = np.sqrt(epsilon2)
+    length = p["length"]
+    return np.sin(delta * length), np.cos(delta * length), _sinhc(epsilon, length), np.cosh(epsilon * length), delta, epsilon2
+
+
+def _flexural_function(p, omega):
+    """g_flex of :func:`thermovib.structure.modes.flexural_frequency_function`, per design."""
+    sin_d, cos_d, sinh_e, cosh_e, delta, e2 = _beam_end(p, omega)
+    d2_delta = delta * delta
+    d1 = d2_delta * cos_d + e2 * cosh_e  # Eq. (15c)
+    d2 = d2_delta * sin_d + delta * e2 * sinh_e
+    shape = d1 * sin_d - d2 * cos_d - d1 * delta * sinh_e + d2 * cosh_e
+    slope = delta * (d1 * cos_d + d2 * sin_d - d1 * cosh_e) + d2 * e2 * sinh_e
+    third = -d2_delta * delta * (d1 * cos_d + d2 * sin_d) - d1 * delta * e2 * cosh_e + d2 * e2 * e2 * sinh_e
+    wavenumber = p["slowness"] * omega
+    kl = wavenumber * p["length"]
+    return (np.sin(kl) * (p["stiffness"] * third + p["load"] * slope + p["tip_mass"] * omega * omega * shape)
+            - p["tension"] * wavenumber * np.cos(kl) * shape)
+
+
+def _elements_needed(p, omega) -> np.ndarray:
+    """Beam elements so that none has a clamped-clamped mode below omega (as in structure.modes)."""
+    count = np.ones(omega.shape, dtype=np.int64)
+    pending = np.ones(omega.shape, dtype=bool)
+    while True:
+        length = p["length"] / count
+        bound_squared = (_CLAMPED_CLAMPED_LAMBDA_SQUARED / length**2) ** 2 * (p["stiffness"] / p["mass"]) * (
+            1.0 - p["load"] * length**2 / (4.0 * math.pi**2 * p["stiffness"]))
+        pending = omega * omega >= 0.8 * bound_squared
+        if not pending.any():
+            return count
+        count[pending] += 1
+
+
+def _string_count(kl):
+    """Fixed-fixed string (or rod) frequencies below omega: the n >= 1 with n pi < k L."""
+    return np.maximum(np.ceil(kl / math.pi) - 1.0, 0.0).astype(np.int64)
+
+
+def _tip_stiffness_one_element(p, omega):
+    """Tip (w, w') dynamic stiffness of one clamped-base beam element, entries (k00, k01, k11).
+
+    Closed form of the lower-right 2x2 block of the exact element dynamic stiffness of
+    :func:`thermovib.structure.modes._beam_element_stiffness` (base clamped, Eq. 11a).
+    """
+    sin_d, cos_d, sinh_e, cosh_e, delta, e2 = _beam_end(p, omega)
+    stiffness, load = p["stiffness"], p["load"]
+    d2 = delta * delta
+    # Clamped-base solutions f_a = cos - cosh, f_b = sin - delta sinh(eps x)/eps and derivatives at L.
+    fa, fa1 = cos_d - cosh_e, -delta * sin_d - e2 * sinh_e
+    fa2, fa3 = -d2 * cos_d - e2 * cosh_e, d2 * delta * sin_d - e2 * e2 * sinh_e
+    fb, fb1 = sin_d - delta * sinh_e, delta * (cos_d - cosh_e)
+    fb2, fb3 = -d2 * sin_d - delta * e2 * sinh_e, -d2 * delta * cos_d - delta * e2 * cosh_e
+    shear_a, shear_b = -(stiffness * fa3 + load * fa1), -(stiffness * fb3 + load * fb1)
+    moment_a, moment_b = stiffness * fa2, stiffness * fb2
+    determinant = fa * fb1 - fb * fa1
+    k00 = (shear_a * fb1 - shear_b * fa1) / determinant
+    k01 = (-shear_a * fb + shear_b * fa) / determinant
+    k10 = (moment_a * fb1 - moment_b * fa1) / determinant
+    k11 = (-moment_a * fb + moment_b * fa) / determinant
+    return k00, 0.5 * (k01 + k10), k11
+
+
+def _negative_eigenvalues_2x2(k00, k01, k11):
+    determinant = k00 * k11 - k01 * k01
+    trace_negative = (k00 + k11) < 0
+    return np.where(determinant < 0, 1, np.where(determinant > 0, 2 * trace_negative, trace_negative)).astype(np.int64)
+
+
+def _assembled_negative_eigenvalues(p, omega, elements: int):
+    """Negative eigenvalues of the assembled exact dynamic stiffness of ``elements`` elements."""
+    from thermovib.structure.modes import _beam_basis
+
+    delta, epsilon2 = _wavenumbers(p, omega)
+    epsilon = np.sqrt(epsilon2)
+    length = p["length"] / elements
+    start = _beam_basis(delta, epsilon, np.zeros_like(length))
+    end = _beam_basis(delta, epsilon, length)
+    stiffness, load = p["stiffness"], p["load"]
+    displacements = np.array([start[0], start[1], end[0], end[1]])  # (4 dofs, 4 functions, n)
+    forces = np.array([stiffness * start[3] + load * start[1], -stiffness * start[2],
+                       -(stiffness * end[3] + load * end[1]), stiffness * end[2]])
+    displacements, forces = np.moveaxis(displacements, -1, 0), np.moveaxis(forces, -1, 0)
+    element = np.swapaxes(np.linalg.solve(np.swapaxes(displacements, 1, 2), np.swapaxes(forces, 1, 2)), 1, 2)
+    element = 0.5 * (element + np.swapaxes(element, 1, 2))
+    size = 2 * elements + 2
+    assembled = np.zeros((omega.size, size, size))
+    for index in range(elements):
+        assembled[:, 2 * index:2 * index + 4, 2 * index:2 * index + 4] += element
+    assembled = assembled[:, 2:, 2:]
+    assembled[:, -2, -2] += _tip_string_and_mass(p, omega)
+    return np.sum(np.linalg.eigvalsh(assembled) < 0.0, axis=1)
+
+
+def _tip_string_and_mass(p, omega):
+    wavenumber = p["slowness"] * omega
+    return p["tension"] * wavenumber / np.tan(wavenumber * p["length"]) - p["tip_mass"] * omega * omega
+
+
+def _take(p, index):
+    return {name: value[index] for name, value in p.items()}
+
+
+def _flexural_count(p, omega):
+    """J(omega) of :func:`thermovib.structure.modes.flexural_eigenvalue_count`, per design."""
+    elements = _elements_needed(p, omega)
+    negative = np.empty(omega.shape, dtype=np.int64)
+    single = elements == 1
+    if single.all():
+        k00, k01, k11 = _tip_stiffness_one_element(p, omega)
+        negative[:] = _negative_eigenvalues_2x2(k00 + _tip_string_and_mass(p, omega), k01, k11)
+    else:
+        for count in np.unique(elements):
+            where = np.flatnonzero(elements == count)
+            sub = _take(p, where)
+            if count == 1:
+                k00, k01, k11 = _tip_stiffness_one_element(sub, omega[where])
+                negative[where] = _negative_eigenvalues_2x2(k00 + _tip_string_and_mass(sub, omega[where]), k01, k11)
+            else:
+                negative[where] = _assembled_negative_eigenvalues(sub, omega[where], int(count))
+    return _string_count(p["slowness"] * omega * p["length"]) + negative
+
+
+# --------------------------------------------------------------------------------------------
+# Torsion: Eqs. (17)-(18)
+# --------------------------------------------------------------------------------------------
+
+def _torsional_function(p, omega):
+    """g_tors of :func:`thermovib.structure.modes.torsional_frequency_function`, per design."""
+    beta_l = p["torsion_slowness"] * omega * p["length"]
+    wavenumber = p["slowness"] * omega
+    kl = wavenumber * p["length"]
+    sin_beta = np.sin(beta_l)
+    return np.sin(kl) * (p["stiffness"] * beta_l / p["length"] * np.cos(beta_l)
+                         - p["tip_inertia"] * omega * omega * sin_beta) + p["tension"] * wavenumber * np.cos(kl) * sin_beta
+
+
+def _torsional_count(p, omega):
+    """J(omega) of :func:`thermovib.structure.modes.torsional_eigenvalue_count`, per design."""
+    beta = p["torsion_slowness"] * omega
+    wavenumber = p["slowness"] * omega
+    beta_l, kl = beta * p["length"], wavenumber * p["length"]
+    tip = (p["stiffness"] * beta / np.tan(beta_l) + p["tension"] * wavenumber / np.tan(kl)
+           - p["tip_inertia"] * omega * omega)
+    return _string_count(beta_l) + _string_count(kl) + (tip < 0)
+
+
+# --------------------------------------------------------------------------------------------
+# Certified roots, vectorised
+# --------------------------------------------------------------------------------------------
+
+def _guess(batch: DesignBatch) -> np.ndarray:
+    """A frequency near the first mode [rad/s] (as structure.modes._guess)."""
+    return math.pi / batch["truss.length"] * np.minimum(
+        np.sqrt(batch["blanket.tension_x"] / batch["blanket.mass_per_area"]),
+        np.sqrt(batch["truss.torsional_stiffness"] / batch["truss.torsional_inertia_per_length"]))
+
+
+def _chandrupatla(function, p, low, high, f_low, f_high, xtol):
+    """Roots of ``function(p, x)`` in the sign-changing brackets [low, high], elementwise.
+
+    Chandrupatla (Adv. Eng. Softw. 28, 1997, 145-149): inverse quadratic interpolation when it
+    is safe, bisection otherwise; converges when the bracket is below ``xtol`` (per element) or
+    the function vanishes. Returns the end of the final bracket with the smaller |f|.
+    """
+    a, b, c = high.copy(), low.copy(), high.copy()
+    fa, fb, fc = f_high.copy(), f_low.copy(), f_high.copy()
+    t = np.full(low.shape, 0.5)
+    root = np.where(np.abs(fa) < np.abs(fb), a, b)
+    active = np.flatnonzero((fa != 0) & (fb != 0))
+    root[(fa == 0)] = a[(fa == 0)]
+    root[(fb == 0)] = b[(fb == 0)]
+    for _ in range(200):
+        if active.size == 0:
+            return root
+        sub = _take(p, active)
+        aa, bb, cc, ffa, ffb, ffc, tt = a[active], b[active], c[active], fa[active], fb[active], fc[active], t[active]
+        xt = aa + tt * (bb - aa)
+        ft = function(sub, xt)
+        same = np.sign(ft) == np.sign(ffa)
+        cc = np.where(same, aa, bb)
+        ffc = np.where(same, ffa, ffb)
+        bb = np.where(same, bb, aa)
+        ffb = np.where(same, ffb, ffa)
+        aa, ffa = xt, ft
+        best = np.abs(ffa) < np.abs(ffb)
+        xm = np.where(best, aa, bb)
+        fm = np.where(best, ffa, ffb)
+        tolerance = 2.0 * np.finfo(float).eps * np.abs(xm) + xtol[active]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            tlim = tolerance / np.abs(bb - cc)
+            xi = (aa - bb) / (cc - bb)
+            phi = (ffa - ffb) / (ffc - ffb)
+            interpolate = (phi * phi < xi) & ((1.0 - phi) ** 2 < 1.0 - xi)
+            t_new = np.where(interpolate,
+                             ffa / (ffb - ffa) * ffc / (ffb - ffc) + (cc - aa) / (bb - aa) * ffa / (ffc - ffa) * ffb / (ffc - ffb),
+                             0.5)
+        t_new = np.clip(np.nan_to_num(t_new, nan=0.5), tlim, 1.0 - tlim)
+        done = (tlim > 0.5) | (fm == 0)
+        a[active], b[active], c[active] = aa, bb, cc
+        fa[active], fb[active], fc[active], t[active] = ffa, ffb, ffc, t_new
+        root[active] = xm
+        active = active[~done]
+    raise ConvergenceError("bracketed root solver did not converge in 200 iterations")
+
+
+@dataclass(frozen=True)
+class _Roots:
+    omega: np.ndarray            # (n, number) [rad/s]; NaN where failed
+    failure: np.ndarray          # (n,) object: None or one-line reason
+
+
+def _certified_roots(count, function, p, guess, number, *, resolution=1e-12, xtol=1e-14,
+                     omega_limit=1e7) -> _Roots:
+    """The lowest ``number`` eigenvalues of every design, certified as in structure.roots."""
+    size = guess.size
+    failure = np.full(size, None, dtype=object)
+    upper = guess.astype(float).copy()
+    count_upper = count(p, upper)
+    pending = np.flatnonzero(count_upper < number)
+    while pending.size:
+        upper[pending] *= 2.0
+        over = upper[pending] > omega_limit
+        for index in pending[over]:
+            failure[index] = f"fewer than {number} eigenvalues below {omega_limit:.3g} rad/s"
+        pending = pending[~over]
+        count_upper[pending] = count(_take(p, pending), upper[pending])
+        pending = pending[count_upper[pending] < number]
+    # The equations are degenerate at omega = 0 (sin kL = 0 there), so start just above it.
+    floor = upper * 1e-9
+    below = count(p, floor) != 0
+    for index in np.flatnonzero(below & (failure == None)):  # noqa: E711
+        failure[index] = (f"a natural frequency lies below {floor[index]:.3g} rad/s; "
+                          f"the model is at or near instability")
+    ok = np.flatnonzero(failure == None)  # noqa: E711
+
+    # One task per (design, root index j): isolate [low, high) with J(low) = j - 1, J(high) = j.
+    design = np.repeat(ok, number)
+    target = np.tile(np.arange(1, number + 1), ok.size)
+    low, high = floor[design].copy(), upper[design].copy()
+    count_low, count_high = np.zeros(design.size, dtype=np.int64), count_upper[design].copy()
+    active = np.arange(design.size)
+    while active.size:
+        isolated = (count_low[active] == target[active] - 1) & (count_high[active] == target[active])
+        narrow = high[active] - low[active] <= resolution * high[active]
+        active = active[~(isolated | narrow)]
+        if not active.size:
+            break
+        middle = 0.5 * (low[active] + high[active])
+        count_middle = count(_take(p, design[active]), middle)
+        decreasing = (count_middle < count_low[active]) | (count_middle > count_high[active])
+        for task in active[decreasing]:
+            failure[design[task]] = "eigenvalue count is not monotonic in omega"
+        upper_half = count_middle >= target[active]
+        go_high, go_low = active[upper_half], active[~upper_half]
+        high[go_high], count_high[go_high] = middle[upper_half], count_middle[upper_half]
+        low[go_low], count_low[go_low] = middle[~upper_half], count_middle[~upper_half]
+        active = active[~decreasing]
+
+    omega = np.full(design.size, np.nan)
+    cluster = count_high - count_low > 1  # narrower than the resolution: a repeated root
+    omega[cluster] = 0.5 * (low[cluster] + high[cluster])
+    single = np.flatnonzero(~cluster)
+    sub = _take(p, design[single])
+    f_low, f_high = function(sub, low[single]), function(sub, high[single])
+    no_change = (f_low * f_high > 0)
+    for task in single[no_change]:
+        failure[design[task]] = (f"frequency equation has no sign change on [{low[task]:.12g}, {high[task]:.12g}] "
+                                 f"rad/s although the eigenvalue count rises by one there; cannot certify the root")
+    single = single[~no_change]
+    sub = _take(p, design[single])
+    roots = _chandrupatla(function, sub, low[single], high[single], f_low[~no_change], f_high[~no_change],
+                          xtol * high[single])
+    step = np.maximum(1e-8 * roots, 2 * xtol * high[single])
+    wrong = ((count(sub, roots - step) != count_low[single]) | (count(sub, roots + step) != count_high[single]))
+    for task, root in zip(single[wrong], roots[wrong]):
+        failure[design[task]] = (f"root {root:.12g} rad/s of the frequency equation is not the eigenvalue counted "
+                                 f"in [{low[task]:.12g}, {high[task]:.12g}] rad/s (count check failed)")
+    omega[single] = roots
+    result = np.full((size, number), np.nan)
+    result[design, target - 1] = omega
+    result[failure != None] = np.nan  # noqa: E711
+    return _Roots(result, failure)
+
+
+def _raise_failures(roots: _Roots, family: str) -> np.ndarray:
+    failed = np.flatnonzero(roots.failure != None)  # noqa: E711
+    if failed.size:
+        raise ConvergenceError(f"{family} frequencies of design {failed[0]} ({failed.size} failed): "
+                               f"{roots.failure[failed[0]]}")
+    return roots.omega
+
+
+def flexural_frequencies(batch: DesignBatch, count: int = 1) -> np.ndarray:
+    """The first ``count`` flexural natural frequencies omega of every design [rad/s].
+
+    Parameters
+    ----------
+    batch : DesignBatch
+    count : int, optional
+        Number of lowest modes (repeated roots counted with multiplicity).
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape (size, count), increasing along each row.
+
+    Raises
+    ------
+    ConvergenceError
+        If any design's roots cannot be certified (see :func:`evaluate_designs` for per-design
+        status instead).
+
+    Notes
+    -----
+    Eqs. (15)-(16) with the Wittrick-Williams count of
+    :func:`thermovib.structure.modes.flexural_eigenvalue_count`; equal to
+    :func:`thermovib.structure.modes.flexural_modes` to rounding.
+    """
+    _check_count(count)
+    return _raise_failures(_flexural_roots(batch, count), "flexural")
+
+
+def torsional_frequencies(batch: DesignBatch, count: int = 1) -> np.ndarray:
+    """The first ``count`` torsional natural frequencies omega of every design [rad/s] (Eqs. 17-18).
+
+    See :func:`flexural_frequencies`.
+    """
+    _check_count(count)
+    return _raise_failures(_torsional_roots(batch, count), "torsional")
+
+
+def _check_count(count) -> None:
+    if isinstance(count, bool) or not isinstance(count, (int, np.integer)) or count < 1:
+        raise InputError(f"count = {count!r}: must be an integer >= 1")
+
+
+def _flexural_roots(batch: DesignBatch, count: int) -> _Roots:
+    return _certified_roots(_flexural_count, _flexural_function, _flexural_parameters(batch), _guess(batch), count)
+
+
+def _torsional_roots(batch: DesignBatch, count: int) -> _Roots:
+    return _certified_roots(_torsional_count, _torsional_function, _torsional_parameters(batch), _guess(batch), count)
+
+
+def flexural_eigenvalue_counts(batch: DesignBatch, omega) -> np.ndarray:
+    """Number of flexural natural frequencies below ``omega`` of every design (Wittrick-Williams)."""
+    omega = np.broadcast_to(np.asarray(omega, dtype=float), (batch.size,)).copy()
+    return _flexural_count(_flexural_parameters(batch), omega)
+
+
+def torsional_eigenvalue_counts(batch: DesignBatch, omega) -> np.ndarray:
+    """Number of torsional natural frequencies below ``omega`` of every design (Wittrick-Williams)."""
+    omega = np.broadcast_to(np.asarray(omega, dtype=float), (batch.size,)).copy()
+    return _torsional_count(_torsional_parameters(batch), omega)
+
+
+# --------------------------------------------------------------------------------------------
+# Reduction (Eqs. 30-31) and flutter (Eqs. 36-37)
+# --------------------------------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class BatchReduction:
+    """Single-degree-of-freedom reduction of every design (Eqs. 30-31), one array per quantity.
+
+    Attributes
+    ----------
+    stiffness : numpy.ndarray
+        K of Eq. (31b) [N/m].
+    mass : numpy.ndarray
+        M of Eq. (31c) [kg].
+    omega0 : numpy.ndarray
+        omega_0 = sqrt(K / M) [rad/s].
+    first_flexural_omega : numpy.ndarray
+        The exact first flexural frequency whose mode shape is N_b [rad/s].
+    slope_curvature_integral : numpy.ndarray
+        integral_0^L N_b' N_b'' dx [1/m^2] (Eq. 36b).
+    curvature_integral : numpy.ndarray
+        integral_0^L N_b'' dx [1/m] (Eq. 33).
+    """
+
+    stiffness: np.ndarray
+    mass: np.ndarray
+    omega0: np.ndarray
+    first_flexural_omega: np.ndarray
+    slope_curvature_integral: np.ndarray
+    curvature_integral: np.ndarray
+
+
+def sdof_reduction(batch: DesignBatch, first_flexural_omega=None, *, nodes: int = _QUADRATURE_NODES) -> BatchReduction:
+    """K, M and omega_0 of Eqs. (31b, c) with the first flexural mode as N_b and N_sb (Eq. 30).
+
+    Parameters
+    ----------
+    batch : DesignBatch
+    first_flexural_omega : array_like, optional
+        First flexural frequency of every design [rad/s]; computed if not given.
+    nodes : int, optional
+        Gauss-Legendre nodes on [0, L] (the integrands are entire with at most a few
+        oscillations; 24 nodes are converged to rounding, see the tests).
+
+    Notes
+    -----
+    N_b = phi of Eq. (15a) normalised to phi(L) = 1 and N_sb = psi of Eq. (15b), so that
+    N_sb(L) = N_b(L) = 1. As printed in Eq. (31b),
+    K = EI int N_b''^2 - P int N_b'^2 + P int N_sb'^2 and (31c)
+    M = m_x int N_b^2 + 2 b sigma_sb int N_sb^2 + M_s N_b(L)^2.
+    """
+    if first_flexural_omega is None:
+        first_flexural_omega = flexural_frequencies(batch, 1)[:, 0]
+    omega = np.broadcast_to(np.asarray(first_flexural_omega, dtype=float), (batch.size,))
+    p = _flexural_parameters(batch)
+    blanket_mass = batch["blanket.width"] * batch["blanket.mass_per_area"]
+    columns = [np.empty(batch.size) for _ in range(4)]
+    for start in range(0, batch.size, _BLOCK):
+        window = slice(start, start + _BLOCK)
+        for column, value in zip(columns, _reduction_block(_take(p, window), omega[window], blanket_mass[window], nodes)):
+            column[window] = value
+    stiffness, mass, slope_curvature, curvature = columns
+    return BatchReduction(stiffness, mass, np.sqrt(stiffness / mass), np.asarray(omega, dtype=float).copy(),
+                          slope_curvature, curvature)
+
+
+def _gauss(nodes: int):
+    points, weights = np.polynomial.legendre.leggauss(nodes)
+    return 0.5 * (points + 1.0), 0.5 * weights
+
+
+def _reduction_block(p, omega, blanket_mass, nodes):
+    length = p["length"]
+    unit, weights = _gauss(nodes)
+    x = length[:, None] * unit                       # (n, q)
+    w = length[:, None] * weights
+    delta, epsilon2 = _wavenumbers(p, omega)
+    epsilon = np.sqrt(epsilon2)
+    sin_d, cos_d, sinh_e, cosh_e = (np.sin(delta * length), np.cos(delta * length),
+                                    _sinhc(epsilon, length), np.cosh(epsilon * length))
+    d1 = delta**2 * cos_d + epsilon2 * cosh_e        # Eq. (15c), Phi = D2 phi
+    d2 = delta**2 * sin_d + delta * epsilon2 * sinh_e
+    tip = d1 * sin_d - d2 * cos_d - d1 * delta * sinh_e + d2 * cosh_e
+    c_sin, c_cos, c_sinh, c_cosh = (d1 / tip)[:, None], (-d2 / tip)[:, None], (-d1 * delta / tip)[:, None], (d2 / tip)[:, None]
+    dx, e, e2 = delta[:, None], epsilon[:, None], epsilon2[:, None]
+    s, c = np.sin(dx * x), np.cos(dx * x)
+    sh, ch = _sinhc(e, x), np.cosh(e * x)
+    shape = c_sin * s + c_cos * c + c_sinh * sh + c_cosh * ch
+    slope = dx * (c_sin * c - c_cos * s) + c_sinh * ch + c_cosh * e2 * sh
+    curvature = -dx * dx * (c_sin * s + c_cos * c) + e2 * (c_sinh * sh + c_cosh * ch)
+    k = (p["slowness"] * omega)[:, None]
+    scale = 1.0 / np.sin(k[:, 0] * length)[:, None]  # Eq. (15b), psi(L) = phi(L) = 1
+    blanket = scale * np.sin(k * x)
+    blanket_slope = scale * k * np.cos(k * x)
+    integral = lambda f: np.sum(f * w, axis=1)
+    load = p["load"]
+    stiffness = p["stiffness"] * integral(curvature**2) - load * integral(slope**2) + load * integral(blanket_slope**2)
+    mass = p["mass"] * integral(shape**2) + 2.0 * blanket_mass * integral(blanket**2) + p["tip_mass"]
+    return stiffness, mass, integral(slope * curvature), integral(curvature)
+
+
+@dataclass(frozen=True)
+class BatchFlutter:
+    """Thermal-flutter quantities of every design (Eqs. 36-37), one array per quantity.
+
+    Attributes
+    ----------
+    shadow_factor : numpy.ndarray
+        Width-averaged SHAD of the shadowed longeron, aligned sun [-].
+    radiation_temperature : numpy.ndarray
+        T_R of Eq. (36d) [K].
+    thermal_time_constant : numpy.ndarray
+        tau of Eq. (36a) [s].
+    kappa, eta, eta_critical : numpy.ndarray
+        The nondimensional groups of Eqs. (36b, c) and eta_cr = 2 zeta / kappa (Eq. 37) [-].
+    margin : numpy.ndarray
+        eta_cr / eta; +inf where eta <= 0 (unconditionally stable) [-].
+    stable : numpy.ndarray
+        eta < eta_cr (Eq. 37).
+    reduction : BatchReduction
+    """
+
+    shadow_factor: np.ndarray
+    radiation_temperature: np.ndarray
+    thermal_time_constant: np.ndarray
+    kappa: np.ndarray
+    eta: np.ndarray
+    eta_critical: np.ndarray
+    margin: np.ndarray
+    stable: np.ndarray
+    reduction: BatchReduction
+
+
+def radiation_temperature(batch: DesignBatch, shadow=None) -> np.ndarray:
+    """T_R = [alpha (1 - SHAD) q_s / (4 sigma epsilon)]^(1/4) [K] (Eq. 36d), aligned SHAD by default."""
+    if shadow is None:
+        shadow = width_averaged_shadow(batch)
+    return (batch["longeron.absorptivity"] * (1.0 - shadow) * batch["sun.flux"]
+            / (4.0 * STEFAN_BOLTZMANN * batch["longeron.emissivity"])) ** 0.25
+
+
+def thermal_time_constant(batch: DesignBatch, shadow=None) -> np.ndarray:
+    """tau = rho c d / (4 sigma epsilon T_R^3) [s] (Eq. 36a)."""
+    temperature = radiation_temperature(batch, shadow)
+    return (batch["longeron.density"] * batch["longeron.specific_heat"] * batch["truss.longeron_width"]
+            / (4.0 * STEFAN_BOLTZMANN * batch["longeron.emissivity"] * temperature**3))
+
+
+def flutter_points(batch: DesignBatch, *, reduction: BatchReduction | None = None, shadow=None,
+                   cant_angle=None) -> BatchFlutter:
+    """kappa, eta, eta_cr and the stability margin of every design (Eqs. 36-37).
+
+    Parameters
+    ----------
+    batch : DesignBatch
+        Must set ``solar_angle`` [rad] and ``damping_ratio`` [-].
+    reduction : BatchReduction, optional
+        From :func:`sdof_reduction`; computed if not given.
+    shadow : array_like, optional
+        Width-averaged SHAD [-]; the aligned value of :func:`width_averaged_shadow` if not given.
+    cant_angle : array_like, optional
+        gamma of Eq. (36b) [rad]; the designs' truss cant angle if not given.
+
+    Notes
+    -----
+    T_R (36d), 1/tau = 4 sigma eps T_R^3 / (rho c d) (36a), kappa = 1 / (omega_0 tau) (36c),
+    eta = (alpha_T T_R / D)(EI / K) int N_b' N_b'' dx cos(gamma) sin(theta_s) (36b),
+    eta_cr = 2 zeta / kappa and stability eta < eta_cr (37).
+    """
+    if reduction is None:
+        reduction = sdof_reduction(batch)
+    if shadow is None:
+        shadow = width_averaged_shadow(batch)
+    shadow = np.broadcast_to(np.asarray(shadow, dtype=float), (batch.size,))
+    gamma = batch["truss.cant_angle"] if cant_angle is None else np.asarray(cant_angle, dtype=float)
+    temperature = radiation_temperature(batch, shadow)
+    tau = thermal_time_constant(batch, shadow)
+    kappa = 1.0 / (reduction.omega0 * tau)
+    eta = (batch["longeron.thermal_expansion"] * temperature / batch["truss.longeron_spacing"]
+           * batch["truss.flexural_stiffness"] / reduction.stiffness * reduction.slope_curvature_integral
+           * np.cos(gamma) * np.sin(batch["solar_angle"]))
+    eta_critical = 2.0 * batch["damping_ratio"] / kappa
+    with np.errstate(divide="ignore"):
+        margin = np.where(eta > 0, eta_critical / np.where(eta > 0, eta, 1.0), np.inf)
+    return BatchFlutter(np.array(shadow), temperature, tau, kappa, eta, eta_critical, margin, eta < eta_critical,
+                        reduction)
