@@ -21,6 +21,7 @@ COMMANDS = [
     "cross_shadow",
     "flutter",
     "respond",
+    "orbit",
     "report",
     "sweep",
 ]
