@@ -216,7 +216,8 @@ def orbit_temperature(array: SolarArray, orbit: CircularOrbit | None = None, *, 
     end_of_eclipse = float(times[1][2](exit_)[0]) if half_eclipse > 0 else float("nan")
     return OrbitTemperature(
         time=grid, temperature=history, sunlit=lit, end_of_eclipse_temperature=end_of_eclipse,
-        maximum_temperature=float(history.max()), minimum_temperature=float(history.min()),
+        maximum_temperature=float(history.max()),
+        minimum_temperature=float(np.nanmin([history.min(), end_of_eclipse])),
         eclipse_fraction=orbit.eclipse_fraction, period=period, shadow_factor=shadow_factor,
         orbits_to_periodic=orbits, orbit=orbit, case=array.to_dict(),
     )
