@@ -1,0 +1,475 @@
+"""Cross-member shadow tracking during a forced torsional oscillation (Fig. 11).
+
+A section of the canted truss is shadowed when its rotation theta brings the front and rear
+longerons into line with the sun, i.e. when theta lies in the band [gamma - epsilon,
+gamma + epsilon] (gamma = cant angle, epsilon = tolerance angle; Johnston & Thornton,
+"Shadowing Analysis"). With the steady-state response of
+:mod:`thermovib.structure.forced` every section moves as theta(x, t) = A(x) sin(Omega t + psi(x)),
+so the entry and exit times of each section follow in closed form from asin, and the shadowed
+x-interval at any instant from certified root finding in x (no frame sampling).
+
+Which rotation decides shadowing is an option (NOTES.md): ``"total"`` (the rotation of the
+section in inertial space; right for a sun fixed in inertial space, the default) or
+``"elastic"`` (the rotation relative to the base, theta - theta_0 sin Omega t).
+
+Sign convention: a positive rotation turns the longeron plane towards the sun line, so the band
+is at +gamma (for a negative cant angle, at -gamma). The other sign only shifts every shadow by
+half a period.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from scipy.optimize import brentq, minimize_scalar
+
+from thermovib.config import SolarArray
+from thermovib.errors import InputError
+from thermovib.structure.forced import (
+    Rotation,
+    TorsionalResponse,
+    _check_positive,
+    check_rotation,
+    first_torsional_frequency,
+    torsional_response,
+)
+
+DEFAULT_AMPLITUDE = math.radians(5.0)
+"""Base rotation amplitude theta_0 of Fig. 11 [rad] (5 deg)."""
+DEFAULT_FREQUENCY_RATIO = 0.95
+"""Excitation frequency q_1 / f_1 of Fig. 11 [-]."""
+DEFAULT_DAMPING_RATIO = 0.001
+"""Modal damping ratio of Figs. 10-11 [-] (0.1 %)."""
+DEFAULT_TOLERANCE_ANGLE = math.radians(0.5)
+"""Shadow tolerance epsilon of Fig. 11 [rad] (0.5 deg)."""
+DEFAULT_FRAMES = 20
+"""Frames per period in Fig. 11 (t = k T_q / 20)."""
+
+_SECTIONS = 257
+_TIMES = 400
+_MAX_SUBDIVISIONS = 30
+
+
+def _tip_root(function, low: float, high: float) -> float:
+    return brentq(function, low, high, xtol=1e-13 * max(abs(high), 1.0), rtol=4 * np.finfo(float).eps, maxiter=200)
+
+
+@dataclass(frozen=True)
+class CrossShadowHistory:
+    """Shadowing of the rear longerons over one period of the forced torsional oscillation.
+
+    Attributes
+    ----------
+    response : TorsionalResponse
+        The steady-state torsional response (Eqs. 21-23).
+    rotation : str
+        "total" or "elastic": the rotation compared with the band.
+    cant_angle : float
+        Truss cant angle gamma [rad].
+    tolerance_angle : float
+        Shadow tolerance epsilon [rad]; the band is gamma +- epsilon.
+    frame_count : int
+        Frames per period for :attr:`frames` (Fig. 11 uses 20).
+    """
+
+    response: TorsionalResponse
+    rotation: str
+    cant_angle: float
+    tolerance_angle: float
+    frame_count: int = DEFAULT_FRAMES
+    array: SolarArray | None = field(default=None, repr=False, compare=False)
+
+    # ---- geometry of the band -----------------------------------------------------------
+
+    @property
+    def length(self) -> float:
+        return self.response.length
+
+    @property
+    def period(self) -> float:
+        """Excitation period T_q [s]."""
+        return self.response.period
+
+    @property
+    def _sign(self) -> float:
+        return 1.0 if self.cant_angle > 0 else -1.0
+
+    @property
+    def band(self) -> tuple[float, float]:
+        """|gamma| - epsilon and |gamma| + epsilon [rad], on the side of the cant."""
+        gamma = abs(self.cant_angle)
+        return gamma - self.tolerance_angle, gamma + self.tolerance_angle
+
+    def amplitude_and_phase(self, x):
+        """A(x) [rad] and psi(x) [rad] of the tracked rotation, sign-folded onto the band side."""
+        amplitude, phase = self.response.amplitude_and_phase(x, rotation=self.rotation)
+        if self._sign < 0:
+            phase = phase + math.pi
+        return amplitude, phase
+
+    def _signed_rotation(self, x, t):
+        return self._sign * self.response.rotation(x, t, rotation=self.rotation)
+
+    # ---- per-section shadows (closed form) ------------------------------------------------
+
+    def _phase_intervals(self, amplitude: float) -> list[tuple[float, float]]:
+        """Shadow intervals in u = Omega t + psi within one period, for a section of amplitude A."""
+        low, high = self.band
+        if amplitude <= low:
+            return []
+        enter = math.asin(low / amplitude)
+        if amplitude <= high:
+            return [(enter, math.pi - enter)]
+        inner = math.asin(high / amplitude)
+        return [(enter, inner), (math.pi - inner, math.pi - enter)]
+
+    def section_shadow_intervals(self, x: float) -> list[tuple[float, float]]:
+        """Shadow intervals (t_start, t_end) [s] of the section at ``x`` [m] within [0, T_q).
+
+        An interval that wraps past T_q is returned with t_end > T_q.
+        """
+        amplitude, phase = self.amplitude_and_phase(float(x))
+        frequency, period = self.response.frequency, self.period
+        out = []
+        for start, end in self._phase_intervals(float(amplitude)):
+            t_start = ((start - float(phase)) / frequency) % period
+            out.append((t_start, t_start + (end - start) / frequency))
+        return sorted(out)
+
+    def shadow_duration(self, amplitude) -> np.ndarray:
+        """Longest single shadow [s] of a section whose rotation amplitude is ``amplitude`` [rad]."""
+        low, high = self.band
+        amplitude = np.asarray(amplitude, dtype=float)
+        safe = np.maximum(amplitude, low)
+        single = np.pi - 2.0 * np.arcsin(np.minimum(low / safe, 1.0))
+        double = np.arcsin(np.minimum(high / safe, 1.0)) - np.arcsin(np.minimum(low / safe, 1.0))
+        phase = np.where(amplitude <= low, 0.0, np.where(amplitude <= high, single, double))
+        return phase / self.response.frequency
+
+    def section_shadow_durations(self, x) -> tuple[np.ndarray, np.ndarray]:
+        """Longest single shadow and total shadow per period [s] of the sections at ``x`` [m]."""
+        amplitude, _ = self.amplitude_and_phase(x)
+        low, high = self.band
+        longest = self.shadow_duration(amplitude)
+        total = np.where(np.asarray(amplitude) > high, 2.0 * longest, longest)
+        return longest, total
+
+    @property
+    def sections(self) -> np.ndarray:
+        """The section grid used for the summaries and the figure [m]."""
+        return np.linspace(0.0, self.length, _SECTIONS)
+
+    def _amplitude_roots(self, level: float) -> list[float]:
+        x = self.sections
+        amplitude, _ = self.amplitude_and_phase(x)
+        difference = amplitude - level
+        roots = []
+        for index in np.nonzero(np.sign(difference[:-1]) * np.sign(difference[1:]) < 0)[0]:
+            roots.append(_tip_root(lambda position: float(self.amplitude_and_phase(position)[0]) - level,
+                                   x[index], x[index + 1]))
+        return roots
+
+    @property
+    def innermost_shadowed_x(self) -> float | None:
+        """Smallest x that is shadowed at some time [m] (A(x) > gamma - epsilon), or None."""
+        low, _ = self.band
+        x = self.sections
+        amplitude, _ = self.amplitude_and_phase(x)
+        above = np.nonzero(amplitude > low)[0]
+        if len(above) == 0:
+            return None
+        first = int(above[0])
+        if first == 0:
+            return 0.0
+        return _tip_root(lambda position: float(self.amplitude_and_phase(position)[0]) - low, x[first - 1], x[first])
+
+    @property
+    def longest_section_shadow(self) -> tuple[float, float | None]:
+        """(duration [s], x [m]) of the longest single shadow of any section (0, None if none).
+
+        The single-shadow duration is largest for a section whose amplitude equals
+        gamma + epsilon, so those sections are found by root finding and compared with the grid.
+        """
+        _, high = self.band
+        roots = self._amplitude_roots(high)
+        candidates = list(self.sections) + roots
+        amplitude, _ = self.amplitude_and_phase(self.sections)
+        # At a root A = gamma + epsilon up to rounding; the supremum is the A -> gamma + epsilon
+        # limit from below (just above it, the shadow splits in two at the peak of the motion).
+        durations = np.concatenate([self.shadow_duration(amplitude), self.shadow_duration(np.full(len(roots), high))])
+        best = int(np.argmax(durations))
+        if durations[best] <= 0:
+            return 0.0, None
+        return float(durations[best]), float(candidates[best])
+
+    @property
+    def tip_shadow(self) -> float:
+        """Longest single shadow of the section x = L [s]."""
+        amplitude, _ = self.amplitude_and_phase(self.length)
+        return float(self.shadow_duration(amplitude))
+
+    # ---- shadowed x-intervals at an instant (root finding in x) ----------------------------
+
+    def _slope_bound(self) -> float:
+        """An upper bound of |d theta / dx| over all x and t [rad/m]."""
+        basis = self.response.basis
+        gains = np.abs(basis.modal_gains(self.response.frequency, self.response.damping_ratio))
+        return float(self.response.amplitude * np.sum(gains * basis.truss_wavenumbers))
+
+    def _level_crossings(self, t: float, level: float, x: np.ndarray, values: np.ndarray, bound: float) -> list[float]:
+        function = lambda position: float(self._signed_rotation(position, t)) - level
+        roots: list[float] = []
+        stack = [(x[i], x[i + 1], values[i] - level, values[i + 1] - level, 0) for i in range(len(x) - 1)]
+        while stack:
+            left, right, f_left, f_right, depth = stack.pop()
+            if f_left == 0.0:
+                roots.append(left)
+                continue
+            if f_left * f_right < 0:
+                roots.append(_tip_root(function, left, right))
+                continue
+            # Same sign: two roots can hide in the cell only if the slope bound allows it.
+            if abs(f_left) + abs(f_right) > bound * (right - left) or depth >= _MAX_SUBDIVISIONS:
+                continue
+            middle = 0.5 * (left + right)
+            f_middle = function(middle)
+            stack += [(left, middle, f_left, f_middle, depth + 1), (middle, right, f_middle, f_right, depth + 1)]
+        if values[-1] == level:
+            roots.append(float(x[-1]))
+        return roots
+
+    def shadowed_intervals(self, t: float) -> list[tuple[float, float]]:
+        """Shadowed x-intervals (x_start, x_end) [m] at time ``t`` [s], possibly several or none.
+
+        Every crossing of gamma +- epsilon in [0, L] is found: sign changes on a 257-point grid
+        are refined by Brent's method, and cells without a sign change are subdivided while a
+        pair of roots could hide in them given a bound on |d theta / dx|.
+        """
+        x = self.sections
+        values = self._signed_rotation(x, t)
+        low, high = self.band
+        bound = self._slope_bound()
+        points = sorted({0.0, self.length, *self._level_crossings(t, low, x, values, bound),
+                         *self._level_crossings(t, high, x, values, bound)})
+        intervals: list[list[float]] = []
+        for left, right in zip(points[:-1], points[1:]):
+            if right <= left:
+                continue
+            middle = float(self._signed_rotation(0.5 * (left + right), t))
+            if low <= middle <= high:
+                if intervals and intervals[-1][1] == left:
+                    intervals[-1][1] = right
+                else:
+                    intervals.append([left, right])
+        return [(float(a), float(b)) for a, b in intervals]
+
+    def shadowed_length(self, t: float) -> float:
+        """Total shadowed length at time ``t`` [m]."""
+        return sum(end - start for start, end in self.shadowed_intervals(t))
+
+    @property
+    def max_shadowed_length(self) -> tuple[float, float]:
+        """(length [m], time [s]): the largest total shadowed length over a period.
+
+        A 400-point time grid, then bounded refinement around its best point.
+        """
+        times = np.linspace(0.0, self.period, _TIMES, endpoint=False)
+        lengths = np.array([self.shadowed_length(t) for t in times])
+        best = int(np.argmax(lengths))
+        if lengths[best] <= 0:
+            return 0.0, float(times[best])
+        step = times[1] - times[0]
+        found = minimize_scalar(lambda t: -self.shadowed_length(t), bounds=(times[best] - step, times[best] + step),
+                                method="bounded", options={"xatol": 1e-9 * self.period})
+        if -found.fun >= lengths[best]:
+            return float(-found.fun), float(found.x % self.period)
+        return float(lengths[best]), float(times[best])
+
+    @property
+    def peak_time(self) -> float:
+        """Time at which the tip reaches its largest rotation towards the band [s]."""
+        _, phase = self.amplitude_and_phase(self.length)
+        return float(((math.pi / 2 - phase) / self.response.frequency) % self.period)
+
+    @property
+    def peak_shadowed_length(self) -> float:
+        """Shadowed length at the peak of the tip motion [m]."""
+        return self.shadowed_length(self.peak_time)
+
+    @property
+    def shadow_presence(self) -> float:
+        """Time per period during which some section is shadowed [s] (transitions by bisection)."""
+        times = np.linspace(0.0, self.period, _TIMES + 1)
+        present = np.array([bool(self.shadowed_intervals(t)) for t in times])
+        total = float(np.sum(np.diff(times)[present[:-1] & present[1:]]))
+        for index in np.nonzero(present[:-1] != present[1:])[0]:
+            left, right = times[index], times[index + 1]
+            inside_left = present[index]
+            for _ in range(60):
+                middle = 0.5 * (left + right)
+                if bool(self.shadowed_intervals(middle)) == inside_left:
+                    left = middle
+                else:
+                    right = middle
+            total += (left - times[index]) if inside_left else (times[index + 1] - right)
+        return total
+
+    # ---- Fig. 11 frames ---------------------------------------------------------------------
+
+    @property
+    def frames(self) -> list[dict[str, Any]]:
+        """The T_q / frame_count frames: time and shadowed x-intervals at each."""
+        out = []
+        for k in range(self.frame_count):
+            t = k * self.period / self.frame_count
+            out.append({"index": k, "time": t, "intervals": self.shadowed_intervals(t)})
+        return out
+
+    @staticmethod
+    def _longest_cyclic_run(flags: list[bool]) -> int:
+        if all(flags):
+            return len(flags)
+        doubled, best, run = flags + flags, 0, 0
+        for flag in doubled:
+            run = run + 1 if flag else 0
+            best = max(best, run)
+        return min(best, len(flags))
+
+    def frame_summary(self, frames: list[dict[str, Any]] | None = None) -> dict[str, Any]:
+        """Frames showing a shadow and the frame-sampled span of the shadow (first to last frame)."""
+        frames = self.frames if frames is None else frames
+        flags = [bool(frame["intervals"]) for frame in frames]
+        run = self._longest_cyclic_run(flags)
+        return {
+            "frames_with_shadow": int(sum(flags)),
+            "longest_run_frames": run,
+            "frame_span_periods": max(run - 1, 0) / self.frame_count,
+        }
+
+    # ---- output -------------------------------------------------------------------------------
+
+    def summary(self) -> dict[str, Any]:
+        """The scalar results (SI units; lengths also as fractions of L)."""
+        length = self.length
+        longest, where = self.longest_section_shadow
+        max_length, max_time = self.max_shadowed_length
+        innermost = self.innermost_shadowed_x
+        return {
+            "excitation_frequency_hz": self.response.frequency_hz,
+            "period_s": self.period,
+            "tip_elastic_amplification": self.response.tip_elastic_amplification,
+            "modes_used": self.response.modes_used,
+            "rotation": self.rotation,
+            "cant_angle_deg": math.degrees(self.cant_angle),
+            "tolerance_deg": math.degrees(self.tolerance_angle),
+            "max_shadowed_length_fraction": max_length / length,
+            "max_shadowed_length_time_over_period": max_time / self.period,
+            "peak_shadowed_length_fraction": self.peak_shadowed_length / length,
+            "innermost_shadowed_x_over_l": None if innermost is None else innermost / length,
+            "longest_section_shadow_s": longest,
+            "longest_section_shadow_x_over_l": None if where is None else where / length,
+            "tip_shadow_s": self.tip_shadow,
+            "shadow_presence_s": self.shadow_presence,
+        }
+
+    def to_dict(self) -> dict[str, Any]:
+        from thermovib.results import provenance
+
+        frames = self.frames
+        return {
+            **self.summary(),
+            **self.frame_summary(frames),
+            "frames": [
+                {"index": frame["index"], "time_s": frame["time"], "time_over_period": frame["time"] / self.period,
+                 "intervals_x_over_l": [[a / self.length, b / self.length] for a, b in frame["intervals"]]}
+                for frame in frames
+            ],
+            **provenance(self.response.case),
+        }
+
+    def plot(self, ax=None):
+        """Fig. 11: the shadowed region in the (t / T_q, x / L) plane; returns the Axes."""
+        from thermovib.plotting.cross_shadow import plot_cross_shadow
+
+        return plot_cross_shadow(self, ax=ax)
+
+
+def check_tolerance_angle(tolerance_angle: float, cant_angle: float) -> float:
+    """``tolerance_angle`` as a float if 0 < epsilon < |gamma| [rad]."""
+    if isinstance(tolerance_angle, bool) or not isinstance(tolerance_angle, (int, float, np.floating)) \
+            or not math.isfinite(tolerance_angle):
+        raise InputError(f"tolerance_angle = {tolerance_angle!r}: must be a finite angle [rad]")
+    if not 0 < tolerance_angle < abs(cant_angle):
+        raise InputError(
+            f"tolerance_angle = {math.degrees(tolerance_angle):.6g} deg: must be > 0 and < the cant angle "
+            f"|gamma| = {math.degrees(abs(cant_angle)):.6g} deg"
+        )
+    return float(tolerance_angle)
+
+
+def shadow_tracking(response: TorsionalResponse, *, cant_angle: float, tolerance_angle: float = DEFAULT_TOLERANCE_ANGLE,
+                    rotation: Rotation = "total", frames: int = DEFAULT_FRAMES,
+                    array: SolarArray | None = None) -> CrossShadowHistory:
+    """Track the shadows of a given torsional response (see :func:`cross_member_shadow_history`)."""
+    check_rotation(rotation)
+    tolerance_angle = check_tolerance_angle(tolerance_angle, cant_angle)
+    if isinstance(frames, bool) or not isinstance(frames, int) or not 1 <= frames <= 10000:
+        raise InputError(f"frames = {frames!r}: must be an integer in [1, 10000]")
+    return CrossShadowHistory(response, rotation, float(cant_angle), tolerance_angle, frames, array)
+
+
+def cross_member_shadow_history(array: SolarArray, *, amplitude: float = DEFAULT_AMPLITUDE,
+                                frequency_ratio: float = DEFAULT_FREQUENCY_RATIO,
+                                damping_ratio: float = DEFAULT_DAMPING_RATIO,
+                                tolerance_angle: float = DEFAULT_TOLERANCE_ANGLE,
+                                rotation: Rotation = "total", frames: int = DEFAULT_FRAMES,
+                                series_tolerance: float = 1e-6) -> CrossShadowHistory:
+    """Cross-member shadowing during a forced torsional oscillation (Eqs. 21-23, Fig. 11).
+
+    Parameters
+    ----------
+    array : SolarArray
+        The array; its ``truss.cant_angle`` is gamma.
+    amplitude : float, optional
+        Base rotation amplitude theta_0 [rad], > 0 (Fig. 11: 5 deg).
+    frequency_ratio : float, optional
+        Excitation frequency as a fraction of the first torsional frequency, q / f_1 [-], > 0
+        (Fig. 11: 0.95).
+    damping_ratio : float, optional
+        Modal damping ratio zeta [-] in (0, 1) (0.001).
+    tolerance_angle : float, optional
+        Shadow tolerance epsilon [rad], 0 < epsilon < |gamma| (Fig. 11: 0.5 deg).
+    rotation : {"total", "elastic"}, optional
+        Rotation compared with the band: in inertial space (default) or relative to the base.
+    frames : int, optional
+        Frames per period for the Fig. 11 snapshots (20).
+    series_tolerance : float, optional
+        Convergence tolerance of the modal series relative to theta_0 [-].
+
+    Returns
+    -------
+    CrossShadowHistory
+
+    Raises
+    ------
+    InputError
+        Amplitude <= 0, damping outside (0, 1), frequency ratio <= 0, tolerance <= 0 or >= |gamma|,
+        unknown rotation.
+
+    Notes
+    -----
+    Johnston & Thornton, "Shadowing Analysis": a section is shadowed while its rotation is in
+    gamma +- epsilon.
+    """
+    gamma = array.truss.cant_angle
+    check_rotation(rotation)
+    check_tolerance_angle(tolerance_angle, gamma)
+    frequency_ratio = _check_positive("frequency_ratio", frequency_ratio)
+    _check_positive("amplitude", amplitude, " rad")
+    frequency = frequency_ratio * first_torsional_frequency(array)
+    response = torsional_response(array, amplitude=amplitude, frequency=frequency, damping_ratio=damping_ratio,
+                                  tolerance=series_tolerance)
+    return shadow_tracking(response, cant_angle=gamma, tolerance_angle=tolerance_angle, rotation=rotation,
+                           frames=frames, array=array)
