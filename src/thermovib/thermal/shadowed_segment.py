@@ -1,0 +1,476 @@
+"""Temperature of a rear-longeron segment under cross-member shadowing (Eq. 24) and its thermal moment (Eq. 28).
+
+Johnston & Thornton, "Thermal Analysis": each shadowed segment is isothermal (no axial
+conduction, conservative) and obeys Eq. (24),
+
+    rho c d dT/dt = alpha SHAD(t) q_s - 4 sigma epsilon T^4,
+
+with SHAD(t) = 1 in sunlight and the width-averaged SHAD of the aligned members
+(:func:`thermovib.geometry.shadow.member_shadow_factor`, 0.118 for SSF) while the section is in
+the band gamma +- epsilon, and T(0) = T_0 = (alpha q_s / 4 sigma epsilon)^(1/4), the unshadowed
+equilibrium. Earth infrared and albedo are neglected, as in the paper.
+
+Two readings of "the temperature drop" are computed:
+
+* the paper's: one period from T_0, starting at the section's first shadow;
+* the periodic steady state reached when the oscillation persists: the fixed point of the
+  one-period map T(t0) -> T(t0 + T_q), found by Brent's method. The cycle is judged periodic
+  when |P(T) - T| < 1e-9 K; the number of periods to reach it from T_0 follows from the
+  contraction factor P'(T*). The thermal time constant (about 1.4 h for SSF) is far longer than
+  T_q, so the periodic cycle sits below T_0 by the time-averaged flux deficit, and swings by
+  about the single-shadow drop.
+
+Eq. (24) is integrated for the deviation T - T_0 (well conditioned for millikelvin drops) with
+``solve_ivp`` (DOP853) over each constant-SHAD piece, and every result is recomputed at a
+100 times tighter tolerance; a disagreement raises :class:`~thermovib.errors.ConvergenceError`.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from scipy.integrate import solve_ivp
+from scipy.optimize import brentq
+
+from thermovib.config import STEFAN_BOLTZMANN, SolarArray
+from thermovib.errors import ConvergenceError, InputError
+from thermovib.thermal.parallel_member import sunlit_equilibrium_temperature, thermal_moment
+
+DEFAULT_SIGNIFICANCE = 0.01
+"""Moment ratio below which a cross-member thermal moment is called insignificant [-]: 1 % of the
+parallel-member thermal moment, which the paper shows produces only stable vibrations (Fig. 12)."""
+
+_RTOL = 1e-10
+_PERIODIC_RESIDUAL = 1e-9  # K
+
+
+def _heat_capacity_per_area(array: SolarArray) -> float:
+    longeron = array.longeron
+    return longeron.density * longeron.specific_heat * array.truss.longeron_width  # rho c d, Eq. (24)
+
+
+def unshadowed_temperature(array: SolarArray) -> float:
+    """T_0 = (alpha q_s / 4 sigma epsilon)^(1/4) [K]: a sunlit longeron in equilibrium (Eq. 24, SHAD = 1)."""
+    return sunlit_equilibrium_temperature(array)
+
+
+def _check_shadow_factor(shadow_factor) -> float:
+    if isinstance(shadow_factor, bool) or not isinstance(shadow_factor, (int, float, np.floating)) \
+            or not 0 <= shadow_factor <= 1:
+        raise InputError(f"shadow_factor = {shadow_factor!r}: must be in [0, 1]")
+    return float(shadow_factor)
+
+
+def _pieces(intervals, period: float) -> list[tuple[float, bool]]:
+    """One period from the first shadow entry as (duration, shadowed) pieces."""
+    if not intervals:
+        return [(period, False)]
+    origin = intervals[0][0]
+    pieces, cursor = [], 0.0
+    for start, end in intervals:
+        start, end = start - origin, end - origin
+        if start > cursor:
+            pieces.append((start - cursor, False))
+        pieces.append((end - start, True))
+        cursor = end
+    if period > cursor:
+        pieces.append((period - cursor, False))
+    return pieces
+
+
+def _check_intervals(intervals, period: float) -> list[tuple[float, float]]:
+    period = float(period)
+    if not (math.isfinite(period) and period > 0):
+        raise InputError(f"period = {period!r} s: must be finite and > 0")
+    checked = sorted((float(a), float(b)) for a, b in intervals)
+    for (start, end), following in zip(checked, checked[1:] + [None]):
+        if not (math.isfinite(start) and math.isfinite(end) and end > start):
+            raise InputError(f"shadow interval ({start}, {end}) s: must have end > start")
+        if following is not None and following[0] < end:
+            raise InputError("shadow intervals: must not overlap")
+    if checked and checked[-1][1] - checked[0][0] > period:
+        raise InputError(f"shadow intervals span more than one period {period:.6g} s")
+    return checked
+
+
+class _Segment:
+    """Eq. (24) for the deviation u = T - T_0 of one segment with a periodic shadow pattern."""
+
+    def __init__(self, array: SolarArray, intervals, period: float, shadow_factor: float):
+        self.capacity = _heat_capacity_per_area(array)
+        self.emission = 4.0 * STEFAN_BOLTZMANN * array.longeron.emissivity
+        self.absorbed = array.longeron.absorptivity * array.sun.flux
+        self.reference = unshadowed_temperature(array)
+        self.shadow_factor = shadow_factor
+        self.pieces = _pieces(intervals, period)
+        self.period = period
+
+    def rate(self, deviation, shadowed: bool):
+        # alpha q_s (SHAD - 1) - 4 sigma eps [(T0 + u)^4 - T0^4], expanded to avoid cancellation.
+        reference = self.reference
+        quartic = deviation * (4 * reference**3 + deviation * (6 * reference**2 + deviation * (4 * reference + deviation)))
+        deficit = self.absorbed * (self.shadow_factor - 1.0) if shadowed else 0.0
+        return (deficit - self.emission * quartic) / self.capacity
+
+    def period_map(self, deviation: float, rtol: float, dense: bool = False):
+        """Deviation after one period from ``deviation`` at the first entry; optionally the history."""
+        times, values, clock = [0.0], [deviation], 0.0
+        for duration, shadowed in self.pieces:
+            if duration <= 0:
+                continue
+            solution = solve_ivp(lambda _, u: [self.rate(u[0], shadowed)], (0.0, duration), [deviation],
+                                 method="DOP853", rtol=rtol, atol=rtol * 1e-3, dense_output=dense)
+            if not solution.success:
+                raise ConvergenceError(f"Eq. (24) integration failed: {solution.message}")
+            if dense:
+                local = np.linspace(0.0, duration, max(int(200 * duration / self.period), 8))[1:]
+                times += list(clock + local)
+                values += list(solution.sol(local)[0])
+            deviation = float(solution.y[0, -1])
+            clock += duration
+        return deviation, (np.array(times), np.array(values))
+
+
+def _agree(coarse: float, fine: float, scale: float, what: str) -> float:
+    if abs(coarse - fine) > 1e-6 * abs(scale) + 1e-12:
+        raise ConvergenceError(f"{what}: {coarse:.12g} K at rtol {_RTOL:g} vs {fine:.12g} K at rtol {_RTOL / 100:g}")
+    return fine
+
+
+@dataclass(frozen=True)
+class SegmentTemperature:
+    """Temperature of one periodically shadowed segment (Eq. 24).
+
+    Times are measured from the segment's first shadow entry. Deviations are T - T_0 [K].
+
+    Attributes
+    ----------
+    initial_temperature : float
+        T_0 [K], the unshadowed equilibrium.
+    shadow_factor : float
+        SHAD while shadowed [-].
+    period : float
+        Period of the shadow pattern [s].
+    shadow_intervals : tuple
+        (t_start, t_end) [s] within one period, first entry at t = 0.
+    first_period_time, first_period_deviation : numpy.ndarray
+        The first period from T_0 [s], [K].
+    periodic_time, periodic_deviation : numpy.ndarray
+        One period of the periodic steady state [s], [K].
+    contraction : float
+        Derivative of the one-period map at the periodic state [-].
+    periodic_residual : float
+        |P(T*) - T*| [K].
+    """
+
+    initial_temperature: float
+    shadow_factor: float
+    period: float
+    shadow_intervals: tuple
+    first_period_time: np.ndarray = field(repr=False)
+    first_period_deviation: np.ndarray = field(repr=False)
+    periodic_time: np.ndarray = field(repr=False)
+    periodic_deviation: np.ndarray = field(repr=False)
+    contraction: float
+    periodic_residual: float
+
+    @property
+    def shadow_duration(self) -> float:
+        """Total shadow per period [s]."""
+        return sum(end - start for start, end in self.shadow_intervals)
+
+    @property
+    def temperature_drop(self) -> float:
+        """Largest drop below T_0 during the first period from T_0 [K] (the paper's reading)."""
+        return float(-np.min(self.first_period_deviation))
+
+    @property
+    def periodic_mean_drop(self) -> float:
+        """T_0 minus the time-mean temperature of the periodic cycle [K] (a slow, static offset)."""
+        deviation, time = self.periodic_deviation, self.periodic_time
+        return float(-np.trapezoid(deviation, time) / (time[-1] - time[0]))
+
+    @property
+    def periodic_swing(self) -> float:
+        """Peak-to-peak temperature swing within the periodic cycle [K] (the oscillating part)."""
+        return float(np.max(self.periodic_deviation) - np.min(self.periodic_deviation))
+
+    def periods_to_periodic(self, tolerance: float = 0.01) -> int:
+        """Periods from T_0 until the start-of-period temperature is within ``tolerance`` of the cycle's offset.
+
+        From the linear contraction |u_k - u*| = |u*| rho^k, rho = :attr:`contraction`.
+        """
+        if not 0 < tolerance < 1:
+            raise InputError(f"tolerance = {tolerance!r}: must be in (0, 1)")
+        if self.periodic_deviation[0] == 0 or not 0 < self.contraction < 1:
+            return 0
+        return int(math.ceil(math.log(tolerance) / math.log(self.contraction)))
+
+
+def segment_temperature(array: SolarArray, shadow_intervals, period: float, *,
+                        shadow_factor: float | None = None) -> SegmentTemperature:
+    """Eq. (24) for a segment shadowed during ``shadow_intervals`` of every ``period``.
+
+    Parameters
+    ----------
+    array : SolarArray
+    shadow_intervals : sequence of (float, float)
+        Shadow intervals (t_start, t_end) [s] within one period (non-overlapping).
+    period : float
+        Period of the pattern [s].
+    shadow_factor : float, optional
+        SHAD while shadowed [-]; default the aligned width-averaged value of
+        :func:`~thermovib.geometry.shadow.member_shadow_factor` (Eq. 4, Fig. 3).
+
+    Returns
+    -------
+    SegmentTemperature
+
+    Raises
+    ------
+    ConvergenceError
+        If the integration fails, disagrees with a tighter tolerance, or the periodic state
+        cannot be bracketed.
+    """
+    from thermovib.geometry.shadow import member_shadow_factor
+
+    intervals = _check_intervals(shadow_intervals, period)
+    shad = member_shadow_factor(array) if shadow_factor is None else _check_shadow_factor(shadow_factor)
+    origin = intervals[0][0] if intervals else 0.0
+    relative = tuple((start - origin, end - origin) for start, end in intervals)
+    segment, fine = _Segment(array, intervals, period, shad), None
+    first_end, (first_time, first_deviation) = segment.period_map(0.0, _RTOL, dense=True)
+    fine_end, _ = segment.period_map(0.0, _RTOL / 100)
+    drop_scale = max(abs(first_end), float(np.max(np.abs(first_deviation))))
+    _agree(first_end, fine_end, drop_scale, "temperature after one period")
+
+    if not intervals:
+        periodic, contraction, residual = 0.0, 0.0, 0.0
+    else:
+        lowest = sunlit_equilibrium_temperature(array, shadow_factor=shad) - segment.reference
+        residual_at = lambda deviation, rtol=_RTOL: segment.period_map(deviation, rtol)[0] - deviation
+        if not (residual_at(0.0) < 0 < residual_at(lowest)):
+            raise ConvergenceError("periodic segment temperature not bracketed between T_0 and the shadowed equilibrium")
+        periodic = brentq(residual_at, lowest, 0.0, xtol=1e-13, rtol=1e-13, maxiter=200)
+        periodic_fine = brentq(lambda u: residual_at(u, _RTOL / 100), lowest, 0.0, xtol=1e-13, rtol=1e-13, maxiter=200)
+        periodic = _agree(periodic, periodic_fine, periodic, "periodic start temperature")
+        residual = abs(residual_at(periodic, _RTOL / 100))
+        if residual > _PERIODIC_RESIDUAL:
+            raise ConvergenceError(f"periodic segment temperature: residual {residual:.3g} K > {_PERIODIC_RESIDUAL:g} K")
+        step = 1e-4 * max(abs(periodic), 1e-3)
+        contraction = ((segment.period_map(periodic + step, _RTOL / 100)[0]
+                        - segment.period_map(periodic - step, _RTOL / 100)[0]) / (2 * step))
+    _, (periodic_time, periodic_deviation) = segment.period_map(periodic, _RTOL / 100, dense=True)
+    return SegmentTemperature(
+        initial_temperature=segment.reference,
+        shadow_factor=shad,
+        period=float(period),
+        shadow_intervals=relative,
+        first_period_time=first_time,
+        first_period_deviation=first_deviation,
+        periodic_time=periodic_time,
+        periodic_deviation=periodic_deviation,
+        contraction=float(contraction),
+        periodic_residual=float(residual),
+    )
+
+
+# --------------------------------------------------------------------------------------------
+# Cross-member shadowing: the worst section and the thermal moment it could produce
+# --------------------------------------------------------------------------------------------
+
+def parallel_member_temperature_difference(array: SolarArray, shadow_factor: float | None = None) -> float:
+    """T_0 - T_r,eq [K]: front/rear difference of a fully, permanently shadowed rear longeron (Eq. 26 at rest).
+
+    The reference against which the cross-member gradient is judged.
+    """
+    from thermovib.geometry.shadow import member_shadow_factor
+
+    shad = member_shadow_factor(array) if shadow_factor is None else _check_shadow_factor(shadow_factor)
+    return unshadowed_temperature(array) - sunlit_equilibrium_temperature(array, shadow_factor=shad)
+
+
+@dataclass(frozen=True)
+class ShadowedSegmentTemperature:
+    """Eq. (24) for the cross-shadowed rear longeron and the Eq. (28) moment it could produce.
+
+    Attributes
+    ----------
+    history : CrossShadowHistory
+        The shadow tracking it was computed from.
+    worst : SegmentTemperature
+        The section with the longest shadow per period.
+    worst_x : float
+        Its position [m].
+    profile_x : numpy.ndarray
+        Sections ever shadowed [m].
+    profile_drop : numpy.ndarray
+        First-period drop at those sections [K].
+    significance : float
+        Moment ratio below which the moment is called insignificant [-].
+    """
+
+    history: Any = field(repr=False)
+    worst: SegmentTemperature
+    worst_x: float
+    profile_x: np.ndarray = field(repr=False)
+    profile_drop: np.ndarray = field(repr=False)
+    significance: float = DEFAULT_SIGNIFICANCE
+    array: SolarArray | None = field(default=None, repr=False, compare=False)
+
+    @property
+    def initial_temperature(self) -> float:
+        return self.worst.initial_temperature
+
+    @property
+    def max_temperature_drop(self) -> float:
+        """Largest first-period drop of any section [K]."""
+        return float(max(self.worst.temperature_drop, np.max(self.profile_drop, initial=0.0)))
+
+    @property
+    def thermal_moment(self) -> float:
+        """Eq. (28) moment of the front/rear difference equal to the drop [N m]."""
+        return float(thermal_moment(self.array, self.max_temperature_drop))
+
+    @property
+    def oscillating_thermal_moment(self) -> float:
+        """Eq. (28) moment of the periodic swing of the worst section [N m]."""
+        return float(thermal_moment(self.array, self.worst.periodic_swing))
+
+    @property
+    def periodic_offset_moment(self) -> float:
+        """Eq. (28) moment of the periodic mean drop of the worst section [N m] (static, not oscillating)."""
+        return float(thermal_moment(self.array, self.worst.periodic_mean_drop))
+
+    @property
+    def parallel_member_moment(self) -> float:
+        """Eq. (28) moment of the parallel-member difference :func:`parallel_member_temperature_difference` [N m]."""
+        return float(thermal_moment(self.array, parallel_member_temperature_difference(self.array, self.worst.shadow_factor)))
+
+    @property
+    def moment_ratio(self) -> float:
+        """Largest of the two cross-member moments over the parallel-member moment [-]."""
+        return max(self.thermal_moment, self.oscillating_thermal_moment) / self.parallel_member_moment
+
+    def tip_deflection_bound(self, moment: float) -> float:
+        """Static tip deflection if ``moment`` [N m] acted at once on every section ever shadowed [m].
+
+        Cantilever curvature M / EI over [x_in, L]: w(L) = M (L - x_in)^2 / (2 EI), an upper bound
+        since at any instant only a ~10 % L segment is shadowed.
+        """
+        innermost = self.history.innermost_shadowed_x
+        if innermost is None:
+            return 0.0
+        truss = self.array.truss
+        return moment * (truss.length - innermost) ** 2 / (2.0 * truss.flexural_stiffness)
+
+    @property
+    def can_drive_vibrations(self) -> bool:
+        """Whether the cross-member thermal moment reaches ``significance`` of the parallel-member one."""
+        return self.moment_ratio >= self.significance
+
+    @property
+    def conclusion(self) -> str:
+        verdict = "can" if self.can_drive_vibrations else "cannot"
+        return (
+            f"cross-member shadowing {verdict} drive thermally induced vibrations: the largest drop is "
+            f"{self.max_temperature_drop:.3g} K over a {self.history.longest_section_shadow[0]:.3g} s shadow, "
+            f"giving M_T = {self.thermal_moment:.3g} N m (Eq. 28), {100 * self.moment_ratio:.3g} % of the "
+            f"parallel-member moment {self.parallel_member_moment:.3g} N m (threshold {100 * self.significance:.3g} %); "
+            f"if the oscillation persisted for {self.worst.periods_to_periodic(0.01)} periods "
+            f"({self.worst.periods_to_periodic(0.01) * self.worst.period / 3600:.3g} h) the segment would settle "
+            f"{self.worst.periodic_mean_drop:.3g} K below T_0, a slow static bending ({self.periodic_offset_moment:.3g} N m), "
+            f"while its oscillating swing stays {self.worst.periodic_swing:.3g} K"
+        )
+
+    def to_dict(self) -> dict[str, Any]:
+        from thermovib.results import provenance
+
+        worst = self.worst
+        length = self.history.length
+        return {
+            "initial_temperature_k": self.initial_temperature,
+            "shadow_factor": worst.shadow_factor,
+            "max_temperature_drop_k": self.max_temperature_drop,
+            "worst_section_x_over_l": self.worst_x / length,
+            "worst_section_shadow_per_period_s": worst.shadow_duration,
+            "periodic_mean_drop_k": worst.periodic_mean_drop,
+            "periodic_swing_k": worst.periodic_swing,
+            "periodic_residual_k": worst.periodic_residual,
+            "periodic_contraction_per_period": worst.contraction,
+            "periods_to_periodic_1pct": worst.periods_to_periodic(0.01),
+            "time_to_periodic_1pct_s": worst.periods_to_periodic(0.01) * worst.period,
+            "periodic_offset_moment_n_m": self.periodic_offset_moment,
+            "thermal_moment_n_m": self.thermal_moment,
+            "oscillating_thermal_moment_n_m": self.oscillating_thermal_moment,
+            "parallel_member_moment_n_m": self.parallel_member_moment,
+            "moment_ratio": self.moment_ratio,
+            "tip_deflection_bound_m": self.tip_deflection_bound(self.thermal_moment),
+            "parallel_member_tip_deflection_m": self.parallel_member_moment * self.array.truss.length**2
+            / (2.0 * self.array.truss.flexural_stiffness),
+            "significance": self.significance,
+            "can_drive_vibrations": self.can_drive_vibrations,
+            "conclusion": self.conclusion,
+            "drop_profile": [{"x_over_l": x / length, "drop_k": drop}
+                             for x, drop in zip(self.profile_x, self.profile_drop)],
+            **provenance(self.history.response.case),
+        }
+
+    def plot(self, ax=None):
+        """Temperature of the worst section: first period from T_0 and the periodic cycle; returns the Axes."""
+        from thermovib.plotting.cross_shadow import plot_segment_temperature
+
+        return plot_segment_temperature(self, ax=ax)
+
+
+def shadowed_segment_temperature(history, *, array: SolarArray | None = None, shadow_factor: float | None = None,
+                                 sections: int = 17, significance: float = DEFAULT_SIGNIFICANCE) -> ShadowedSegmentTemperature:
+    """Eq. (24) along a cross-shadowed rear longeron, and whether its moment can matter (Eq. 28).
+
+    Parameters
+    ----------
+    history : CrossShadowHistory
+        From :func:`thermovib.geometry.cross_shadow.cross_member_shadow_history`.
+    array : SolarArray, optional
+        The array (default: the one the history was computed for).
+    shadow_factor : float, optional
+        SHAD while shadowed; default :func:`~thermovib.geometry.shadow.member_shadow_factor`.
+    sections : int, optional
+        Sections between the innermost shadowed one and L for the drop profile (>= 2).
+    significance : float, optional
+        Moment ratio (cross / parallel member) from which the moment is deemed able to drive
+        vibrations [-], in (0, 1).
+
+    Returns
+    -------
+    ShadowedSegmentTemperature
+
+    Notes
+    -----
+    The worst section is the one with the longest single shadow (a section whose amplitude is
+    gamma + epsilon); its shadow per period is also the longest.
+    """
+    array = history.array if array is None else array
+    if array is None:
+        raise InputError("array: required when the history does not carry its array")
+    if isinstance(sections, bool) or not isinstance(sections, int) or not 2 <= sections <= 10000:
+        raise InputError(f"sections = {sections!r}: must be an integer in [2, 10000]")
+    if not (isinstance(significance, (int, float)) and 0 < significance < 1):
+        raise InputError(f"significance = {significance!r}: must be in (0, 1)")
+    longest, worst_x = history.longest_section_shadow
+    if worst_x is None:
+        worst_x = array.truss.length
+    worst = segment_temperature(array, history.section_shadow_intervals(worst_x), history.period,
+                                shadow_factor=shadow_factor)
+    innermost = history.innermost_shadowed_x
+    if innermost is None:
+        profile_x, profile_drop = np.array([]), np.array([])
+    else:
+        profile_x = np.linspace(innermost, array.truss.length, sections)
+        profile_drop = np.array([
+            segment_temperature(array, history.section_shadow_intervals(x), history.period,
+                                shadow_factor=shadow_factor).temperature_drop for x in profile_x
+        ])
+    return ShadowedSegmentTemperature(history, worst, float(worst_x), profile_x, profile_drop, float(significance), array)
