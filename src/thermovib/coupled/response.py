@@ -1,0 +1,467 @@
+"""Time-domain response to a night-to-day transition under parallel-member shadowing.
+
+Three models of the tip deflection U(t) of the single-degree-of-freedom system (Eqs. 30-32),
+all starting at sunrise with the structure at rest and Delta T(0) = 0:
+
+``linear``
+    Eq. (33): U'' + 2 zeta omega_0 U' + omega_0^2 U + c_0 int_0^t U dt = -b_0 t, with the slope
+    linearised as cos(theta_s - w') ~ cos theta_s + w' sin theta_s (NOTES.md). The state
+    (int U, U, U', t, 1) obeys z' = A z and is propagated exactly with the matrix exponential
+    (no integrator error).
+``nonlinear``
+    Eqs. (31a, 29, 32) without linearising the slope: M_T(x, t) = C h(x, t) with
+    h(x, t) = int_0^t cos(theta_s - N_b'(x) U) dt, carried at the Gauss nodes x_j of the
+    x-integral F = -int_0^L N_b'' M_T dx (Eq. 31d).
+``radiation``
+    Beyond the paper: Eq. (26) in the loop. Front temperature T_f and difference Delta T at each
+    node obey the two longeron energy balances (front absorbs alpha q_n, rear alpha SHAD q_n,
+    both radiate 4 sigma epsilon T^4, over rho c d) with q_n = q_s cos(theta_s - N_b' U)
+    (Eq. 25), and M_T = E alpha_T D A cos(gamma) Delta T / 4 (Eq. 28). It needs the temperature
+    at the end of eclipse: ``initial_temperature`` (default
+    :func:`~thermovib.thermal.parallel_member.end_of_eclipse_temperature`).
+
+Decomposition: the *quasi-static* part U_qs is the inertia- and damping-free solution of the
+same model, K U_qs(t) = F(t), with the thermal state driven by U_qs itself (for the linear
+model U_qs = -(b_0 / omega_0^2) t phi_1(-c_0 t / omega_0^2), phi_1(z) = (e^z - 1) / z). The
+*vibratory* part is U - U_qs. Its growth or decay rate is fitted from the envelope of its
+extrema (:func:`envelope_rate`) and compared with Re of the oscillatory roots of Eq. (34).
+"""
+from __future__ import annotations
+
+import csv
+import io
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from thermovib.config import SolarArray
+from thermovib.coupled.reduction import SdofReduction, _gauss_legendre
+from thermovib.coupled.stability import (
+    FlutterPoint,
+    check_damping_ratio,
+    flutter_point,
+    resolve_reduction,
+    thermal_coupling_coefficient,
+)
+from thermovib.errors import ConvergenceError, InputError
+from thermovib.thermal.parallel_member import (
+    _cant,
+    _rear_shadow_factor,
+    check_solar_angle,
+    check_temperature,
+    end_of_eclipse_temperature,
+    heating_rate_difference,
+    longeron_heating_rates,
+    thermal_moment,
+)
+
+MODELS = ("linear", "nonlinear", "radiation")
+"""Time-domain models, see the module docstring."""
+
+DEFAULT_RTOL = 1e-10
+"""Relative tolerance of the integrator (nonlinear and radiation models)."""
+
+DEFAULT_NODES = 16
+"""Gauss-Legendre nodes of the x-integral of Eq. (31d) in the nonlinear and radiation models."""
+
+DEFAULT_SAMPLES_PER_PERIOD = 32
+"""Output samples per period 2 pi / omega_0."""
+
+MAX_SAMPLES = 2_000_000
+"""Largest number of output samples accepted."""
+
+
+def _phi1(argument: np.ndarray) -> np.ndarray:
+    """(e^z - 1) / z, equal to 1 at z = 0."""
+    argument = np.asarray(argument, dtype=float)
+    small = np.abs(argument) < 1e-8
+    safe = np.where(small, 1.0, argument)
+    return np.where(small, 1.0 + argument / 2.0, np.expm1(safe) / safe)
+
+
+def envelope_rate(time, signal, *, skip_periods: float = 0.0) -> float:
+    """Exponential growth (> 0) or decay (< 0) rate of an oscillation's envelope [1/s].
+
+    Parameters
+    ----------
+    time : array_like
+        Uniformly sampled times [s].
+    signal : array_like
+        Oscillating signal, sampled densely enough to resolve each extremum (>= 8 per period).
+    skip_periods : float, optional
+        Leading time to ignore, in mean extremum-to-extremum periods.
+
+    Returns
+    -------
+    float
+        The slope of a least-squares line through log a_k against t_k, where t_k are the
+        extrema (parabolic refinement) and a_k = |e_k - (e_(k-1) + e_(k+1)) / 2| the
+        second-difference amplitude, which removes an offset linear in time and is
+        proportional to the envelope for an exponential envelope.
+
+    Raises
+    ------
+    ConvergenceError
+        If fewer than 5 extrema are found.
+    """
+    time, signal = np.asarray(time, dtype=float), np.asarray(signal, dtype=float)
+    if time.shape != signal.shape or time.ndim != 1:
+        raise InputError("time and signal: must be 1-D arrays of the same length")
+    slope = np.diff(signal)
+    index = np.nonzero(slope[:-1] * slope[1:] < 0)[0] + 1
+    if index.size < 5:
+        raise ConvergenceError(f"envelope rate: {index.size} extrema found, need >= 5 (simulate longer)")
+    left, centre, right = signal[index - 1], signal[index], signal[index + 1]
+    curvature = left - 2.0 * centre + right
+    offset = np.where(curvature != 0, 0.5 * (left - right) / np.where(curvature != 0, curvature, 1.0), 0.0)
+    step = time[1] - time[0]
+    times = time[index] + offset * step
+    values = centre - 0.25 * (left - right) * offset
+    amplitudes = np.abs(values[1:-1] - 0.5 * (values[:-2] + values[2:]))
+    times = times[1:-1]
+    if skip_periods > 0 and times.size > 2:
+        period = 2.0 * np.mean(np.diff(times))
+        keep = times >= time[0] + skip_periods * period
+        times, amplitudes = times[keep], amplitudes[keep]
+    if times.size < 3 or np.any(amplitudes <= 0):
+        raise ConvergenceError("envelope rate: too few usable extrema to fit an envelope")
+    return float(np.polyfit(times, np.log(amplitudes), 1)[0])
+
+
+@dataclass(frozen=True)
+class ThermalResponse:
+    """Tip response U(t) after a night-to-day transition (module docstring).
+
+    Attributes
+    ----------
+    model : str
+        "linear", "nonlinear" or "radiation".
+    time : numpy.ndarray
+        Time since sunrise [s].
+    tip_displacement : numpy.ndarray
+        U(t) [m].
+    quasi_static : numpy.ndarray
+        Inertia- and damping-free solution U_qs(t) [m].
+    temperature_difference : numpy.ndarray
+        Curvature-weighted mean front-rear difference int N_b'' Delta T dx / int N_b'' dx [K],
+        the Delta T that drives F of Eq. (31d).
+    solar_angle, damping_ratio, cant_angle : float
+        theta_s [rad], zeta [-], gamma [rad].
+    fitted_rate : float
+        Envelope rate of the vibratory part [1/s] (nan if the record is too short to fit).
+    predicted_rate : float
+        Re of the oscillatory roots of Eq. (34) [1/s].
+    flutter : FlutterPoint
+        The stability analysis of the same point.
+    initial_temperature : float or None
+        Longeron temperature at sunrise [K] (radiation model only).
+    rtol : float
+        Integrator relative tolerance (nan for the exact linear propagation).
+    nodes : int
+        Gauss nodes of the x-integral (0 for the linear model, which uses the exact integrals).
+    case : dict
+    """
+
+    model: str
+    time: np.ndarray
+    tip_displacement: np.ndarray
+    quasi_static: np.ndarray
+    temperature_difference: np.ndarray
+    solar_angle: float
+    damping_ratio: float
+    cant_angle: float
+    fitted_rate: float
+    predicted_rate: float
+    flutter: FlutterPoint = field(repr=False)
+    initial_temperature: float | None = None
+    rtol: float = math.nan
+    nodes: int = 0
+    case: dict[str, Any] = field(repr=False, default_factory=dict)
+
+    @property
+    def vibratory(self) -> np.ndarray:
+        """U - U_qs [m]."""
+        return self.tip_displacement - self.quasi_static
+
+    @property
+    def rate_error(self) -> float:
+        """fitted_rate / predicted_rate - 1 [-]."""
+        return self.fitted_rate / self.predicted_rate - 1.0
+
+    def summary(self) -> dict[str, Any]:
+        """Scalars of the response, without the history."""
+        vibratory = np.abs(self.vibratory)
+        quarter = max(len(self.time) // 8, 1)
+        return {
+            "model": self.model,
+            "solar_angle_deg": math.degrees(self.solar_angle),
+            "damping_ratio": self.damping_ratio,
+            "cant_angle_deg": math.degrees(self.cant_angle),
+            "duration_s": float(self.time[-1]),
+            "samples": int(self.time.size),
+            "initial_temperature_k": self.initial_temperature,
+            "final_tip_displacement_m": float(self.tip_displacement[-1]),
+            "final_quasi_static_m": float(self.quasi_static[-1]),
+            "max_abs_tip_displacement_m": float(np.max(np.abs(self.tip_displacement))),
+            "vibratory_amplitude_start_m": float(np.max(vibratory[:quarter])),
+            "vibratory_amplitude_end_m": float(np.max(vibratory[-quarter:])),
+            "final_temperature_difference_k": float(self.temperature_difference[-1]),
+            "fitted_rate_per_s": self.fitted_rate,
+            "predicted_rate_per_s": self.predicted_rate,
+            "rate_error": self.rate_error,
+            "eta": self.flutter.eta,
+            "eta_critical": self.flutter.eta_critical,
+            "margin": self.flutter.margin,
+            "stable": bool(self.flutter.stable),
+            "omega0_rad_s": self.flutter.omega0,
+            "rtol": self.rtol,
+            "nodes": self.nodes,
+        }
+
+    def to_dict(self) -> dict[str, Any]:
+        """Summary, the time history and provenance."""
+        from thermovib.results import provenance
+
+        return {
+            **self.summary(),
+            "history": {
+                "time_s": self.time.tolist(),
+                "tip_displacement_m": self.tip_displacement.tolist(),
+                "quasi_static_m": self.quasi_static.tolist(),
+                "vibratory_m": self.vibratory.tolist(),
+                "temperature_difference_k": self.temperature_difference.tolist(),
+            },
+            **provenance(self.case),
+        }
+
+    def to_csv(self) -> str:
+        """The time history as CSV text (one header line, SI units)."""
+        stream = io.StringIO()
+        writer = csv.writer(stream, lineterminator="\n")
+        writer.writerow(["time_s", "tip_displacement_m", "quasi_static_m", "vibratory_m", "temperature_difference_k"])
+        for row in zip(self.time, self.tip_displacement, self.quasi_static, self.vibratory, self.temperature_difference):
+            writer.writerow([repr(float(value)) for value in row])
+        return stream.getvalue()
+
+    def plot(self, axes=None):
+        """U(t) with its quasi-static part, and the vibratory part with the fitted envelope."""
+        from thermovib.plotting.flutter import plot_response
+
+        return plot_response(self, axes=axes)
+
+
+def _check_positive_duration(duration) -> float:
+    if isinstance(duration, bool) or not isinstance(duration, (int, float)) \
+            or not (math.isfinite(duration) and duration > 0):
+        raise InputError(f"duration = {duration!r} s: must be finite and > 0")
+    return float(duration)
+
+
+def _check_int(value, name: str, low: int) -> int:
+    if isinstance(value, bool) or not isinstance(value, int) or value < low:
+        raise InputError(f"{name} = {value!r}: must be an integer >= {low}")
+    return value
+
+
+def thermal_response(array: SolarArray, *, solar_angle: float, damping_ratio: float, duration: float,
+                     model: str = "linear", cant_angle: float | None = None,
+                     initial_temperature: float | None = None, rtol: float = DEFAULT_RTOL,
+                     nodes: int = DEFAULT_NODES, samples_per_period: int = DEFAULT_SAMPLES_PER_PERIOD,
+                     reduction: SdofReduction | None = None, shadow_factor: float | None = None) -> ThermalResponse:
+    """Tip response U(t) to a night-to-day transition with parallel-member shadowing.
+
+    Parameters
+    ----------
+    array : SolarArray
+    solar_angle : float
+        theta_s [rad], |theta_s| < 90 deg.
+    damping_ratio : float
+        zeta in (0, 1).
+    duration : float
+        Simulated time after sunrise [s], > 0.
+    model : {"linear", "nonlinear", "radiation"}
+        See the module docstring.
+    cant_angle : float, optional
+        gamma [rad]; default ``array.truss.cant_angle``.
+    initial_temperature : float, optional
+        Longeron temperature at sunrise [K], radiation model only; default
+        :func:`~thermovib.thermal.parallel_member.end_of_eclipse_temperature`.
+    rtol : float, optional
+        Relative tolerance of the DOP853 integrator (nonlinear and radiation), in [1e-13, 1e-4].
+    nodes : int, optional
+        Gauss nodes of the x-integral of Eq. (31d) (nonlinear and radiation), >= 2.
+    samples_per_period : int, optional
+        Output samples per 2 pi / omega_0 (>= 8).
+    reduction : SdofReduction, optional
+        Precomputed reduction of the same structure.
+    shadow_factor : float, optional
+        SHAD of the rear longeron (default: aligned width average).
+
+    Returns
+    -------
+    ThermalResponse
+
+    Raises
+    ------
+    InputError
+        Bad damping, angle, duration, model or option.
+    ConvergenceError
+        If the integrator fails.
+
+    Notes
+    -----
+    Eqs. (25-33); the radiation model extends the paper with Eq. (26).
+    """
+    if model not in MODELS:
+        raise InputError(f"model = {model!r}: must be one of {', '.join(MODELS)}")
+    theta = check_solar_angle(solar_angle)
+    zeta = check_damping_ratio(damping_ratio)
+    duration = _check_positive_duration(duration)
+    gamma = _cant(array, cant_angle)
+    shad = _rear_shadow_factor(array, shadow_factor)
+    samples_per_period = _check_int(samples_per_period, "samples_per_period", 8)
+    if model == "radiation":
+        start = end_of_eclipse_temperature(array) if initial_temperature is None else check_temperature(initial_temperature)
+    elif initial_temperature is not None:
+        raise InputError(f"initial_temperature = {initial_temperature!r}: only used by model = 'radiation'")
+    else:
+        start = None
+    if model != "linear":
+        nodes = _check_int(nodes, "nodes", 2)
+        if isinstance(rtol, bool) or not isinstance(rtol, (int, float)) or not 1e-13 <= rtol <= 1e-4:
+            raise InputError(f"rtol = {rtol!r}: must be in [1e-13, 1e-4]")
+    reduction = resolve_reduction(array, reduction)
+    point = flutter_point(array, solar_angle=theta, damping_ratio=zeta, cant_angle=gamma,
+                          reduction=reduction, shadow_factor=shad)
+    period = 2.0 * math.pi / reduction.omega0
+    count = int(math.ceil(duration / period * samples_per_period)) + 1
+    if count > MAX_SAMPLES:
+        raise InputError(f"duration = {duration:.6g} s: gives {count} samples, more than {MAX_SAMPLES}; "
+                         "shorten it or lower samples_per_period")
+    time = np.linspace(0.0, duration, max(count, 3))
+    coupling = thermal_coupling_coefficient(array, cant_angle=gamma, shadow_factor=shad)
+    if model == "linear":
+        displacement, quasi_static, difference = _linear(point, reduction, coupling, time, array, gamma, shad)
+        used_rtol, used_nodes = math.nan, 0
+    else:
+        displacement, quasi_static, difference = _integrated(
+            model, array, reduction, point, coupling, time, gamma, shad, start, rtol, nodes)
+        used_rtol, used_nodes = float(rtol), nodes
+    try:
+        fitted = envelope_rate(time, displacement - quasi_static, skip_periods=1.0)
+    except ConvergenceError:
+        fitted = math.nan
+    return ThermalResponse(
+        model=model,
+        time=time,
+        tip_displacement=displacement,
+        quasi_static=quasi_static,
+        temperature_difference=difference,
+        solar_angle=theta,
+        damping_ratio=zeta,
+        cant_angle=gamma,
+        fitted_rate=fitted,
+        predicted_rate=point.growth_rate,
+        flutter=point,
+        initial_temperature=start,
+        rtol=used_rtol,
+        nodes=used_nodes,
+        case=array.to_dict(),
+    )
+
+
+def _linear(point: FlutterPoint, reduction: SdofReduction, coupling: float, time: np.ndarray,
+            array: SolarArray, gamma: float, shad: float):
+    """Exact propagation of Eq. (33) on the uniform grid ``time``."""
+    from scipy.linalg import expm
+
+    _, damping, omega_squared, constant = point.coefficients
+    forcing = coupling * math.cos(point.solar_angle) * reduction.curvature_integral / reduction.mass  # b_0
+    system = np.zeros((5, 5))
+    system[0, 1] = 1.0                       # (int U)' = U
+    system[1, 2] = 1.0                       # U' = V
+    system[2, :] = [-constant, -omega_squared, -damping, -forcing, 0.0]  # Eq. (33)
+    system[3, 4] = 1.0                       # t' = 1
+    propagator = expm(system * (time[1] - time[0]))
+    states = np.empty((time.size, 5))
+    states[0] = [0.0, 0.0, 0.0, 0.0, 1.0]
+    for index in range(1, time.size):
+        states[index] = propagator @ states[index - 1]
+    displacement, integral = states[:, 1], states[:, 0]
+    quasi_static = -forcing / omega_squared * time * _phi1(-constant / omega_squared * time)
+    # Delta T(x, t) = rate (cos theta t + sin theta N_b'(x) int U), weighted by N_b'' (Eq. 27 linearised).
+    rate = heating_rate_difference(array, shad)
+    weighted_slope = reduction.slope_curvature_integral / reduction.curvature_integral
+    difference = rate * (math.cos(point.solar_angle) * time + math.sin(point.solar_angle) * weighted_slope * integral)
+    return displacement, quasi_static, difference
+
+
+def _integrated(model, array, reduction, point, coupling, time, gamma, shad, start, rtol, nodes):
+    """DOP853 integration of the nonlinear or radiation model and its quasi-static counterpart."""
+    from scipy.integrate import solve_ivp
+    from thermovib.structure.modes import flexural_modes
+
+    if reduction.shape_name != "first flexural mode":
+        raise InputError("model: the nonlinear and radiation models use the default (first flexural mode) shapes")
+    mode = flexural_modes(array, count=1)[0]
+    positions, weights = _gauss_legendre(array.truss.length, nodes)
+    slope = mode.truss_shape(positions, 1)
+    curvature_weights = weights * mode.truss_shape(positions, 2)
+    theta = point.solar_angle
+    omega0, damping = reduction.omega0, point.coefficients[1]
+    stiffness, mass = reduction.stiffness, reduction.mass
+    curvature_integral = float(np.sum(curvature_weights))
+    flux, shad_ = array.sun.flux, shad
+    moment_per_kelvin = thermal_moment(array, 1.0, gamma)
+    # Scales for the absolute tolerances: displacement of the vibration excited at sunrise.
+    displacement_scale = abs(coupling) * max(abs(curvature_integral), 1e-300) / (mass * omega0**3)
+    rate = heating_rate_difference(array, shad)
+    n = nodes
+
+    if model == "nonlinear":
+        def force(h):  # Eq. (31d) with M_T = C h (Eq. 29)
+            return -coupling * np.dot(curvature_weights, h)
+
+        def rhs(_, y):
+            u, v, h, hq = y[0], y[1], y[2:2 + n], y[2 + n:]
+            uq = force(hq) / stiffness
+            return np.concatenate(([v, -damping * v - omega0**2 * u + force(h) / mass],
+                                   np.cos(theta - slope * u), np.cos(theta - slope * uq)))
+
+        initial = np.zeros(2 + 2 * n)
+        thermal_scale = np.full(2 * n, 1.0 / omega0)
+    else:
+        def force(front, difference):  # Eqs. (28, 31d)
+            return -moment_per_kelvin * np.dot(curvature_weights, difference)
+
+        def thermal_rates(u, front, difference):
+            normal_flux = flux * np.cos(theta - slope * u)  # Eq. (25)
+            front_rate, rear_rate = longeron_heating_rates(array, front, front - difference, normal_flux, shad_)
+            return front_rate, front_rate - rear_rate  # Eq. (26)
+
+        def rhs(_, y):
+            u, v = y[0], y[1]
+            front, difference = y[2:2 + n], y[2 + n:2 + 2 * n]
+            front_q, difference_q = y[2 + 2 * n:2 + 3 * n], y[2 + 3 * n:]
+            uq = force(front_q, difference_q) / stiffness
+            return np.concatenate(([v, -damping * v - omega0**2 * u + force(front, difference) / mass],
+                                   *thermal_rates(u, front, difference), *thermal_rates(uq, front_q, difference_q)))
+
+        initial = np.concatenate(([0.0, 0.0], np.full(n, start), np.zeros(n), np.full(n, start), np.zeros(n)))
+        temperature_scale = rate / omega0
+        thermal_scale = np.concatenate((np.full(n, temperature_scale * 1e3), np.full(n, temperature_scale),
+                                        np.full(n, temperature_scale * 1e3), np.full(n, temperature_scale)))
+    atol = 1e-2 * rtol * np.concatenate(([displacement_scale, displacement_scale * omega0], thermal_scale))
+    solution = solve_ivp(rhs, (0.0, float(time[-1])), initial, method="DOP853", t_eval=time, rtol=rtol, atol=atol)
+    if not solution.success:
+        raise ConvergenceError(f"thermal response ({model}): integrator failed ({solution.message})")
+    y = solution.y
+    if model == "nonlinear":
+        quasi_static = -coupling * (curvature_weights @ y[2 + n:]) / stiffness
+        difference = rate * (curvature_weights @ y[2:2 + n]) / curvature_integral
+    else:
+        quasi_static = -moment_per_kelvin * (curvature_weights @ y[2 + 3 * n:]) / stiffness
+        difference = (curvature_weights @ y[2 + n:2 + 2 * n]) / curvature_integral
+    return y[0], quasi_static, difference
