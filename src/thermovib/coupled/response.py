@@ -390,7 +390,7 @@ def _linear(point: FlutterPoint, reduction: SdofReduction, coupling: float, time
     for index in range(1, time.size):
         states[index] = propagator @ states[index - 1]
     displacement, integral = states[:, 1], states[:, 0]
-    quasi_static = -forcing / omega_squared * time * _phi1(-constant / omega_squared * time)
+    quasi_static = -forcing / omega_squared * time * _phi1(-constant / omega_squared * time) + 0.0  # no -0.0
     # Delta T(x, t) = rate (cos theta t + sin theta N_b'(x) int U), weighted by N_b'' (Eq. 27 linearised).
     rate = heating_rate_difference(array, shad)
     weighted_slope = reduction.slope_curvature_integral / reduction.curvature_integral

@@ -1,0 +1,94 @@
+"""``thermovib respond``: tip response to a night-to-day transition with parallel-member shadowing."""
+from __future__ import annotations
+
+import math
+
+from thermovib.cli._common import add_case_option, add_json_option, emit, finite_float, load, require, table
+from thermovib.cli.flutter import check_angles_deg, check_dampings
+
+
+def register(subparsers) -> None:
+    parser = subparsers.add_parser(
+        "respond", help="time history U(t) after sunrise: linear Eq. (33), un-linearised, or with radiation")
+    add_case_option(parser)
+    add_json_option(parser)
+    parser.add_argument("--theta-s-deg", type=finite_float("--theta-s-deg"), default=80.0, metavar="T",
+                        help="solar inclination theta_s [deg] (default 80)")
+    parser.add_argument("--cant-deg", type=finite_float("--cant-deg"), default=0.0, metavar="G",
+                        help="truss cant angle gamma in Eq. (28) [deg] (default 0)")
+    parser.add_argument("--damping", type=finite_float("--damping"), default=0.002, metavar="Z",
+                        help="damping ratio zeta (default 0.002)")
+    parser.add_argument("--duration", type=finite_float("--duration"), default=1800.0, metavar="S",
+                        help="simulated time after sunrise [s] (default 1800)")
+    parser.add_argument("--model", choices=("linear", "nonlinear", "radiation"), default="linear",
+                        help="linear Eq. (33); nonlinear keeps cos(theta_s - w'); radiation adds Eq. (26) (default linear)")
+    parser.add_argument("--initial-temperature-k", type=finite_float("--initial-temperature-k"), metavar="K",
+                        help="longeron temperature at sunrise [K], radiation model only (default: after a 36-min "
+                             "eclipse cooling from sunlit equilibrium)")
+    parser.add_argument("--rtol", type=finite_float("--rtol"), default=1e-10,
+                        help="integrator relative tolerance, nonlinear and radiation models (default 1e-10)")
+    parser.add_argument("--csv", metavar="FILE", help="write the time history to FILE (CSV, SI units)")
+    parser.add_argument("--plot", metavar="FILE", help="also save the response plot to FILE (png, pdf, svg)")
+    parser.set_defaults(handler=_run)
+
+
+def _run(arguments) -> int:
+    from thermovib.coupled.response import thermal_response
+    from thermovib.results import write_atomic
+
+    check_angles_deg([arguments.theta_s_deg], "--theta-s-deg")
+    check_angles_deg([arguments.cant_deg], "--cant-deg")
+    check_dampings([arguments.damping])
+    require(arguments.duration > 0, f"--duration = {arguments.duration:g} s: must be > 0")
+    require(1e-13 <= arguments.rtol <= 1e-4, f"--rtol = {arguments.rtol:g}: must be in [1e-13, 1e-4]")
+    if arguments.initial_temperature_k is not None:
+        require(arguments.model == "radiation", "--initial-temperature-k: only used with --model radiation")
+        require(arguments.initial_temperature_k > 0,
+                f"--initial-temperature-k = {arguments.initial_temperature_k:g}: must be > 0")
+    if arguments.plot is not None:
+        require(arguments.plot.rsplit(".", 1)[-1].lower() in ("png", "pdf", "svg"),
+                f"--plot = {arguments.plot!r}: must end in .png, .pdf or .svg")
+    response = thermal_response(
+        load(arguments),
+        solar_angle=math.radians(arguments.theta_s_deg),
+        damping_ratio=arguments.damping,
+        duration=arguments.duration,
+        model=arguments.model,
+        cant_angle=math.radians(arguments.cant_deg),
+        initial_temperature=arguments.initial_temperature_k,
+        rtol=arguments.rtol,
+    )
+    if arguments.csv is not None:
+        write_atomic(arguments.csv, response.to_csv())
+    if arguments.plot is not None:
+        from thermovib.plotting.flutter import save_figure
+
+        save_figure(response.plot(), arguments.plot)
+
+    def render(data):
+        number = lambda value, fmt=".5g": "n/a" if value is None else format(value, fmt)
+        rows = [
+            ("model", data["model"]),
+            ("theta_s / gamma [deg]", f"{data['solar_angle_deg']:g} / {data['cant_angle_deg']:g}"),
+            ("damping ratio", f"{data['damping_ratio']:g}"),
+            ("duration [s] (samples)", f"{data['duration_s']:g} ({data['samples']})"),
+            ("initial temperature [K]", number(data["initial_temperature_k"])),
+            ("final U [m]", number(data["final_tip_displacement_m"])),
+            ("final quasi-static U [m]", number(data["final_quasi_static_m"])),
+            ("vibratory amplitude start / end [m]",
+             f"{number(data['vibratory_amplitude_start_m'])} / {number(data['vibratory_amplitude_end_m'])}"),
+            ("final Delta T [K]", number(data["final_temperature_difference_k"])),
+            ("fitted rate [1/s]", number(data["fitted_rate_per_s"])),
+            ("Eq. (34) rate [1/s]", number(data["predicted_rate_per_s"])),
+            ("eta / eta_cr (margin)", f"{number(data['eta'])} / {number(data['eta_critical'])} "
+                                      f"({'inf' if data['margin'] is None else number(data['margin'])})"),
+            ("verdict", "stable" if data["stable"] else "THERMAL FLUTTER"),
+        ]
+        text = table(["quantity", "value"], rows)
+        if arguments.csv is not None:
+            text += f"\nwrote {data['samples']} rows to {arguments.csv}"
+        return text
+
+    data = response.to_dict() if arguments.json else response.summary()
+    emit(data, arguments.json, render)
+    return 0

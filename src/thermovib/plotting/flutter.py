@@ -1,0 +1,93 @@
+"""Fig. 12 (thermal-flutter stability map) and the time-domain response after sunrise."""
+from __future__ import annotations
+
+import math
+import os
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+from thermovib.plotting import pyplot
+
+
+def plot_stability_map(stability_map, ax=None):
+    """eta against kappa on log-log axes: boundaries eta_cr = 2 zeta / kappa and the design points.
+
+    Points with eta <= 0 (theta_s <= 0, unconditionally stable) cannot be drawn on log axes and
+    are listed in the legend instead. Returns the Axes.
+    """
+    plt = pyplot()
+    if ax is None:
+        _, ax = plt.subplots(figsize=(6, 4.5), layout="constrained")
+    for zeta, row in zip(stability_map.damping_ratios, stability_map.boundary_eta):
+        ax.loglog(stability_map.boundary_kappa, row, label=f"boundary, $\\zeta$ = {zeta:g}")
+    # eta does not depend on zeta: one square per theta_s.
+    seen = {}
+    for point in stability_map.points:
+        seen.setdefault(point.solar_angle, point)
+    drawable = [point for point in seen.values() if point.eta > 0]
+    hidden = [point for point in seen.values() if point.eta <= 0]
+    if drawable:
+        ax.loglog([point.kappa for point in drawable], [point.eta for point in drawable], "s",
+                  color="black", markerfacecolor="none",
+                  label=f"design points, $\\gamma$ = {math.degrees(stability_map.cant_angle):g} deg")
+        for point in drawable:
+            ax.annotate(f"{math.degrees(point.solar_angle):g}$^\\circ$", (point.kappa, point.eta),
+                        textcoords="offset points", xytext=(6, -3), fontsize="x-small")
+    if hidden:
+        angles = ", ".join(f"{math.degrees(point.solar_angle):g}" for point in hidden)
+        ax.plot([], [], " ", label=f"$\\theta_s$ = {angles} deg: $\\eta \\leq 0$, unconditionally stable")
+    ax.set_xlabel("$\\kappa = 1/(\\omega_0 \\tau)$")
+    ax.set_ylabel("$\\eta$")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize="x-small", loc="lower left")
+    ax.set_title("Thermal-flutter stability (Eq. 37, Fig. 12): unstable above a boundary", fontsize="small")
+    return ax
+
+
+def plot_response(response, axes=None):
+    """Two panels: U(t) with U_qs(t); the vibratory part with the fitted and predicted envelopes."""
+    plt = pyplot()
+    if axes is None:
+        figure, axes = plt.subplots(2, 1, figsize=(7, 5.5), layout="constrained", sharex=True)
+    else:
+        figure = np.atleast_1d(axes)[0].figure
+    top, bottom = np.atleast_1d(axes)[:2]
+    time = response.time
+    top.plot(time, response.tip_displacement, label="U(t)")
+    top.plot(time, response.quasi_static, "--", label="quasi-static $U_{qs}(t)$")
+    top.set_ylabel("tip displacement [m]")
+    top.legend(fontsize="small")
+    top.set_title(f"{response.model} model, $\\theta_s$ = {math.degrees(response.solar_angle):g} deg, "
+                  f"$\\zeta$ = {response.damping_ratio:g}", fontsize="small")
+    vibratory = response.vibratory
+    bottom.plot(time, vibratory, linewidth=0.6, label="vibratory $U - U_{qs}$")
+    amplitude = np.max(np.abs(vibratory[: max(len(time) // 20, 2)]))
+    for rate, style, label in ((response.fitted_rate, "k--", "fitted envelope"),
+                               (response.predicted_rate, "r:", "Eq. (34) envelope")):
+        if math.isfinite(rate):
+            envelope = amplitude * np.exp(rate * time)
+            bottom.plot(time, envelope, style, linewidth=1.0, label=f"{label}, {rate:.4g} 1/s")
+            bottom.plot(time, -envelope, style, linewidth=1.0)
+    bottom.set_xlabel("time after sunrise [s]")
+    bottom.set_ylabel("vibratory part [m]")
+    bottom.legend(fontsize="x-small", loc="upper right")
+    return figure
+
+
+def save_figure(figure, path) -> Path:
+    """Save ``figure`` to ``path`` atomically (temporary file in the same folder, then rename)."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=path.suffix)
+    os.close(handle)
+    try:
+        figure.savefig(temporary, format=path.suffix.lstrip(".").lower())
+        os.replace(temporary, path)
+    except BaseException:
+        Path(temporary).unlink(missing_ok=True)
+        raise
+    finally:
+        pyplot().close(figure)
+    return path
