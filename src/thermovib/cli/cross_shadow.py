@@ -1,0 +1,66 @@
+"""``thermovib cross-shadow``: cross-member shadowing during a forced torsional oscillation (Eqs. 21-24, Fig. 11)."""
+from __future__ import annotations
+
+import math
+
+from thermovib.cli._common import add_case_option, add_json_option, emit, finite_float, load, require, table
+
+
+def register(subparsers) -> None:
+    parser = subparsers.add_parser(
+        "cross-shadow", help="shadows swept by a forced torsional oscillation and the temperature drop (Fig. 11, Eq. 24)")
+    add_case_option(parser)
+    add_json_option(parser)
+    parser.add_argument("--theta0-deg", type=finite_float("--theta0-deg"), default=5.0,
+                        help="base rotation amplitude theta_0 [deg] (default 5)")
+    parser.add_argument("--frequency-ratio", type=finite_float("--frequency-ratio"), default=0.95,
+                        help="excitation frequency / first torsional frequency (default 0.95)")
+    parser.add_argument("--damping", type=finite_float("--damping"), default=0.001,
+                        help="modal damping ratio in (0, 1) (default 0.001)")
+    parser.add_argument("--tolerance-deg", type=finite_float("--tolerance-deg"), default=0.5,
+                        help="shadow band half-width epsilon around the cant angle [deg] (default 0.5)")
+    parser.add_argument("--rotation", choices=("total", "elastic"), default="total",
+                        help="rotation that decides shadowing: in inertial space (default) or relative to the base")
+    parser.set_defaults(handler=_run)
+
+
+def _run(arguments) -> int:
+    from thermovib.geometry.cross_shadow import cross_member_shadow_history
+    from thermovib.thermal.shadowed_segment import shadowed_segment_temperature
+
+    require(arguments.theta0_deg > 0, f"--theta0-deg = {arguments.theta0_deg:g}: must be > 0")
+    require(arguments.frequency_ratio > 0, f"--frequency-ratio = {arguments.frequency_ratio:g}: must be > 0")
+    require(0 < arguments.damping < 1, f"--damping = {arguments.damping:g}: must be in (0, 1)")
+    array = load(arguments)
+    cant = math.degrees(abs(array.truss.cant_angle))
+    require(0 < arguments.tolerance_deg < cant,
+            f"--tolerance-deg = {arguments.tolerance_deg:g}: must be > 0 and < the cant angle {cant:g} deg")
+    history = cross_member_shadow_history(
+        array, amplitude=math.radians(arguments.theta0_deg), frequency_ratio=arguments.frequency_ratio,
+        damping_ratio=arguments.damping, tolerance_angle=math.radians(arguments.tolerance_deg),
+        rotation=arguments.rotation)
+    thermal = shadowed_segment_temperature(history)
+    data = {**history.to_dict(), **thermal.to_dict()}
+
+    def render(values):
+        fraction = lambda v: "-" if v is None else f"{v:.4f}"
+        lines = [
+            f"excitation {values['excitation_frequency_hz']:.5f} Hz (T_q = {values['period_s']:.4f} s), "
+            f"tip elastic amplification {values['tip_elastic_amplification']:.4f} ({values['modes_used']} modes), "
+            f"{values['rotation']} rotation",
+            f"max shadowed length {fraction(values['max_shadowed_length_fraction'])} L "
+            f"(at the peak of the motion {fraction(values['peak_shadowed_length_fraction'])} L), "
+            f"innermost shadowed section x/L = {fraction(values['innermost_shadowed_x_over_l'])}",
+            f"longest single shadow {values['longest_section_shadow_s']:.4f} s at x/L = "
+            f"{fraction(values['longest_section_shadow_x_over_l'])}; tip shadowed {values['tip_shadow_s']:.4f} s",
+            f"T_0 = {values['initial_temperature_k']:.4f} K, largest drop {values['max_temperature_drop_k']:.4g} K",
+            values["conclusion"],
+            "",
+        ]
+        rows = [(frame["index"], f"{frame['time_over_period']:.2f}",
+                 ", ".join(f"[{a:.3f}, {b:.3f}]" for a, b in frame["intervals_x_over_l"]) or "-")
+                for frame in values["frames"]]
+        return "\n".join(lines) + table(["frame", "t/T_q", "shadowed x/L"], rows)
+
+    emit(data, arguments.json, render)
+    return 0
