@@ -161,6 +161,10 @@ def _elements_needed(truss: Truss, omega: float) -> int:
 
 def _string_fixed_count(kl: float) -> int:
     """Fixed-fixed string natural frequencies below omega: the n >= 1 with n pi < k L."""
+    nearest = round(kl / math.pi)
+    if nearest >= 1 and abs(kl / math.pi - nearest) < 1e-9:
+        # On a pole to rounding: take the side that tan(kL), hence the cot term of s{K}, sees.
+        return nearest if math.tan(kl) > 0.0 else nearest - 1
     return max(math.ceil(kl / math.pi) - 1, 0)
 
 
@@ -185,8 +189,15 @@ def flexural_eigenvalue_count(array: SolarArray, omega: float) -> int:
     kl = blanket.wave_slowness * omega * truss.length
     wavenumber = blanket.wave_slowness * omega
     # Both blankets as one string of tension 2 b F_x (y-independent flexural motion), Eq. (9a).
-    assembled[-2, -2] += blanket.total_tension * wavenumber / math.tan(kl) - array.spreader_bar.mass * omega**2
-    negative = int(np.sum(np.linalg.eigvalsh(assembled) < 0.0))
+    tip_term = blanket.total_tension * wavenumber / math.tan(kl) - array.spreader_bar.mass * omega**2
+    # The cot term is unbounded near the string poles; added to the matrix it would swamp the
+    # other eigenvalues in rounding (eigvalsh is accurate to eps ||K||). Count instead with the
+    # Schur complement on the tip displacement (Sylvester's law of inertia):
+    # s{K} = s{K_r} + [tip stiffness - c^T K_r^-1 c < 0], K_r the truss with its tip held.
+    held = np.delete(np.delete(assembled, -2, axis=0), -2, axis=1)
+    coupling = np.delete(assembled[:, -2], -2)
+    schur = assembled[-2, -2] + tip_term - coupling @ np.linalg.solve(held, coupling)
+    negative = int(np.sum(np.linalg.eigvalsh(held) < 0.0)) + int(schur < 0.0)
     return _string_fixed_count(kl) + negative
 
 

@@ -1,0 +1,134 @@
+"""Unit tests of thermovib.structure.modes: argument checks, counts at poles, degenerate cases."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from thermovib import ConvergenceError, InputError
+from thermovib.structure.modes import (
+    beam_wavenumbers,
+    blanket_modes,
+    flexural_eigenvalue_count,
+    flexural_frequency_function,
+    flexural_modes,
+    free_vibration,
+    torsional_eigenvalue_count,
+    torsional_modes,
+)
+
+SELECTORS = (flexural_modes, torsional_modes, blanket_modes, free_vibration)
+
+
+def _pole(array, order=1):
+    """omega of the order-th fixed-fixed blanket string mode, sin(k L) = 0 [rad/s]."""
+    return order * math.pi / (array.blanket.wave_slowness * array.truss.length)
+
+
+@pytest.mark.parametrize("function", SELECTORS[:3])
+@pytest.mark.parametrize("selection, message", [
+    ({"count": 0}, "count = 0: must be an integer >= 1"),
+    ({"count": 2.0}, "count = 2.0: must be an integer >= 1"),
+    ({"count": True}, "count = True: must be an integer >= 1"),
+    ({"below_hz": -0.1}, "below_hz = -0.1: must be a finite frequency > 0 Hz"),
+    ({"below_hz": 0.0}, "below_hz = 0.0: must be a finite frequency > 0 Hz"),
+    ({"below_hz": math.inf}, "below_hz = inf"),
+    ({"below_hz": math.nan}, "below_hz = nan"),
+    ({}, "give exactly one of count"),
+    ({"count": 3, "below_hz": 0.3}, "give exactly one of count"),
+])
+def test_bad_selection_is_an_input_error(ssf, function, selection, message):
+    with pytest.raises(InputError, match=message.replace("(", r"\(").replace(")", r"\)")):
+        function(ssf, **selection)
+
+
+@pytest.mark.parametrize("derivative", [-1, 4])
+def test_bad_flexural_derivative_order_is_an_input_error(ssf, derivative):
+    mode = flexural_modes(ssf, count=1)[0]
+    with pytest.raises(InputError, match=f"derivative = {derivative}"):
+        mode.truss_shape(1.0, derivative)
+
+
+@pytest.mark.parametrize("derivative", [-1, 3])
+def test_bad_torsional_derivative_order_is_an_input_error(ssf, derivative):
+    mode = torsional_modes(ssf, count=1)[0]
+    with pytest.raises(InputError, match=f"derivative = {derivative}"):
+        mode.blanket_shape(1.0, derivative)
+
+
+def test_beam_wavenumbers_without_preload_are_equal(ssf):
+    # P = 0: EI r^4 = m omega^2 gives delta = epsilon = (m omega^2 / EI)^(1/4) (Eq. 15d).
+    array = ssf.replace(**{"truss.axial_load": 0.0})
+    delta, epsilon = beam_wavenumbers(array.truss, 2.0)
+    expected = (array.truss.mass_per_length * 4.0 / array.truss.flexural_stiffness) ** 0.25
+    assert float(delta) == pytest.approx(expected, rel=1e-14)
+    assert float(epsilon) == pytest.approx(expected, rel=1e-14)
+
+
+def test_count_is_zero_at_and_below_zero_frequency(ssf):
+    assert flexural_eigenvalue_count(ssf, 0.0) == 0
+    assert torsional_eigenvalue_count(ssf, -1.0) == 0
+
+
+# A random array (found by the hypothesis tests) whose string is much slower than its beam: the
+# search's starting guess is then exactly the first blanket pole, so its doublings land exactly
+# on poles 2, 4, ...; at 4 omega_p the clamped-pinned beam frequency is also within 0.1 %.
+POLE_CASE = {
+    "truss.length": 18.0, "truss.axial_load": 0.0, "truss.mass_per_length": 10.0,
+    "truss.torsional_inertia_per_length": 1.0, "truss.flexural_stiffness": 1e4,
+    "truss.torsional_stiffness": 1e3, "blanket.separation": 0.0, "blanket.width": 2.0,
+    "blanket.tension_x": 10**1.6875, "blanket.tension_y": 1.0, "blanket.mass_per_area": 1.0,
+    "spreader_bar.mass": 1.0, "spreader_bar.inertia": 1.0,
+}
+
+
+def test_flexural_count_exactly_at_a_blanket_pole_is_not_corrupted_by_the_cot_term(ssf):
+    """Regression: at sin(kL) = 0 the blanket term 2bF_x k cot(kL) is ~1e17; added to the
+    assembled dynamic stiffness it swamped a small eigenvalue (9.4, true sign +) in rounding and
+    the count came out 6 instead of 5, so ``flexural_modes(count=4)`` raised ConvergenceError.
+    The first five frequencies are 0.4689, 1.2966, 2.0039, 2.6839, 3.7546 rad/s (the FE model of
+    tests/properties agrees to 1e-7), all below 4 omega_p = 4.8718 rad/s.
+    """
+    array = ssf.replace(**POLE_CASE)
+    pole = _pole(array, 4)
+    assert flexural_eigenvalue_count(array, pole) == 5
+    assert flexural_eigenvalue_count(array, pole * (1 - 1e-12)) == 5
+    modes = flexural_modes(array, count=4)
+    np.testing.assert_allclose([m.omega for m in modes], [0.468935, 1.296609, 2.003949, 2.683921], rtol=1e-6)
+
+
+@pytest.mark.parametrize("order", range(1, 9))
+def test_counts_at_the_ssf_blanket_poles_match_the_count_just_below(ssf, order):
+    # No SSF eigenvalue lies within 1e-10 of a pole, so J(pole) = J(pole (1 - 1e-10)).
+    pole = _pole(ssf, order)
+    assert flexural_eigenvalue_count(ssf, pole) == flexural_eigenvalue_count(ssf, pole * (1 - 1e-10))
+    assert torsional_eigenvalue_count(ssf, pole) == torsional_eigenvalue_count(ssf, pole * (1 - 1e-10))
+
+
+def test_below_hz_exactly_at_a_blanket_frequency(ssf):
+    # A natural request: "all flexural modes below the first blanket string frequency".
+    pole_hz = _pole(ssf) / (2 * math.pi)
+    assert len(flexural_modes(ssf, below_hz=pole_hz)) == 1
+    assert len(torsional_modes(ssf, below_hz=pole_hz)) == 1
+
+
+def test_preload_beyond_the_blanket_pull_can_buckle_below_euler_and_is_refused(ssf):
+    """With P > 2 b F_x the string's tip restoring force no longer balances the preload and the
+    cantilever buckles below the Euler load of Eq. (14) that the case validation checks: the
+    search must raise rather than return modes of a buckled truss."""
+    array = ssf.replace(**{"truss.axial_load": 0.9 * ssf.truss.euler_buckling_load, "blanket.tension_x": 1.0})
+    with pytest.raises(ConvergenceError, match="instability"):
+        flexural_modes(array, count=1)
+
+
+def test_cleared_flexural_equation_vanishes_at_the_ssf_roots(ssf):
+    for mode in flexural_modes(ssf, count=3):
+        scale = abs(float(flexural_frequency_function(ssf, mode.omega * 1.01)))
+        assert abs(float(flexural_frequency_function(ssf, mode.omega))) <= 1e-10 * scale
+
+
+def test_free_vibration_defaults_to_three_modes_per_family(ssf):
+    result = free_vibration(ssf)
+    assert (len(result.flexural), len(result.torsional), len(result.blanket)) == (3, 3, 3)
+    assert [mode.omega for mode in result.sorted_modes()] == sorted(mode.omega for mode in result.sorted_modes())
