@@ -851,3 +851,155 @@ def flutter_points(batch: DesignBatch, *, reduction: BatchReduction | None = Non
         margin = np.where(eta > 0, eta_critical / np.where(eta > 0, eta, 1.0), np.inf)
     return BatchFlutter(np.array(shadow), temperature, tau, kappa, eta, eta_critical, margin, eta < eta_critical,
                         reduction)
+
+
+# --------------------------------------------------------------------------------------------
+# All outputs of a batch, with a status per design
+# --------------------------------------------------------------------------------------------
+
+OUTPUTS: dict[str, dict[str, str]] = {
+    "shadow_factor": {"unit": "", "description": "width-averaged SHAD of the shadowed longeron, aligned sun (Eqs. 2-4)"},
+    "flexural_hz": {"unit": "Hz", "description": "flexural natural frequency (Eqs. 15-16)"},
+    "torsional_hz": {"unit": "Hz", "description": "torsional natural frequency (Eqs. 17-18)"},
+    "stiffness": {"unit": "N/m", "description": "SDOF stiffness K (Eq. 31b)"},
+    "mass": {"unit": "kg", "description": "SDOF mass M (Eq. 31c)"},
+    "omega0": {"unit": "rad/s", "description": "SDOF circular frequency omega_0 = sqrt(K/M) (Eq. 31a)"},
+    "radiation_temperature": {"unit": "K", "description": "shadowed-longeron radiation temperature T_R (Eq. 36d)"},
+    "thermal_time_constant": {"unit": "s", "description": "longeron thermal time constant tau (Eq. 36a)"},
+    "kappa": {"unit": "", "description": "structural over thermal response time, 1/(omega_0 tau) (Eq. 36c)"},
+    "eta": {"unit": "", "description": "thermal-structural coupling parameter (Eq. 36b)"},
+    "eta_critical": {"unit": "", "description": "stability boundary 2 zeta / kappa (Eq. 37)"},
+    "flutter_margin": {"unit": "", "description": "eta_critical / eta; inf where eta <= 0 (Eq. 37)"},
+    "stable": {"unit": "", "description": "eta < eta_critical (Eq. 37)"},
+}
+"""Quantities :func:`evaluate_designs` can return; ``flexural_hz`` and ``torsional_hz`` give one
+column per mode, ``flexural_1_hz`` ... ``flexural_N_hz``."""
+
+_FLUTTER_OUTPUTS = {"stiffness", "mass", "omega0", "radiation_temperature", "thermal_time_constant",
+                    "kappa", "eta", "eta_critical", "flutter_margin", "stable"}
+STATUSES = ("ok", "invalid", "failed")
+"""Values of the ``status`` column: valid and computed; refused by the input checks; numerical failure."""
+
+
+def output_columns(outputs, modes: int = 1) -> dict[str, dict[str, str]]:
+    """Column name -> {unit, description} for the requested ``outputs``, in output order."""
+    columns = {}
+    for name in outputs:
+        if name not in OUTPUTS:
+            raise InputError(f"outputs: {name!r}: unknown output; allowed: {', '.join(OUTPUTS)}")
+        meta = OUTPUTS[name]
+        if name in ("flexural_hz", "torsional_hz"):
+            family = name[:-3]
+            for index in range(1, modes + 1):
+                columns[f"{family}_{index}_hz"] = {"unit": "Hz", "description": f"{meta['description']}, mode {index}"}
+        else:
+            columns[name] = dict(meta)
+    return columns
+
+
+def evaluate_designs(batch: DesignBatch, outputs=tuple(OUTPUTS), *, modes: int = 1) -> dict[str, np.ndarray]:
+    """Every requested output of every design, with a ``status`` and a ``reason`` per design.
+
+    Parameters
+    ----------
+    batch : DesignBatch
+        The designs; ``solar_angle`` and ``damping_ratio`` are needed for the flutter outputs.
+    outputs : sequence of str, optional
+        Names from :data:`OUTPUTS` (default: all).
+    modes : int, optional
+        Number of flexural / torsional frequencies for ``flexural_hz`` / ``torsional_hz``.
+
+    Returns
+    -------
+    dict of str to numpy.ndarray
+        The columns of :func:`output_columns` (float64, ``stable`` bool), ``status`` (one of
+        :data:`STATUSES`) and ``reason`` (the one-line message of an invalid or failed design,
+        "" otherwise). Outputs of invalid designs, and those a failure prevented, are NaN.
+
+    Notes
+    -----
+    Never raises for a bad design: an invalid input (the checks of :func:`validate`) or an
+    uncertifiable root marks that design only.
+    """
+    _check_count(modes)
+    outputs = list(outputs)
+    columns = output_columns(outputs, modes)
+    if _FLUTTER_OUTPUTS & set(outputs):
+        for name in ("solar_angle", "damping_ratio"):
+            if name not in batch.values:
+                raise InputError(f"{name}: needed for the flutter outputs ({', '.join(sorted(_FLUTTER_OUTPUTS & set(outputs)))})")
+    result = {name: np.full(batch.size, np.nan) for name in columns}
+    if "stable" in result:
+        result["stable"] = np.zeros(batch.size, dtype=bool)
+    reasons = validate(batch)
+    status = np.where(reasons == None, "ok", "invalid").astype(object)  # noqa: E711
+    valid = np.flatnonzero(reasons == None)  # noqa: E711
+    for start in range(0, valid.size, _BLOCK):
+        where = valid[start:start + _BLOCK]
+        block = _evaluate_valid(batch.take(where), set(outputs), modes)
+        for name, values in block.items():
+            if name == "failure":
+                failed = values != None  # noqa: E711
+                status[where[failed]] = "failed"
+                reasons[where[failed]] = values[failed]
+            else:
+                result[name][where] = values
+    result["status"] = status
+    result["reason"] = np.where(reasons == None, "", reasons).astype(object)  # noqa: E711
+    return result
+
+
+def _evaluate_valid(batch: DesignBatch, outputs: set[str], modes: int) -> dict[str, np.ndarray]:
+    out: dict[str, np.ndarray] = {}
+    failure = np.full(batch.size, None, dtype=object)
+
+    def note(roots: _Roots, family: str) -> None:
+        for index in np.flatnonzero((roots.failure != None) & (failure == None)):  # noqa: E711
+            failure[index] = f"{family} modes: {roots.failure[index]}"
+
+    need_flutter = bool(outputs & _FLUTTER_OUTPUTS)
+    flexural = None
+    if "flexural_hz" in outputs or need_flutter:
+        flexural = _flexural_roots(batch, modes if "flexural_hz" in outputs else 1)
+        note(flexural, "flexural")
+        if "flexural_hz" in outputs:
+            for index in range(modes):
+                out[f"flexural_{index + 1}_hz"] = flexural.omega[:, index] / (2.0 * math.pi)
+    if "torsional_hz" in outputs:
+        torsional = _torsional_roots(batch, modes)
+        note(torsional, "torsional")
+        for index in range(modes):
+            out[f"torsional_{index + 1}_hz"] = torsional.omega[:, index] / (2.0 * math.pi)
+    shadow = width_averaged_shadow(batch) if ("shadow_factor" in outputs or need_flutter) else None
+    if "shadow_factor" in outputs:
+        out["shadow_factor"] = shadow
+    if need_flutter:
+        first = flexural.omega[:, 0]
+        ok = np.isfinite(first)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            reduction = sdof_reduction(batch, np.where(ok, first, 1.0))
+            flutter = flutter_points(batch, reduction=reduction, shadow=shadow)
+        values = {
+            "stiffness": reduction.stiffness, "mass": reduction.mass, "omega0": reduction.omega0,
+            "radiation_temperature": flutter.radiation_temperature,
+            "thermal_time_constant": flutter.thermal_time_constant, "kappa": flutter.kappa, "eta": flutter.eta,
+            "eta_critical": flutter.eta_critical, "flutter_margin": flutter.margin, "stable": flutter.stable,
+        }
+        for name in outputs & _FLUTTER_OUTPUTS:
+            column = values[name].copy()
+            if name == "stable":
+                column &= ok
+            elif name not in ("radiation_temperature", "thermal_time_constant"):
+                column[~ok] = np.nan
+            out[name] = column
+        bad_reduction = ok & ~(reduction.stiffness > 0)
+        for index in np.flatnonzero(bad_reduction & (failure == None)):  # noqa: E711
+            failure[index] = (f"SDOF stiffness K = {reduction.stiffness[index]:.6g} N/m of Eq. (31b) is not > 0; "
+                              f"omega_0 and the flutter quantities are undefined")
+        for name in outputs & (_FLUTTER_OUTPUTS - {"stiffness", "mass", "radiation_temperature", "thermal_time_constant"}):
+            if name == "stable":
+                out[name] &= ~bad_reduction
+            else:
+                out[name][bad_reduction] = np.nan
+    out["failure"] = failure
+    return out
