@@ -84,8 +84,8 @@ def test_one_element_closed_form_equals_the_assembled_stiffness(ssf):
     omega = np.random.default_rng(5).uniform(0.05, 3.0, batch.size)
     single = bm._elements_needed(parameters, omega) == 1
     sub, omega = bm._take(parameters, single), omega[single]
-    k00, k01, k11 = bm._tip_stiffness_one_element(sub, omega)
-    closed = bm._negative_eigenvalues_2x2(k00 + bm._tip_string_and_mass(sub, omega), k01, k11)
+    closed = bm._negative_eigenvalues_with_tip(*bm._tip_stiffness_one_element(sub, omega),
+                                               bm._tip_string_and_mass(sub, omega))
     np.testing.assert_array_equal(closed, bm._assembled_negative_eigenvalues(sub, omega, 1))
 
 
@@ -287,3 +287,20 @@ def test_evaluate_designs_of_no_designs(ssf):
     batch = DesignBatch.from_case(ssf, {"truss.length": np.empty(0)}, solar_angle=0.5, damping_ratio=0.01)
     result = bm.evaluate_designs(batch)
     assert all(len(values) == 0 for values in result.values())
+
+
+def test_pole_regression_case_of_the_scalar_path(ssf):
+    """The POLE_CASE of tests/unit/test_modes.py: the search lands exactly on blanket poles."""
+    array = ssf.replace(**{
+        "truss.length": 18.0, "truss.axial_load": 0.0, "truss.mass_per_length": 10.0,
+        "truss.torsional_inertia_per_length": 1.0, "truss.flexural_stiffness": 1e4,
+        "truss.torsional_stiffness": 1e3, "blanket.separation": 0.0, "blanket.width": 2.0,
+        "blanket.tension_x": 10**1.6875, "blanket.tension_y": 1.0, "blanket.mass_per_area": 1.0,
+        "spreader_bar.mass": 1.0, "spreader_bar.inertia": 1.0,
+    })
+    batch = DesignBatch.from_case(array)
+    pole = 4 * math.pi / (array.blanket.wave_slowness * array.truss.length)  # sin(kL) = 0
+    assert bm.flexural_eigenvalue_counts(batch, pole)[0] == scalar.flexural_eigenvalue_count(array, pole) == 5
+    assert bm.flexural_eigenvalue_counts(batch, pole * (1 - 1e-12))[0] == 5
+    assert_allclose(bm.flexural_frequencies(batch, 4)[0], [m.omega for m in scalar.flexural_modes(array, count=4)],
+                    rtol=RTOL)

@@ -333,8 +333,18 @@ def _elements_needed(p, omega) -> np.ndarray:
 
 
 def _string_count(kl):
-    """Fixed-fixed string (or rod) frequencies below omega: the n >= 1 with n pi < k L."""
-    return np.maximum(np.ceil(kl / math.pi) - 1.0, 0.0).astype(np.int64)
+    """Fixed-fixed string (or rod) frequencies below omega: the n >= 1 with n pi < k L.
+
+    On a pole to rounding it takes the side that tan(kL), hence the cot term of s{K}, sees
+    (as :func:`thermovib.structure.modes._string_fixed_count`).
+    """
+    ratio = kl / math.pi
+    nearest = np.round(ratio)
+    count = np.maximum(np.ceil(ratio) - 1.0, 0.0)
+    on_pole = (nearest >= 1) & (np.abs(ratio - nearest) < 1e-9)
+    if on_pole.any():
+        count = np.where(on_pole, np.where(np.tan(kl) > 0.0, nearest, nearest - 1.0), count)
+    return count.astype(np.int64)
 
 
 def _tip_stiffness_one_element(p, omega):
@@ -361,10 +371,15 @@ def _tip_stiffness_one_element(p, omega):
     return k00, 0.5 * (k01 + k10), k11
 
 
-def _negative_eigenvalues_2x2(k00, k01, k11):
-    determinant = k00 * k11 - k01 * k01
-    trace_negative = (k00 + k11) < 0
-    return np.where(determinant < 0, 1, np.where(determinant > 0, 2 * trace_negative, trace_negative)).astype(np.int64)
+def _negative_eigenvalues_with_tip(k00, k01, k11, tip_term):
+    """s{K} of the one-element tip matrix [[k00 + tip_term, k01], [k01, k11]].
+
+    Counted, as in :func:`thermovib.structure.modes.flexural_eigenvalue_count`, through the
+    Schur complement on the tip displacement (Sylvester's law of inertia), because the
+    unbounded cot term of ``tip_term`` would swamp the other eigenvalue in rounding.
+    """
+    schur = k00 + tip_term - k01 * k01 / k11
+    return (k11 < 0).astype(np.int64) + (schur < 0)
 
 
 def _assembled_negative_eigenvalues(p, omega, elements: int):
@@ -388,8 +403,14 @@ def _assembled_negative_eigenvalues(p, omega, elements: int):
     for index in range(elements):
         assembled[:, 2 * index:2 * index + 4, 2 * index:2 * index + 4] += element
     assembled = assembled[:, 2:, 2:]
-    assembled[:, -2, -2] += _tip_string_and_mass(p, omega)
-    return np.sum(np.linalg.eigvalsh(assembled) < 0.0, axis=1)
+    # Schur complement on the tip displacement, as in structure.modes.flexural_eigenvalue_count.
+    tip = assembled.shape[1] - 2
+    others = [index for index in range(assembled.shape[1]) if index != tip]
+    held = assembled[:, others][:, :, others]
+    coupling = assembled[:, others, tip]
+    schur = assembled[:, tip, tip] + _tip_string_and_mass(p, omega) - np.einsum(
+        "ni,ni->n", coupling, np.linalg.solve(held, coupling[:, :, None])[:, :, 0])
+    return np.sum(np.linalg.eigvalsh(held) < 0.0, axis=1) + (schur < 0)
 
 
 def _tip_string_and_mass(p, omega):
@@ -407,15 +428,14 @@ def _flexural_count(p, omega):
     negative = np.empty(omega.shape, dtype=np.int64)
     single = elements == 1
     if single.all():
-        k00, k01, k11 = _tip_stiffness_one_element(p, omega)
-        negative[:] = _negative_eigenvalues_2x2(k00 + _tip_string_and_mass(p, omega), k01, k11)
+        negative[:] = _negative_eigenvalues_with_tip(*_tip_stiffness_one_element(p, omega), _tip_string_and_mass(p, omega))
     else:
         for count in np.unique(elements):
             where = np.flatnonzero(elements == count)
             sub = _take(p, where)
             if count == 1:
-                k00, k01, k11 = _tip_stiffness_one_element(sub, omega[where])
-                negative[where] = _negative_eigenvalues_2x2(k00 + _tip_string_and_mass(sub, omega[where]), k01, k11)
+                negative[where] = _negative_eigenvalues_with_tip(*_tip_stiffness_one_element(sub, omega[where]),
+                                                                 _tip_string_and_mass(sub, omega[where]))
             else:
                 negative[where] = _assembled_negative_eigenvalues(sub, omega[where], int(count))
     return _string_count(p["slowness"] * omega * p["length"]) + negative
