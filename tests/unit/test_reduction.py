@@ -1,0 +1,149 @@
+"""Single-degree-of-freedom reduction (Eqs. 30-31): integrals, convergence, admissibility."""
+import math
+
+import numpy as np
+import pytest
+from scipy.integrate import quad
+
+from thermovib.coupled.reduction import DEFAULT_QUADRATURE_ORDER, sdof_reduction
+from thermovib.errors import InputError
+from thermovib.structure.modes import flexural_modes
+
+
+@pytest.fixture(scope="module")
+def reduction(ssf):
+    return sdof_reduction(ssf)
+
+
+@pytest.fixture(scope="module")
+def balanced(ssf):
+    """SSF with P = 2 b F_x exactly (spreader-bar equilibrium, Eq. 9a)."""
+    return ssf.replace(**{"truss.axial_load": ssf.blanket.total_tension})
+
+
+def test_quadrature_converges_to_rounding(ssf):
+    reference = sdof_reduction(ssf, quadrature_order=96)
+    errors = {}
+    for order in (6, 8, 12, 16, DEFAULT_QUADRATURE_ORDER):
+        value = sdof_reduction(ssf, quadrature_order=order)
+        errors[order] = max(abs(value.stiffness / reference.stiffness - 1), abs(value.mass / reference.mass - 1))
+    assert errors[6] > errors[8] > 1e-13  # still converging at low order
+    assert errors[16] < 1e-13 and errors[DEFAULT_QUADRATURE_ORDER] < 1e-13
+
+
+def test_integrals_against_adaptive_quadrature(ssf, reduction):
+    mode = flexural_modes(ssf, count=1)[0]
+    length, truss, blanket = ssf.truss.length, ssf.truss, ssf.blanket
+    integral = lambda f: quad(f, 0.0, length, epsabs=0, epsrel=1e-13, limit=200)[0]
+    stiffness = (truss.flexural_stiffness * integral(lambda x: mode.truss_shape(x, 2) ** 2)
+                 - truss.axial_load * integral(lambda x: mode.truss_shape(x, 1) ** 2)
+                 + truss.axial_load * integral(lambda x: mode.blanket_shape(x, 1) ** 2))  # Eq. (31b)
+    mass = (truss.mass_per_length * integral(lambda x: mode.truss_shape(x) ** 2)
+            + 2 * blanket.width * blanket.mass_per_area * integral(lambda x: mode.blanket_shape(x) ** 2)
+            + ssf.spreader_bar.mass)  # Eq. (31c), N_b(L) = 1
+    assert reduction.stiffness == pytest.approx(stiffness, rel=1e-12)
+    assert reduction.mass == pytest.approx(mass, rel=1e-12)
+    assert reduction.omega0 == pytest.approx(math.sqrt(stiffness / mass), rel=1e-12)
+
+
+def test_exact_slope_integrals(reduction):
+    # int N' N'' = N'(L)^2 / 2 and int N'' = N'(L) because N_b'(0) = 0.
+    assert reduction.slope_curvature_integral == pytest.approx(reduction.tip_slope**2 / 2, rel=1e-13)
+    assert reduction.curvature_integral == pytest.approx(reduction.tip_slope, rel=1e-13)
+    assert reduction.tip_value == pytest.approx(1.0, rel=1e-14)
+
+
+def test_omega0_is_exact_when_preload_balances_blankets(balanced):
+    # Rayleigh quotient of the exact mode: omega_0 = omega_1 to rounding when P = 2 b F_x.
+    reduction = sdof_reduction(balanced)
+    assert reduction.omega0 == pytest.approx(reduction.first_flexural_omega, rel=1e-12)
+
+
+def test_table1_preload_shifts_omega0_by_the_rounding_of_p(ssf, reduction):
+    # Only the blanket term P int N_sb'^2 of Eq. (31b) sees P - 2 b F_x (NOTES.md).
+    excess = ssf.truss.axial_load - ssf.blanket.total_tension
+    blanket_term = reduction.stiffness_terms[2] / ssf.truss.axial_load
+    expected = math.sqrt(1 + excess * blanket_term / (reduction.first_flexural_omega**2 * reduction.mass)) - 1
+    assert reduction.frequency_error == pytest.approx(expected, rel=1e-6)
+
+
+def _polynomial_shapes(length):
+    """Static cantilever tip-load shape for the truss, a straight line for the blanket."""
+    def truss_shape(x, derivative=0):
+        xi = np.asarray(x) / length
+        return [(3 * xi**2 - xi**3) / 2, (6 * xi - 3 * xi**2) / (2 * length),
+                (6 - 6 * xi) / (2 * length**2)][derivative]
+
+    def blanket_shape(x, derivative=0):
+        xi = np.asarray(x) / length
+        return [xi, np.full_like(xi, 1.0 / length)][derivative]
+
+    return truss_shape, blanket_shape
+
+
+def test_user_shapes_closed_form_and_rayleigh_bound(ssf, balanced):
+    length, truss, blanket = ssf.truss.length, ssf.truss, ssf.blanket
+    user = sdof_reduction(ssf, _polynomial_shapes(length))
+    stiffness = 3 * truss.flexural_stiffness / length**3 - 6 * truss.axial_load / (5 * length) + truss.axial_load / length
+    mass = (33 * truss.mass_per_length * length / 140 + 2 * blanket.width * blanket.mass_per_area * length / 3
+            + ssf.spreader_bar.mass)
+    assert user.stiffness == pytest.approx(stiffness, rel=1e-12)
+    assert user.mass == pytest.approx(mass, rel=1e-12)
+    assert user.shape_name == "user"
+    # Rayleigh quotient of an admissible shape bounds omega_1 from above (P = 2 b F_x).
+    bound = sdof_reduction(balanced, _polynomial_shapes(length))
+    assert bound.omega0 > bound.first_flexural_omega
+
+
+def test_mode_object_as_shape_matches_default(ssf, reduction):
+    mode = flexural_modes(ssf, count=1)[0]
+    assert sdof_reduction(ssf, mode).stiffness == pytest.approx(reduction.stiffness, rel=1e-14)
+
+
+@pytest.mark.parametrize(
+    "broken, message",
+    [
+        (lambda t, b, L: (lambda x, d=0: t(x, d) + (0.01 if d == 0 else 0.0) * (1 - np.asarray(x) / L), b),
+         r"N_b\(0\)"),
+        (lambda t, b, L: (lambda x, d=0: t(x, d) * 1.5, b), r"N_b\(L\) = 1.5"),
+        (lambda t, b, L: (t, lambda x, d=0: b(x, d) * 0.5), r"N_sb\(L\) - N_b\(L\)"),
+        (lambda t, b, L: (t, lambda x, d=0: b(x, d) + (0.1 if d == 0 else 0.0) * (1 - np.asarray(x) / L)),
+         r"N_sb\(0\)"),
+    ],
+)
+def test_inadmissible_shapes_are_refused(ssf, broken, message):
+    length = ssf.truss.length
+    truss_shape, blanket_shape = _polynomial_shapes(length)
+    with pytest.raises(InputError, match=message):
+        sdof_reduction(ssf, broken(truss_shape, blanket_shape, length))
+
+
+def test_nonzero_base_slope_is_refused(ssf):
+    length = ssf.truss.length
+
+    def tilted(x, derivative=0):  # N(0) = 0, N(L) = 1, but N'(0) = 1/L
+        xi = np.asarray(x) / length
+        return [xi, np.full_like(xi, 1 / length), np.zeros_like(xi)][derivative]
+
+    with pytest.raises(InputError, match=r"N_b'\(0\)"):
+        sdof_reduction(ssf, (tilted, tilted))
+
+
+@pytest.mark.parametrize("shape", ["phi", (len,), 3.0])
+def test_malformed_shape_argument(ssf, shape):
+    with pytest.raises(InputError, match="shape"):
+        sdof_reduction(ssf, shape)
+
+
+@pytest.mark.parametrize("order", [0, 3, 2.5, True])
+def test_quadrature_order_validated(ssf, order):
+    with pytest.raises(InputError, match="quadrature_order"):
+        sdof_reduction(ssf, quadrature_order=order)
+
+
+def test_to_dict(reduction):
+    data = reduction.to_dict()
+    assert {"stiffness_n_per_m", "mass_kg", "omega0_rad_s", "first_flexural_hz", "thermovib_version",
+            "case"} <= set(data)
+    assert data["stiffness_n_per_m"] == reduction.stiffness
+    assert sum(data["mass_terms_kg"]) == pytest.approx(reduction.mass, rel=1e-14)
