@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from functools import cached_property
 from typing import Any
 
 import numpy as np
@@ -212,6 +213,11 @@ class CrossShadowHistory:
 
     # ---- shadowed x-intervals at an instant (root finding in x) ----------------------------
 
+    @cached_property
+    def _grid_phasor(self) -> np.ndarray:
+        return self._sign * self.response.phasor(self.sections, rotation=self.rotation)
+
+    @cached_property
     def _slope_bound(self) -> float:
         """An upper bound of |d theta / dx| over all x and t [rad/m]."""
         basis = self.response.basis
@@ -248,9 +254,9 @@ class CrossShadowHistory:
         pair of roots could hide in them given a bound on |d theta / dx|.
         """
         x = self.sections
-        values = self._signed_rotation(x, t)
+        values = np.imag(self._grid_phasor * np.exp(1j * self.response.frequency * t))
         low, high = self.band
-        bound = self._slope_bound()
+        bound = self._slope_bound
         points = sorted({0.0, self.length, *self._level_crossings(t, low, x, values, bound),
                          *self._level_crossings(t, high, x, values, bound)})
         intervals: list[list[float]] = []
