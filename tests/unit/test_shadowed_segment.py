@@ -1,0 +1,124 @@
+"""Shadowed-segment temperature (Eq. 24) and its thermal moment (Eq. 28)."""
+import math
+
+import numpy as np
+import pytest
+from numpy.testing import assert_allclose
+
+from thermovib import STEFAN_BOLTZMANN, ConvergenceError, InputError
+from thermovib.geometry.cross_shadow import cross_member_shadow_history
+from thermovib.geometry.shadow import member_shadow_factor
+from thermovib.thermal import shadowed_segment
+from thermovib.thermal.shadowed_segment import (
+    parallel_member_temperature_difference,
+    segment_temperature,
+    shadowed_segment_temperature,
+    unshadowed_temperature,
+)
+
+
+def _capacity(array):
+    return array.longeron.density * array.longeron.specific_heat * array.truss.longeron_width
+
+
+def test_initial_temperature_is_the_unshadowed_equilibrium(ssf):
+    longeron = ssf.longeron
+    expected = (longeron.absorptivity * ssf.sun.flux / (4 * STEFAN_BOLTZMANN * longeron.emissivity)) ** 0.25
+    assert_allclose(unshadowed_temperature(ssf), expected, rtol=1e-14)
+
+
+def test_no_shadow_means_no_drop(ssf):
+    result = segment_temperature(ssf, [], 9.2)
+    assert result.temperature_drop == 0 and result.periodic_swing == 0 and result.periodic_mean_drop == 0
+
+
+@pytest.mark.parametrize("duration", [0.1, 1.3, 30.0])
+def test_single_shadow_matches_the_linearised_solution(ssf, duration):
+    # Linearised Eq. (24): u' = -q - k u, u(0) = 0, with q = alpha (1 - SHAD) q_s / (rho c d) and
+    # k = 16 sigma eps T_0^3 / (rho c d); the quartic terms change u by O(u^2 / T_0), < 1e-4 relative here.
+    shad = member_shadow_factor(ssf)
+    capacity = _capacity(ssf)
+    q = ssf.longeron.absorptivity * (1 - shad) * ssf.sun.flux / capacity
+    k = 16 * STEFAN_BOLTZMANN * ssf.longeron.emissivity * unshadowed_temperature(ssf) ** 3 / capacity
+    result = segment_temperature(ssf, [(2.0, 2.0 + duration)], 100.0)
+    assert_allclose(result.temperature_drop, q / k * (1 - math.exp(-k * duration)), rtol=1e-4)
+
+
+def test_periodic_state_is_a_fixed_point_at_the_mean_flux(ssf):
+    shad = member_shadow_factor(ssf)
+    period, intervals = 9.2, [(1.0, 2.0), (3.0, 3.3)]
+    result = segment_temperature(ssf, intervals, period)
+    assert result.periodic_residual < 1e-9
+    assert_allclose(result.periodic_deviation[-1], result.periodic_deviation[0], atol=1e-9)
+    # tau >> period: the cycle mean is the equilibrium at the period-averaged flux.
+    fraction = 1.3 / period
+    mean = unshadowed_temperature(ssf) * (1 - (1 - shad) * fraction) ** 0.25
+    assert_allclose(unshadowed_temperature(ssf) - result.periodic_mean_drop, mean, rtol=1e-6)
+    assert 0 < result.contraction < 1
+    # Iterating the linear contraction from T_0 reaches 1 % of the offset after the reported count.
+    n = result.periods_to_periodic(0.01)
+    assert result.contraction**n <= 0.01 < result.contraction ** (n - 1)
+
+
+def test_bad_intervals_and_factors_are_refused(ssf):
+    with pytest.raises(InputError, match="must have end > start"):
+        segment_temperature(ssf, [(2.0, 1.0)], 9.2)
+    with pytest.raises(InputError, match="must not overlap"):
+        segment_temperature(ssf, [(1.0, 3.0), (2.0, 4.0)], 9.2)
+    with pytest.raises(InputError, match="more than one period"):
+        segment_temperature(ssf, [(1.0, 3.0), (8.0, 11.0)], 9.2)
+    with pytest.raises(InputError, match="period = 0"):
+        segment_temperature(ssf, [(1.0, 2.0)], 0.0)
+    with pytest.raises(InputError, match=r"shadow_factor = 1.5: must be in \[0, 1\]"):
+        segment_temperature(ssf, [(1.0, 2.0)], 9.2, shadow_factor=1.5)
+
+
+def test_integrator_failure_raises_convergence_error(ssf, monkeypatch):
+    class Failed:
+        success, message = False, "step size too small"
+
+    monkeypatch.setattr(shadowed_segment, "solve_ivp", lambda *a, **k: Failed())
+    with pytest.raises(ConvergenceError, match="Eq. \\(24\\) integration failed: step size too small"):
+        segment_temperature(ssf, [(1.0, 2.0)], 9.2)
+
+
+@pytest.fixture(scope="module")
+def result(ssf):
+    return shadowed_segment_temperature(cross_member_shadow_history(ssf))
+
+
+def test_thermal_moment_is_eq_28(ssf, result):
+    truss = ssf.truss
+    expected = (truss.longeron_modulus * ssf.longeron.thermal_expansion * truss.longeron_spacing
+                * truss.longeron_area * math.cos(truss.cant_angle) * result.max_temperature_drop / 4)
+    assert_allclose(result.thermal_moment, expected, rtol=1e-12)
+    parallel = parallel_member_temperature_difference(ssf)
+    assert_allclose(result.parallel_member_moment / result.thermal_moment, parallel / result.max_temperature_drop,
+                    rtol=1e-12)
+
+
+def test_worst_section_has_the_largest_drop(result):
+    assert result.worst.temperature_drop >= np.max(result.profile_drop) * (1 - 1e-9)
+    assert result.max_temperature_drop == pytest.approx(result.worst.temperature_drop)
+
+
+def test_verdict_is_computed_from_the_threshold(ssf, result):
+    assert result.can_drive_vibrations is False
+    assert result.conclusion.startswith("cross-member shadowing cannot drive")
+    strict = shadowed_segment_temperature(result.history, significance=0.5 * result.moment_ratio)
+    assert strict.can_drive_vibrations is True and strict.conclusion.startswith("cross-member shadowing can drive")
+
+
+def test_result_dict_and_plot(result):
+    data = result.to_dict()
+    for key in ("initial_temperature_k", "max_temperature_drop_k", "thermal_moment_n_m", "parallel_member_moment_n_m",
+                "moment_ratio", "conclusion", "periodic_mean_drop_k", "periodic_swing_k", "case"):
+        assert key in data
+    assert result.plot().get_ylabel() == "$T - T_0$ [mK]"
+
+
+def test_bad_options_are_refused(result):
+    with pytest.raises(InputError, match="sections = 1"):
+        shadowed_segment_temperature(result.history, sections=1)
+    with pytest.raises(InputError, match="significance = 2"):
+        shadowed_segment_temperature(result.history, significance=2)
