@@ -867,7 +867,7 @@ def flutter_points(batch: DesignBatch, *, reduction: BatchReduction | None = Non
            * batch["truss.flexural_stiffness"] / reduction.stiffness * reduction.slope_curvature_integral
            * np.cos(gamma) * np.sin(batch["solar_angle"]))
     eta_critical = 2.0 * batch["damping_ratio"] / kappa
-    with np.errstate(divide="ignore"):
+    with np.errstate(divide="ignore", over="ignore"):
         margin = np.where(eta > 0, eta_critical / np.where(eta > 0, eta, 1.0), np.inf)
     return BatchFlutter(np.array(shadow), temperature, tau, kappa, eta, eta_critical, margin, eta < eta_critical,
                         reduction)

@@ -1,0 +1,425 @@
+"""Chunked, resumable sweep execution, serial or on a Dask cluster, to Parquet or CSV.
+
+A run of a :class:`~thermovib.sweep.spec.SweepSpec` with output ``OUT`` works in the folder
+``OUT.parts/``:
+
+* ``manifest.json`` records the spec hash (:meth:`SweepSpec.digest`), the number of designs and
+  chunks, and the columns with their units;
+* ``part-NNNNNNNN.parquet`` holds chunk N, written atomically (temporary file, then rename)
+  the moment it is computed, so a part file that exists is complete.
+
+A run that is interrupted (Ctrl-C, kill -9, a lost worker) and started again with the same
+spec computes only the missing chunks; a folder with a different spec hash is refused. When
+every chunk is present the parts are streamed, in design order, into ``OUT`` (again through a
+temporary file) and the folder is removed. The result does not depend on the interruption,
+the chunk order or the number of workers: every chunk is a pure function of (spec, index).
+
+Memory is bounded by the chunk size: designs are generated per chunk, at most two chunks per
+worker are in flight, and the final file is assembled one part at a time.
+"""
+from __future__ import annotations
+
+import json
+import logging
+import math
+import os
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Iterator
+
+import numpy as np
+
+from thermovib.errors import InputError
+from thermovib.results import write_atomic
+from thermovib.sweep.batch import STATUSES, evaluate_designs
+from thermovib.sweep.spec import SweepSpec
+
+MANIFEST = "manifest.json"
+_PART = "part-{:08d}.parquet"
+
+
+def _pyarrow():
+    try:
+        import pyarrow
+        import pyarrow.csv  # noqa: F401
+        import pyarrow.parquet  # noqa: F401
+    except ImportError:
+        raise InputError("thermovib sweep needs pyarrow: pip install 'thermovib[sweep]'") from None
+    return pyarrow
+
+
+def columns(spec: SweepSpec) -> dict[str, dict[str, str]]:
+    """Every column of the sweep's table, in order, with its unit and description."""
+    return {**spec.input_columns(), **spec.output_columns(),
+            "status": {"unit": "", "description": f"one of {', '.join(STATUSES)}"},
+            "reason": {"unit": "", "description": "why the design is invalid or failed; empty if ok"}}
+
+
+def schema(spec: SweepSpec):
+    """The Arrow schema of the sweep's table: units in each field's metadata, the spec in the schema's."""
+    pa = _pyarrow()
+    fields = []
+    for name, meta in columns(spec).items():
+        if name == "design":
+            kind = pa.int64()
+        elif name in ("status", "reason"):
+            kind = pa.string()
+        elif name == "stable":
+            kind = pa.bool_()
+        else:
+            kind = pa.float64()
+        fields.append(pa.field(name, kind, metadata={"unit": meta["unit"], "description": meta["description"]}))
+    metadata = {"thermovib.spec_hash": spec.digest(), "thermovib.spec": json.dumps(spec.canonical(), sort_keys=True),
+                "thermovib.designs": str(spec.size)}
+    return pa.schema(fields, metadata=metadata)
+
+
+def compute_chunk(spec: SweepSpec, index: int):
+    """The table (pyarrow.Table) of chunk ``index``: inputs, outputs, status, reason per design.
+
+    A pure function of (spec, index): what a worker runs.
+    """
+    pa = _pyarrow()
+    start, stop = spec.chunk_range(index)
+    inputs = spec.inputs(start, stop)
+    batch = spec.batch(inputs)
+    results = evaluate_designs(batch, spec.outputs, modes=spec.modes)
+    target = schema(spec)
+    data = {}
+    for name in target.names:
+        if name in inputs:
+            data[name] = inputs[name]
+        elif name == "truss.axial_load":
+            data[name] = batch["truss.axial_load"]
+        else:
+            data[name] = results[name]
+    arrays = [pa.array(data[f.name], type=f.type) for f in target]
+    return pa.Table.from_arrays(arrays, schema=target)
+
+
+@dataclass(frozen=True)
+class SweepSummary:
+    """What a sweep run did.
+
+    Attributes
+    ----------
+    output : Path
+        The result file.
+    designs : int
+        Number of designs (rows).
+    statuses : dict of str to int
+        Designs per status.
+    chunks, chunks_computed : int
+        Chunks in the sweep, and how many this run computed (the rest were resumed).
+    elapsed : float
+        Wall time of this run [s].
+    spec_hash : str
+    """
+
+    output: Path
+    designs: int
+    statuses: dict[str, int]
+    chunks: int
+    chunks_computed: int
+    elapsed: float
+    spec_hash: str
+    case: dict[str, Any] = field(repr=False, default_factory=dict)
+
+    def to_dict(self) -> dict[str, Any]:
+        from thermovib.results import provenance
+
+        return {"output": str(self.output), "designs": self.designs, "statuses": self.statuses,
+                "chunks": self.chunks, "chunks_computed": self.chunks_computed,
+                "elapsed_s": self.elapsed, "designs_per_s": self.chunks_computed and self._rate(),
+                "spec_hash": self.spec_hash, **provenance(self.case)}
+
+    def _rate(self) -> float:
+        return self.designs * self.chunks_computed / max(self.chunks, 1) / max(self.elapsed, 1e-9)
+
+
+def parts_folder(output: Path) -> Path:
+    """The working folder of a run writing ``output``."""
+    return output.with_name(output.name + ".parts")
+
+
+def _manifest(spec: SweepSpec) -> dict[str, Any]:
+    from thermovib import __version__
+
+    return {"spec_hash": spec.digest(), "thermovib_version": __version__, "source": spec.source,
+            "designs": spec.size, "chunk_size": spec.chunk_size, "chunks": spec.chunks,
+            "columns": columns(spec)}
+
+
+def _existing_hash(output: Path, output_format: str) -> str | None:
+    """The spec hash recorded in a finished result file, or None if it has none."""
+    try:
+        if output_format == "parquet":
+            import pyarrow.parquet as pq
+
+            metadata = pq.read_schema(output).metadata or {}
+            value = metadata.get(b"thermovib.spec_hash")
+            return value.decode() if value else None
+        with open(output, encoding="utf-8") as stream:
+            for line in stream:
+                if not line.startswith("#"):
+                    return None
+                if line.startswith("# spec_hash: "):
+                    return line.split(":", 1)[1].strip()
+    except Exception:  # noqa: BLE001 - any unreadable file is "not ours"
+        return None
+    return None
+
+
+def prepare(spec: SweepSpec, output: Path, *, overwrite: bool = False) -> tuple[Path, list[int], bool]:
+    """Check ``output`` and its parts folder; return (folder, missing chunks, already done).
+
+    Raises InputError, before anything is written, if ``output`` or the folder belong to a
+    different sweep and ``overwrite`` is not set.
+    """
+    folder = parts_folder(output)
+    digest = spec.digest()
+    if output.is_dir():
+        raise InputError(f"--out = {str(output)!r}: is a folder; give a file name")
+    if output.exists() and not overwrite:
+        if _existing_hash(output, spec.format) == digest and not folder.exists():
+            return folder, [], True
+        raise InputError(f"--out = {str(output)!r}: exists and is not the result of this spec; "
+                         f"use --overwrite to replace it")
+    manifest_path = folder / MANIFEST
+    if folder.exists():
+        try:
+            recorded = json.loads(manifest_path.read_text(encoding="utf-8")).get("spec_hash")
+        except (OSError, ValueError):
+            recorded = None
+        if recorded != digest:
+            if not overwrite:
+                raise InputError(f"{folder}: holds parts of a different sweep (spec hash {str(recorded)[:12]}, this "
+                                 f"spec {digest[:12]}); use --overwrite to discard them")
+            _remove_folder(folder)
+    return folder, [], False
+
+
+def _remove_folder(folder: Path) -> None:
+    for child in folder.iterdir():
+        child.unlink()
+    folder.rmdir()
+
+
+def _missing(spec: SweepSpec, folder: Path) -> list[int]:
+    for stray in folder.glob(".*.tmp"):  # left by a killed run
+        stray.unlink(missing_ok=True)
+    return [index for index in range(spec.chunks) if not (folder / _PART.format(index)).exists()]
+
+
+def _write_part(table, path: Path) -> None:
+    import pyarrow.parquet as pq
+
+    temporary = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    try:
+        pq.write_table(table, temporary)
+        os.replace(temporary, path)
+    except BaseException:
+        temporary.unlink(missing_ok=True)
+        raise
+
+
+def run_sweep(spec: SweepSpec, output: str | Path | None = None, *, workers: int | None = None,
+              scheduler: str | None = None, progress: bool = True, overwrite: bool = False) -> SweepSummary:
+    """Run (or resume) a sweep and write one row per design to ``output``.
+
+    Parameters
+    ----------
+    spec : SweepSpec
+    output : str or Path, optional
+        Result file; default ``<spec name>.parquet`` (or ``.csv``) in the current folder.
+    workers : int, optional
+        Run the chunks on a local Dask cluster of this many worker processes.
+    scheduler : str, optional
+        Address of an existing Dask scheduler to run the chunks on (thermovib must be
+        installed on its workers; results travel back to this process, so no shared file
+        system is needed).
+    progress : bool, optional
+        Show a progress bar (tqdm, on stderr) with the rate and the remaining time.
+    overwrite : bool, optional
+        Replace an existing result or parts folder of a different spec.
+
+    Returns
+    -------
+    SweepSummary
+    """
+    _pyarrow()
+    started = time.perf_counter()
+    if workers is not None and scheduler is not None:
+        raise InputError("--workers and --scheduler: give at most one")
+    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int) or workers < 1):
+        raise InputError(f"--workers = {workers!r}: must be an integer >= 1")
+    if output is None:
+        output = Path(Path(spec.source).stem + "." + spec.format) if spec.source != "<spec>" else Path("sweep." + spec.format)
+    output = Path(output)
+    folder, _, done = prepare(spec, output, overwrite=overwrite)
+    if done:
+        return _summary(spec, output, 0, started)
+    if output.exists():
+        output.unlink()
+    folder.mkdir(parents=True, exist_ok=True)
+    if not (folder / MANIFEST).exists():
+        write_atomic(folder / MANIFEST, json.dumps(_manifest(spec), indent=2) + "\n")
+    missing = _missing(spec, folder)
+    bar = _progress_bar(spec, missing, progress)
+    try:
+        if workers is None and scheduler is None:
+            results: Iterator = ((index, compute_chunk(spec, index)) for index in missing)
+            _consume(results, spec, folder, bar)
+        else:
+            _run_dask(spec, missing, folder, bar, workers=workers, scheduler=scheduler)
+    finally:
+        bar.close()
+    _merge(spec, folder, output)
+    _remove_folder(folder)
+    return _summary(spec, output, len(missing), started)
+
+
+def _progress_bar(spec: SweepSpec, missing: list[int], enabled: bool):
+    """tqdm on stderr over all designs, starting at those already done (rate and ETA shown)."""
+    from tqdm import tqdm
+
+    remaining = sum(stop - start for start, stop in map(spec.chunk_range, missing))
+    return tqdm(total=spec.size, initial=spec.size - remaining, unit="design", unit_scale=True, file=sys.stderr,
+                disable=not enabled, dynamic_ncols=True, smoothing=0.05, desc="sweep")
+
+
+def _consume(results, spec: SweepSpec, folder: Path, bar) -> None:
+    for index, table in results:
+        _write_part(table, folder / _PART.format(index))
+        bar.update(table.num_rows)
+
+
+def _run_dask(spec: SweepSpec, missing: list[int], folder: Path, bar, *, workers: int | None,
+              scheduler: str | None) -> None:
+    try:
+        from dask.distributed import Client, LocalCluster, as_completed
+    except ImportError:
+        raise InputError("--workers / --scheduler need dask[distributed]: pip install 'thermovib[sweep]'") from None
+    cluster = None
+    if scheduler is not None:
+        try:
+            client = Client(scheduler, timeout="10s")
+        except (OSError, TimeoutError) as error:
+            raise InputError(f"--scheduler = {scheduler!r}: cannot connect ({error})") from None
+    else:
+        cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None,
+                               silence_logs=logging.ERROR)
+        client = Client(cluster)
+    try:
+        slots = 2 * max(len(client.scheduler_info().get("workers", {})), workers or 1)
+        pending = iter(missing)
+        spec_future = client.scatter(spec, broadcast=True)
+        futures = as_completed()
+        for index in _take(pending, slots):
+            futures.add(client.submit(_indexed_chunk, spec_future, index, pure=False))
+        for future in futures:
+            index, table = future.result()
+            future.release()
+            _write_part(table, folder / _PART.format(index))
+            bar.update(table.num_rows)
+            for following in _take(pending, 1):
+                futures.add(client.submit(_indexed_chunk, spec_future, following, pure=False))
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()
+
+
+def _take(iterator, count: int) -> list:
+    out = []
+    for _ in range(count):
+        try:
+            out.append(next(iterator))
+        except StopIteration:
+            break
+    return out
+
+
+def _indexed_chunk(spec: SweepSpec, index: int):
+    return index, compute_chunk(spec, index)
+
+
+def _merge(spec: SweepSpec, folder: Path, output: Path) -> None:
+    """Stream the parts, in design order, into ``output`` (atomically)."""
+    import pyarrow.parquet as pq
+
+    paths = [folder / _PART.format(index) for index in range(spec.chunks)]
+    missing = [p.name for p in paths if not p.exists()]
+    if missing:
+        raise InputError(f"{folder}: parts missing after the run: {', '.join(missing[:3])}")
+    target = schema(spec)
+    temporary = output.with_name(f".{output.name}.{os.getpid()}.tmp")
+    output.parent.mkdir(parents=True, exist_ok=True)
+    try:
+        if spec.format == "parquet":
+            with pq.ParquetWriter(temporary, target) as writer:
+                for path in paths:
+                    writer.write_table(pq.read_table(path, schema=target))
+        else:
+            _write_csv(spec, paths, target, temporary)
+        os.replace(temporary, output)
+    except BaseException:
+        temporary.unlink(missing_ok=True)
+        raise
+
+
+def _write_csv(spec: SweepSpec, paths, target, temporary: Path) -> None:
+    """CSV with '#' header lines: the thermovib version, the spec hash and every column's unit."""
+    import pyarrow.csv as pcsv
+    import pyarrow.parquet as pq
+
+    from thermovib import __version__
+
+    units = ", ".join(f"{name} [{meta['unit'] or '-'}]" for name, meta in columns(spec).items())
+    with open(temporary, "wb") as stream:
+        stream.write((f"# thermovib {__version__} sweep of {spec.source}\n"
+                      f"# spec_hash: {spec.digest()}\n# units: {units}\n").encode())
+        writer = None
+        for path in paths:
+            table = pq.read_table(path, schema=target)
+            if writer is None:
+                writer = pcsv.CSVWriter(stream, target, write_options=pcsv.WriteOptions(include_header=True))
+            writer.write_table(table)
+        if writer is not None:
+            writer.close()
+
+
+def _summary(spec: SweepSpec, output: Path, computed: int, started: float) -> SweepSummary:
+    import pyarrow.compute as pc
+
+    statuses = {status: 0 for status in STATUSES}
+    table = read_results(output, columns=["status"])
+    counts = pc.value_counts(table.column("status"))
+    for entry in counts.to_pylist():
+        statuses[entry["values"]] = entry["counts"]
+    return SweepSummary(output, table.num_rows, statuses, spec.chunks, computed, time.perf_counter() - started,
+                        spec.digest(), spec.base.to_dict())
+
+
+def read_results(path: str | Path, columns: list[str] | None = None):
+    """A sweep result file (Parquet or thermovib CSV) as a pyarrow.Table."""
+    pa = _pyarrow()
+    import pyarrow.csv as pcsv
+    import pyarrow.parquet as pq
+
+    path = Path(path)
+    if path.suffix.lower() == ".csv":
+        with open(path, "rb") as stream:
+            skip = 0
+            for line in stream:
+                if not line.startswith(b"#"):
+                    break
+                skip += 1
+        table = pcsv.read_csv(path, read_options=pcsv.ReadOptions(skip_rows=skip),
+                              convert_options=pcsv.ConvertOptions(strings_can_be_null=False,
+                                                                  column_types={"reason": pa.string(),
+                                                                                "status": pa.string()}))
+        return table.select(columns) if columns else table
+    return pq.read_table(path, columns=columns)

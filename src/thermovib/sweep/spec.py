@@ -1,0 +1,501 @@
+"""Sweep specifications (TOML) and lazy, deterministic design generation.
+
+A spec names a base case, the parameters to vary and the outputs wanted::
+
+    [sweep]
+    case = "ssf"                  # preset name, or a case file relative to the spec
+    outputs = ["flexural_hz", "torsional_hz", "flutter_margin"]   # default: all
+    modes = 3                     # frequencies per family for flexural_hz / torsional_hz
+    chunk_size = 20000            # designs per part file (and per Dask task)
+    format = "parquet"            # or "csv"
+    axial_load = "equilibrium"    # P = 2 b F_x per design; default "case" (P as given)
+
+    [analysis]                    # values of the analysis parameters not varied
+    solar_angle_deg = 30.0
+    damping_ratio = 0.002
+
+    [grid]                        # Cartesian product, last key fastest
+    "truss.length" = { start = 20.0, stop = 45.0, count = 11 }
+    "truss.cant_angle_deg" = { start = 0.0, stop = 20.0, step = 5.0 }
+    "blanket.tension_x" = [50.0, 75.92, 100.0]
+
+    [monte_carlo]                 # every grid point gets the same samples (common random numbers)
+    seed = 2026
+    samples = 100
+    "longeron.thermal_expansion" = { distribution = "normal", mean = 23.6e-6, std = 1.2e-6 }
+    "damping_ratio" = { distribution = "lognormal", median = 0.002, sigma = 0.5 }
+
+Parameter names are the dotted case-file keys (SI units, angles in degrees under ``*_deg``) and
+the analysis parameters ``solar_angle_deg`` and ``damping_ratio``. Unquoted dotted keys
+(``truss.length = {...}``) mean the same as quoted ones.
+
+Designs are numbered 0 .. size-1; design i is grid point i // samples with sample i % samples.
+Any range of designs is generated on its own (grid points by ``numpy.unravel_index``, random
+samples in fixed blocks of :data:`SAMPLE_BLOCK` from a stream seeded by (seed, parameter,
+block)), so memory is bounded by the range asked for and a design's values never depend on
+how a run was chunked, parallelised or interrupted.
+"""
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+import tomllib
+import zlib
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from thermovib.errors import InputError
+from thermovib.sweep.batch import OUTPUTS, PARAMETERS, DesignBatch, output_columns
+
+SAMPLE_BLOCK = 4096
+"""Monte Carlo samples drawn per random stream; fixed, so samples do not depend on chunking."""
+
+DEFAULT_CHUNK_SIZE = 20_000
+FORMATS = ("parquet", "csv")
+AXIAL_LOAD_MODES = ("case", "equilibrium")
+DISTRIBUTIONS = {
+    "uniform": ("low", "high"),
+    "normal": ("mean", "std"),
+    "lognormal": ("median", "sigma"),
+}
+"""Monte Carlo distributions and their parameters (lognormal: median e^mu and sigma of ln x)."""
+
+_SWEEP_KEYS = {"case", "outputs", "modes", "chunk_size", "format", "axial_load"}
+_TABLES = {"sweep", "analysis", "grid", "monte_carlo"}
+_RANGE_KEYS = {"start", "stop", "count", "step", "spacing", "values"}
+_MAX_MODES = 20
+
+
+def spec_parameters() -> dict[str, dict[str, Any]]:
+    """Spec parameter name -> {parameter (batch name), unit, scale to SI, description}."""
+    out = {}
+    for name, meta in PARAMETERS.items():
+        if meta["unit"] == "rad":
+            out[f"{name}_deg"] = {"parameter": name, "unit": "deg", "scale": math.pi / 180.0,
+                                  "description": meta["description"]}
+        else:
+            out[name] = {"parameter": name, "unit": meta["unit"], "scale": 1.0, "description": meta["description"]}
+    return out
+
+
+SPEC_PARAMETERS = spec_parameters()
+
+
+@dataclass(frozen=True)
+class GridAxis:
+    """One grid parameter: its spec name and values [spec units]."""
+
+    name: str
+    values: np.ndarray
+
+
+@dataclass(frozen=True)
+class RandomParameter:
+    """One Monte Carlo parameter: its spec name, distribution and the distribution's parameters."""
+
+    name: str
+    distribution: str
+    arguments: dict[str, float]
+
+    def draw(self, seed: int, block: int) -> np.ndarray:
+        """The SAMPLE_BLOCK samples of block ``block`` [spec units]."""
+        key = (zlib.crc32(self.name.encode()), block)
+        generator = np.random.Generator(np.random.PCG64(np.random.SeedSequence(seed, spawn_key=key)))
+        args = self.arguments
+        if self.distribution == "uniform":
+            return generator.uniform(args["low"], args["high"], SAMPLE_BLOCK)
+        if self.distribution == "normal":
+            return generator.normal(args["mean"], args["std"], SAMPLE_BLOCK)
+        return generator.lognormal(math.log(args["median"]), args["sigma"], SAMPLE_BLOCK)
+
+
+@dataclass(frozen=True)
+class SweepSpec:
+    """A parsed, validated sweep specification.
+
+    Attributes
+    ----------
+    base : SolarArray
+        The base case.
+    analysis : dict of str to float
+        Analysis parameters not varied, in SI units (``solar_angle`` [rad], ``damping_ratio``).
+    grid : tuple of GridAxis
+    random : tuple of RandomParameter
+    seed, samples : int
+        Monte Carlo seed and samples per grid point (samples = 1 without Monte Carlo).
+    outputs : tuple of str
+    modes : int
+    chunk_size : int
+    format : str
+    axial_load : str
+        "case" (P as given) or "equilibrium" (P = 2 b F_x of every design).
+    source : str
+        Where the spec came from.
+    """
+
+    base: Any
+    analysis: dict[str, float]
+    grid: tuple[GridAxis, ...]
+    random: tuple[RandomParameter, ...]
+    seed: int
+    samples: int
+    outputs: tuple[str, ...]
+    modes: int
+    chunk_size: int
+    format: str
+    axial_load: str
+    source: str = field(default="<spec>", compare=False)
+
+    @property
+    def grid_shape(self) -> tuple[int, ...]:
+        return tuple(axis.values.size for axis in self.grid)
+
+    @property
+    def size(self) -> int:
+        """Number of designs (grid points x samples)."""
+        return math.prod(self.grid_shape) * self.samples
+
+    @property
+    def chunks(self) -> int:
+        """Number of chunks of ``chunk_size`` designs."""
+        return -(-self.size // self.chunk_size)
+
+    def chunk_range(self, index: int) -> tuple[int, int]:
+        """First and one-past-last design of chunk ``index``."""
+        start = index * self.chunk_size
+        return start, min(start + self.chunk_size, self.size)
+
+    @property
+    def varied(self) -> tuple[str, ...]:
+        """Spec names of the varied parameters, grid first."""
+        return tuple(a.name for a in self.grid) + tuple(r.name for r in self.random)
+
+    def input_columns(self) -> dict[str, dict[str, str]]:
+        """Input column name -> {unit, description} written for every design."""
+        columns = {"design": {"unit": "", "description": "design number (grid point * samples + sample)"}}
+        for name in self.varied:
+            meta = SPEC_PARAMETERS[name]
+            columns[name] = {"unit": meta["unit"], "description": meta["description"]}
+        if self.axial_load == "equilibrium":
+            columns["truss.axial_load"] = {"unit": "N", "description": "central-truss axial load P = 2 b F_x (equilibrium)"}
+        return columns
+
+    def output_columns(self) -> dict[str, dict[str, str]]:
+        return output_columns(self.outputs, self.modes)
+
+    def inputs(self, start: int, stop: int) -> dict[str, np.ndarray]:
+        """Values of the varied parameters of designs start .. stop-1 [spec units]."""
+        if not 0 <= start <= stop <= self.size:
+            raise InputError(f"design range [{start}, {stop}): must lie in [0, {self.size}]")
+        design = np.arange(start, stop, dtype=np.int64)
+        values: dict[str, np.ndarray] = {"design": design}
+        point, sample = np.divmod(design, self.samples)
+        if self.grid:
+            for axis, index in zip(self.grid, np.unravel_index(point, self.grid_shape)):
+                values[axis.name] = axis.values[index]
+        if self.random:
+            blocks, offsets = np.divmod(sample, SAMPLE_BLOCK)
+            unique = np.unique(blocks)
+            for parameter in self.random:
+                drawn = np.stack([parameter.draw(self.seed, int(block)) for block in unique])
+                values[parameter.name] = drawn[np.searchsorted(unique, blocks), offsets]
+        return values
+
+    def batch(self, inputs: dict[str, np.ndarray]) -> DesignBatch:
+        """The designs of :meth:`inputs` in SI units."""
+        varied = {SPEC_PARAMETERS[name]["parameter"]: values * SPEC_PARAMETERS[name]["scale"]
+                  for name, values in inputs.items() if name != "design"}
+        if not varied:
+            varied = {"truss.length": np.full(len(inputs["design"]), self.base.truss.length)}
+        batch = DesignBatch.from_case(self.base, varied, **self.analysis)
+        if self.axial_load == "equilibrium":
+            batch.values["truss.axial_load"] = 2.0 * batch["blanket.width"] * batch["blanket.tension_x"]
+        return batch
+
+    def canonical(self) -> dict[str, Any]:
+        """Everything that determines the results, as plain data (hashed by :meth:`digest`)."""
+        from thermovib import __version__
+
+        return {
+            "thermovib_version": __version__,
+            "base": self.base.to_dict(),
+            "analysis": self.analysis,
+            "grid": [[axis.name, axis.values.tolist()] for axis in self.grid],
+            "monte_carlo": {"seed": self.seed, "samples": self.samples, "block": SAMPLE_BLOCK,
+                            "parameters": [[r.name, r.distribution, r.arguments] for r in self.random]},
+            "outputs": list(self.outputs),
+            "modes": self.modes,
+            "chunk_size": self.chunk_size,
+            "axial_load": self.axial_load,
+        }
+
+    def digest(self) -> str:
+        """SHA-256 of :meth:`canonical`: equal exactly when two specs give the same parts."""
+        text = json.dumps(self.canonical(), sort_keys=True, separators=(",", ":"))
+        return hashlib.sha256(text.encode()).hexdigest()
+
+
+# --------------------------------------------------------------------------------------------
+# Parsing
+# --------------------------------------------------------------------------------------------
+
+def _number(value, where: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise InputError(f"{where} = {value!r}: must be a number")
+    if not math.isfinite(value):
+        raise InputError(f"{where} = {value}: must be finite")
+    return float(value)
+
+
+def _integer(value, where: str, minimum: int) -> int:
+    if isinstance(value, bool) or not isinstance(value, int):
+        raise InputError(f"{where} = {value!r}: must be an integer >= {minimum}")
+    if value < minimum:
+        raise InputError(f"{where} = {value}: must be an integer >= {minimum}")
+    return value
+
+
+def _flatten(table: dict[str, Any], where: str, leaf_keys: set[str], control: set[str]) -> dict[str, Any]:
+    """Parameter name -> definition; unquoted dotted keys (nested tables of a section) flattened."""
+    out: dict[str, Any] = {}
+    for key, value in table.items():
+        if key in control:
+            continue
+        if isinstance(value, dict) and not (set(value) & leaf_keys) and value and key in _SECTION_NAMES:
+            for inner, definition in _flatten(value, f"{where}.{key}", leaf_keys, set()).items():
+                out[f"{key}.{inner}"] = definition
+        else:
+            out[key] = value
+    return out
+
+
+_SECTION_NAMES = {name.split(".")[0] for name in SPEC_PARAMETERS if "." in name}
+
+
+def _check_parameter(name: str, where: str) -> None:
+    if name not in SPEC_PARAMETERS:
+        hint = f" (angles are given in degrees: {name}_deg)" if f"{name}_deg" in SPEC_PARAMETERS else ""
+        raise InputError(f"{where}.{name}: unknown parameter{hint}; allowed: {', '.join(SPEC_PARAMETERS)}")
+
+
+def _grid_axis(name: str, definition, where: str) -> GridAxis:
+    key = f"{where}.{name}"
+    if isinstance(definition, list):
+        definition = {"values": definition}
+    if not isinstance(definition, dict):
+        raise InputError(f"{key} = {definition!r}: must be a list of values or a table "
+                         f"{{start, stop, count}} or {{start, stop, step}}")
+    for option in definition:
+        if option not in _RANGE_KEYS:
+            raise InputError(f"{key}.{option}: unknown key; allowed: {', '.join(sorted(_RANGE_KEYS))}")
+    if "values" in definition:
+        if set(definition) - {"values"}:
+            raise InputError(f"{key}: give either values or start/stop/count|step, not both")
+        values = definition["values"]
+        if not isinstance(values, list) or not values:
+            raise InputError(f"{key}.values = {values!r}: must be a non-empty list of numbers")
+        return GridAxis(name, np.array([_number(v, f"{key}.values") for v in values]))
+    for required in ("start", "stop"):
+        if required not in definition:
+            raise InputError(f"{key}.{required}: missing (a range needs start, stop and count or step)")
+    start, stop = _number(definition["start"], f"{key}.start"), _number(definition["stop"], f"{key}.stop")
+    spacing = definition.get("spacing", "linear")
+    if spacing not in ("linear", "log"):
+        raise InputError(f"{key}.spacing = {spacing!r}: must be 'linear' or 'log'")
+    if ("count" in definition) == ("step" in definition):
+        raise InputError(f"{key}: give exactly one of count and step")
+    if "count" in definition:
+        count = _integer(definition["count"], f"{key}.count", 1)
+        if count == 1 and start != stop:
+            raise InputError(f"{key}.count = 1: needs start = stop (use a list for one value)")
+        if spacing == "log":
+            if start <= 0 or stop <= 0:
+                raise InputError(f"{key}: a log range needs start and stop > 0")
+            return GridAxis(name, np.geomspace(start, stop, count))
+        return GridAxis(name, np.linspace(start, stop, count))
+    if spacing == "log":
+        raise InputError(f"{key}.spacing = 'log': needs count, not step")
+    step = _number(definition["step"], f"{key}.step")
+    if step == 0 or (stop - start) * step < 0:
+        raise InputError(f"{key}.step = {step:g}: must be non-zero and lead from start = {start:g} to stop = {stop:g}")
+    count = int(math.floor((stop - start) / step * (1 + 1e-12) + 1e-9)) + 1
+    if count > 10**9:
+        raise InputError(f"{key}: {count} values; at most 1e9 per grid parameter")
+    return GridAxis(name, start + step * np.arange(count))
+
+
+def _random_parameter(name: str, definition, where: str) -> RandomParameter:
+    key = f"{where}.{name}"
+    if not isinstance(definition, dict) or "distribution" not in definition:
+        raise InputError(f"{key}: must be a table with distribution = "
+                         f"{' | '.join(repr(d) for d in DISTRIBUTIONS)} and its parameters")
+    distribution = definition["distribution"]
+    if distribution not in DISTRIBUTIONS:
+        raise InputError(f"{key}.distribution = {distribution!r}: must be one of {', '.join(DISTRIBUTIONS)}")
+    names = DISTRIBUTIONS[distribution]
+    for option in definition:
+        if option != "distribution" and option not in names:
+            raise InputError(f"{key}.{option}: unknown key for a {distribution} distribution; allowed: {', '.join(names)}")
+    arguments = {}
+    for option in names:
+        if option not in definition:
+            raise InputError(f"{key}.{option}: missing (a {distribution} distribution needs {' and '.join(names)})")
+        arguments[option] = _number(definition[option], f"{key}.{option}")
+    if distribution == "uniform" and not arguments["low"] < arguments["high"]:
+        raise InputError(f"{key}: low = {arguments['low']:g} must be < high = {arguments['high']:g}")
+    if distribution == "normal" and not arguments["std"] > 0:
+        raise InputError(f"{key}.std = {arguments['std']:g}: must be > 0")
+    if distribution == "lognormal":
+        if not arguments["median"] > 0:
+            raise InputError(f"{key}.median = {arguments['median']:g}: must be > 0")
+        if not arguments["sigma"] > 0:
+            raise InputError(f"{key}.sigma = {arguments['sigma']:g}: must be > 0")
+    return RandomParameter(name, distribution, arguments)
+
+
+def spec_from_mapping(data: dict[str, Any], source: str = "<spec>", *, base_dir: Path | None = None,
+                      case: str | None = None) -> SweepSpec:
+    """Build a :class:`SweepSpec` from parsed TOML data, refusing anything malformed.
+
+    Parameters
+    ----------
+    data : dict
+        The parsed spec.
+    source : str
+        Name used in error messages.
+    base_dir : Path, optional
+        Folder that a relative case-file path in ``sweep.case`` is relative to.
+    case : str, optional
+        Base case overriding ``sweep.case`` (a preset name or a path).
+    """
+    from thermovib.cases import load_case
+
+    for table in data:
+        if table not in _TABLES:
+            raise InputError(f"{source}: [{table}]: unknown table; allowed: {', '.join(sorted(_TABLES))}")
+        if not isinstance(data[table], dict):
+            raise InputError(f"{source}: {table}: must be a table")
+    sweep = data.get("sweep", {})
+    for key in sweep:
+        if key not in _SWEEP_KEYS:
+            raise InputError(f"{source}: sweep.{key}: unknown key; allowed: {', '.join(sorted(_SWEEP_KEYS))}")
+    try:
+        return _parse(data, sweep, source, base_dir, case, load_case)
+    except InputError as error:
+        message = str(error)
+        raise InputError(message if message.startswith(source) else f"{source}: {message}") from None
+
+
+def _parse(data, sweep, source, base_dir, case, load_case) -> SweepSpec:
+    case_name = case if case is not None else sweep.get("case", "ssf")
+    if not isinstance(case_name, str):
+        raise InputError(f"sweep.case = {case_name!r}: must be a preset name or a case-file path")
+    from thermovib.cases import preset_names
+
+    if case is None and case_name not in preset_names() and base_dir is not None and not Path(case_name).is_absolute():
+        case_name = str(base_dir / case_name)
+    base = load_case(case_name)
+
+    outputs = sweep.get("outputs", list(OUTPUTS))
+    if not isinstance(outputs, list) or not outputs or not all(isinstance(o, str) for o in outputs):
+        raise InputError(f"sweep.outputs = {outputs!r}: must be a non-empty list of names from {', '.join(OUTPUTS)}")
+    for name in outputs:
+        if name not in OUTPUTS:
+            raise InputError(f"sweep.outputs: {name!r}: unknown output; allowed: {', '.join(OUTPUTS)}")
+    if len(set(outputs)) != len(outputs):
+        raise InputError(f"sweep.outputs = {outputs!r}: lists an output twice")
+    modes = _integer(sweep.get("modes", 1), "sweep.modes", 1)
+    if modes > _MAX_MODES:
+        raise InputError(f"sweep.modes = {modes}: must be <= {_MAX_MODES}")
+    chunk_size = _integer(sweep.get("chunk_size", DEFAULT_CHUNK_SIZE), "sweep.chunk_size", 1)
+    output_format = sweep.get("format", "parquet")
+    if output_format not in FORMATS:
+        raise InputError(f"sweep.format = {output_format!r}: must be one of {', '.join(FORMATS)}")
+    axial_load = sweep.get("axial_load", "case")
+    if axial_load not in AXIAL_LOAD_MODES:
+        raise InputError(f"sweep.axial_load = {axial_load!r}: must be 'case' (P as given) or "
+                         f"'equilibrium' (P = 2 b F_x of every design)")
+
+    grid_table = data.get("grid", {})
+    grid = []
+    for name, definition in _flatten(grid_table, "grid", _RANGE_KEYS, set()).items():
+        _check_parameter(name, "grid")
+        grid.append(_grid_axis(name, definition, "grid"))
+
+    monte_carlo = data.get("monte_carlo", {})
+    parameters = _flatten(monte_carlo, "monte_carlo", {"distribution"}, {"seed", "samples"})
+    random = []
+    for name, definition in parameters.items():
+        _check_parameter(name, "monte_carlo")
+        random.append(_random_parameter(name, definition, "monte_carlo"))
+    if random:
+        if "seed" not in monte_carlo:
+            raise InputError("monte_carlo.seed: missing (an integer >= 0 makes the samples reproducible)")
+        if "samples" not in monte_carlo:
+            raise InputError("monte_carlo.samples: missing (samples per grid point, an integer >= 1)")
+        seed = _integer(monte_carlo["seed"], "monte_carlo.seed", 0)
+        samples = _integer(monte_carlo["samples"], "monte_carlo.samples", 1)
+    else:
+        for key in ("seed", "samples"):
+            if key in monte_carlo:
+                raise InputError(f"monte_carlo.{key}: given without any random parameter")
+        seed, samples = 0, 1
+    names = [axis.name for axis in grid] + [r.name for r in random]
+    for name in names:
+        if names.count(name) > 1:
+            raise InputError(f"{name}: varied twice (in [grid] and [monte_carlo]); vary it in one place")
+    if axial_load == "equilibrium" and "truss.axial_load" in names:
+        raise InputError("truss.axial_load: cannot be varied with sweep.axial_load = 'equilibrium' (P = 2 b F_x)")
+
+    analysis_table = data.get("analysis", {})
+    analysis = {}
+    for key, value in analysis_table.items():
+        if key not in ("solar_angle_deg", "damping_ratio"):
+            raise InputError(f"analysis.{key}: unknown key; allowed: damping_ratio, solar_angle_deg")
+        if key in names:
+            raise InputError(f"analysis.{key}: also varied; give it in one place")
+        meta = SPEC_PARAMETERS[key]
+        analysis[meta["parameter"]] = _number(value, f"analysis.{key}") * meta["scale"]
+    flutter = [o for o in outputs if o not in ("shadow_factor", "flexural_hz", "torsional_hz")]
+    if flutter:
+        for key in ("solar_angle_deg", "damping_ratio"):
+            if key not in names and SPEC_PARAMETERS[key]["parameter"] not in analysis:
+                raise InputError(f"analysis.{key}: missing (needed for the outputs {', '.join(flutter)})")
+
+    spec = SweepSpec(base=base, analysis=analysis, grid=tuple(grid), random=tuple(random), seed=seed,
+                     samples=samples, outputs=tuple(outputs), modes=modes, chunk_size=chunk_size,
+                     format=output_format, axial_load=axial_load)
+    if spec.size > 2**53:
+        raise InputError(f"sweep: {spec.size:.3g} designs; at most 2^53")
+    return spec
+
+
+def load_spec(path: str | Path, *, case: str | None = None) -> SweepSpec:
+    """Read and validate a sweep spec TOML file.
+
+    Parameters
+    ----------
+    path : str or Path
+        The spec file.
+    case : str, optional
+        Base case (preset name or case-file path) overriding the spec's ``sweep.case``.
+
+    Returns
+    -------
+    SweepSpec
+    """
+    path = Path(path)
+    if not path.is_file():
+        raise InputError(f"spec = {str(path)!r}: no such file")
+    try:
+        data = tomllib.loads(path.read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError) as error:
+        raise InputError(f"spec = {str(path)!r}: cannot be read ({error})") from None
+    except tomllib.TOMLDecodeError as error:
+        raise InputError(f"{path}: malformed TOML: {error}") from None
+    spec = spec_from_mapping(data, str(path), base_dir=path.parent, case=case)
+    return SweepSpec(**{**spec.__dict__, "source": str(path)})
