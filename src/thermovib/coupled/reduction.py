@@ -154,10 +154,10 @@ def _check_admissible(truss_shape: ShapeFunction, blanket_shape: ShapeFunction, 
     tip = float(_evaluate(truss_shape, np.float64(length), 0, "N_b"))
     if not math.isclose(tip, 1.0, rel_tol=_ADMISSIBILITY_TOLERANCE):
         raise InputError(f"shape N_b(L) = {tip:.6g}: must be 1 (U(t) is the tip deflection, Eq. 30)")
-    # Derivatives are compared with the tip value over the length they have to vary over.
+    # Values are compared with the tip value 1, the base slope with 1 / L (its scale over the truss).
     conditions = (
         ("N_b(0)", float(_evaluate(truss_shape, np.float64(0.0), 0, "N_b")), 1.0),
-        ("N_b'(0)", float(_evaluate(truss_shape, np.float64(0.0), 1, "N_b")) * length, 1.0),
+        ("N_b'(0)", float(_evaluate(truss_shape, np.float64(0.0), 1, "N_b")), 1.0 / length),
         ("N_sb(0)", float(_evaluate(blanket_shape, np.float64(0.0), 0, "N_sb")), 1.0),
         ("N_sb(L) - N_b(L)", float(_evaluate(blanket_shape, np.float64(length), 0, "N_sb")) - tip, 1.0),
     )

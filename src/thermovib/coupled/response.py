@@ -413,7 +413,7 @@ def _integrated(model, array, reduction, point, coupling, time, gamma, shad, sta
     omega0, damping = reduction.omega0, point.coefficients[1]
     stiffness, mass = reduction.stiffness, reduction.mass
     curvature_integral = float(np.sum(curvature_weights))
-    flux, shad_ = array.sun.flux, shad
+    flux = array.sun.flux
     moment_per_kelvin = thermal_moment(array, 1.0, gamma)
     # Scales for the absolute tolerances: displacement of the vibration excited at sunrise.
     displacement_scale = abs(coupling) * max(abs(curvature_integral), 1e-300) / (mass * omega0**3)
@@ -433,20 +433,20 @@ def _integrated(model, array, reduction, point, coupling, time, gamma, shad, sta
         initial = np.zeros(2 + 2 * n)
         thermal_scale = np.full(2 * n, 1.0 / omega0)
     else:
-        def force(front, difference):  # Eqs. (28, 31d)
+        def force(difference):  # Eqs. (28, 31d)
             return -moment_per_kelvin * np.dot(curvature_weights, difference)
 
         def thermal_rates(u, front, difference):
             normal_flux = flux * np.cos(theta - slope * u)  # Eq. (25)
-            front_rate, rear_rate = longeron_heating_rates(array, front, front - difference, normal_flux, shad_)
+            front_rate, rear_rate = longeron_heating_rates(array, front, front - difference, normal_flux, shad)
             return front_rate, front_rate - rear_rate  # Eq. (26)
 
         def rhs(_, y):
             u, v = y[0], y[1]
             front, difference = y[2:2 + n], y[2 + n:2 + 2 * n]
             front_q, difference_q = y[2 + 2 * n:2 + 3 * n], y[2 + 3 * n:]
-            uq = force(front_q, difference_q) / stiffness
-            return np.concatenate(([v, -damping * v - omega0**2 * u + force(front, difference) / mass],
+            uq = force(difference_q) / stiffness
+            return np.concatenate(([v, -damping * v - omega0**2 * u + force(difference) / mass],
                                    *thermal_rates(u, front, difference), *thermal_rates(uq, front_q, difference_q)))
 
         initial = np.concatenate(([0.0, 0.0], np.full(n, start), np.zeros(n), np.full(n, start), np.zeros(n)))
