@@ -14,7 +14,6 @@ whatever its amplitude); the elastic reading reproduces "4/20 ... about 1.8 s" a
 the first to the last T_q/20 frame that shows a shadow, and puts the longest-shadowed section
 near x = L; the total reading gives 6/20 and puts it at 0.43 L.
 """
-import math
 
 import numpy as np
 import pytest

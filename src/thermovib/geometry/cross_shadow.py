@@ -53,7 +53,7 @@ _TIMES = 400
 _MAX_SUBDIVISIONS = 30
 
 
-def _tip_root(function, low: float, high: float) -> float:
+def _root(function, low: float, high: float) -> float:
     return brentq(function, low, high, xtol=1e-13 * max(abs(high), 1.0), rtol=4 * np.finfo(float).eps, maxiter=200)
 
 
@@ -168,7 +168,7 @@ class CrossShadowHistory:
         difference = amplitude - level
         roots = []
         for index in np.nonzero(np.sign(difference[:-1]) * np.sign(difference[1:]) < 0)[0]:
-            roots.append(_tip_root(lambda position: float(self.amplitude_and_phase(position)[0]) - level,
+            roots.append(_root(lambda position: float(self.amplitude_and_phase(position)[0]) - level,
                                    x[index], x[index + 1]))
         return roots
 
@@ -184,7 +184,7 @@ class CrossShadowHistory:
         first = int(above[0])
         if first == 0:
             return 0.0
-        return _tip_root(lambda position: float(self.amplitude_and_phase(position)[0]) - low, x[first - 1], x[first])
+        return _root(lambda position: float(self.amplitude_and_phase(position)[0]) - low, x[first - 1], x[first])
 
     @property
     def longest_section_shadow(self) -> tuple[float, float | None]:
@@ -234,7 +234,7 @@ class CrossShadowHistory:
                 roots.append(left)
                 continue
             if f_left * f_right < 0:
-                roots.append(_tip_root(function, left, right))
+                roots.append(_root(function, left, right))
                 continue
             # Same sign: two roots can hide in the cell only if the slope bound allows it.
             if abs(f_left) + abs(f_right) > bound * (right - left) or depth >= _MAX_SUBDIVISIONS:

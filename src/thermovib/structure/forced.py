@@ -476,7 +476,9 @@ def _max_over_x(basis: TorsionalModalBasis, frequency: float, damping_ratio: flo
         lambda position: -float(np.abs(basis.elastic_phasor(position, frequency, damping_ratio))),
         bounds=(x[best - 1], x[best + 1]), method="bounded", options={"xatol": 1e-9 * basis.length},
     )
-    return max(-float(found.fun), float(values[best])), float(found.x if -found.fun >= values[best] else x[best])
+    if -found.fun >= values[best]:
+        return -float(found.fun), float(found.x)
+    return float(values[best]), float(x[best])
 
 
 def frequency_response(array: SolarArray, *, damping_ratio: float = 0.001, frequency_min: float | None = None,

@@ -240,7 +240,7 @@ def segment_temperature(array: SolarArray, shadow_intervals, period: float, *,
     shad = member_shadow_factor(array) if shadow_factor is None else _check_shadow_factor(shadow_factor)
     origin = intervals[0][0] if intervals else 0.0
     relative = tuple((start - origin, end - origin) for start, end in intervals)
-    segment, fine = _Segment(array, intervals, period, shad), None
+    segment = _Segment(array, intervals, period, shad)
     first_end, (first_time, first_deviation) = segment.period_map(0.0, _RTOL, dense=True)
     fine_end, _ = segment.period_map(0.0, _RTOL / 100)
     drop_scale = max(abs(first_end), float(np.max(np.abs(first_deviation))))
