@@ -107,12 +107,22 @@ class FiniteElementModel:
 
     def omegas(self) -> np.ndarray:
         """All discrete natural frequencies [rad/s], increasing (negative omega^2 -> nan)."""
-        squared = scipy.linalg.eigh(self.stiffness, self.mass, eigvals_only=True)
+        squared = self._squared()
         return np.sqrt(np.where(squared >= 0, squared, np.nan))
 
     def count_below(self, omega: float) -> int:
-        """Number of discrete eigenvalues strictly below omega (by Sylvester's law of inertia)."""
-        return int(np.sum(np.linalg.eigvalsh(self.stiffness - omega * omega * self.mass) < 0))
+        """Number of discrete eigenvalues strictly below omega.
+
+        From the generalised eigenvalues rather than the inertia of K - omega^2 M: with very weak
+        blankets (the adversarial tests) the string rows of K - omega^2 M are ~1e-12 of the
+        truss rows, below the absolute rounding of a standard symmetric eigensolver.
+        """
+        return int(np.sum(self._squared() < omega * omega))
+
+    def _squared(self) -> np.ndarray:
+        if not hasattr(self, "_cache"):
+            object.__setattr__(self, "_cache", scipy.linalg.eigh(self.stiffness, self.mass, eigvals_only=True))
+        return self._cache
 
     def modes(self):
         """(omegas, eigenvectors) with each eigenvector scaled to a unit tip value."""

@@ -78,7 +78,10 @@ def _refine(count: CountFunction, characteristic: CharacteristicFunction, low: f
     else:
         root = brentq(characteristic, low, high, xtol=xtol * high, rtol=1e-15, maxiter=200)
     step = max(1e-8 * root, 2 * xtol * high)
-    if count(root - step) != n_low or count(root + step) != n_high:
+    # Probe inside the isolating interval: a neighbouring eigenvalue closer than the step would
+    # otherwise be counted too and fail the check for a perfectly isolated root.
+    below, above = max(root - step, 0.5 * (low + root)), min(root + step, 0.5 * (root + high))
+    if count(below) != n_low or count(above) != n_high:
         raise ConvergenceError(
             f"root {root:.12g} rad/s of the frequency equation is not the eigenvalue counted in "
             f"[{low:.12g}, {high:.12g}] rad/s (count check failed)"
