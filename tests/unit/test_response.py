@@ -204,7 +204,7 @@ def test_result_forms(stable_linear):
         ({"duration": 0.0}, "duration"),
         ({"duration": -5.0}, "duration"),
         ({"duration": math.inf}, "duration"),
-        ({"damping_ratio": 1.0}, r"damping_ratio = 1.0: must be in \(0, 1\)"),
+        ({"damping_ratio": 1.0}, r"damping_ratio = 1: must be in \(0, 1\)"),
         ({"damping_ratio": 0.0}, "damping_ratio"),
         ({"solar_angle": 90 * DEG}, "solar_angle"),
         ({"model": "quadratic"}, "model"),

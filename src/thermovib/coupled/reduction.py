@@ -263,6 +263,8 @@ def _reduce(array: SolarArray, shape, quadrature_order: int) -> SdofReduction:
         array.spreader_bar.mass * tip_value**2,
     )
     stiffness, mass = math.fsum(stiffness_terms), math.fsum(mass_terms)
+    for values in (nodes, weights, slope, curvature):  # shared through the cache: keep them immutable
+        values.flags.writeable = False
     if not stiffness > 0:
         raise InputError(f"shape: gives K = {stiffness:.6g} N/m of Eq. (31b): must be > 0")
     return SdofReduction(

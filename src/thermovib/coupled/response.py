@@ -255,7 +255,8 @@ class ThermalResponse:
 def _check_positive_duration(duration) -> float:
     if isinstance(duration, bool) or not isinstance(duration, (int, float)) \
             or not (math.isfinite(duration) and duration > 0):
-        raise InputError(f"duration = {duration!r} s: must be finite and > 0")
+        shown = f"{duration:g}" if isinstance(duration, (int, float)) else repr(duration)
+        raise InputError(f"duration = {shown} s: must be finite and > 0")
     return float(duration)
 
 

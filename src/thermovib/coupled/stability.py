@@ -50,7 +50,8 @@ def check_damping_ratio(damping_ratio) -> float:
     """``damping_ratio`` as a float after checking 0 < zeta < 1."""
     if isinstance(damping_ratio, bool) or not isinstance(damping_ratio, (int, float)) \
             or not (math.isfinite(damping_ratio) and 0 < damping_ratio < 1):
-        raise InputError(f"damping_ratio = {damping_ratio!r}: must be in (0, 1)")
+        shown = f"{damping_ratio:g}" if isinstance(damping_ratio, (int, float)) else repr(damping_ratio)
+        raise InputError(f"damping_ratio = {shown}: must be in (0, 1)")
     return float(damping_ratio)
 
 
