@@ -18,8 +18,9 @@ def register(subparsers) -> None:
     add_case_option(parser)
     add_json_option(parser)
     parser.add_argument("--theta-s-deg", type=float_list("--theta-s-deg"), default=list(FIG12_SOLAR_ANGLES_DEG),
-                        metavar="LIST", help="solar inclinations theta_s [deg], comma-separated; write --theta-s-deg=-10,0 for negative values "
-                                             "(default 5,10,20,...,80 as in Fig. 12)")
+                        metavar="LIST", help="solar inclinations theta_s [deg], comma-separated (default "
+                                             "5,10,20,...,80 as in Fig. 12); write --theta-s-deg=-10,0 for "
+                                             "negative values")
     parser.add_argument("--cant-deg", type=finite_float("--cant-deg"), default=0.0, metavar="G",
                         help="truss cant angle gamma in Eq. (28) [deg] (default 0 as in Fig. 12)")
     parser.add_argument("--damping", type=float_list("--damping"), default=list(FIG12_DAMPING_RATIOS),
