@@ -82,10 +82,14 @@ class DesignBatch:
         ``"damping_ratio"`` [-]), each of shape (size,).
     size : int
         Number of designs.
+    derived : tuple of str
+        Parameters computed from others (e.g. ``truss.axial_load`` = 2 b F_x); :func:`validate`
+        checks them last, so a design's reason names the input that was given.
     """
 
     values: dict[str, np.ndarray]
     size: int
+    derived: tuple[str, ...] = ()
 
     @classmethod
     def from_case(cls, base: SolarArray, varied: Mapping[str, Any] | None = None, *,
@@ -141,7 +145,7 @@ class DesignBatch:
         """The designs at ``index`` (integer array, slice or boolean mask)."""
         values = {name: array[index] for name, array in self.values.items()}
         size = len(next(iter(values.values())))
-        return DesignBatch(values, size)
+        return DesignBatch(values, size, self.derived)
 
 
 def validate(batch: DesignBatch) -> np.ndarray:
@@ -157,7 +161,9 @@ def validate(batch: DesignBatch) -> np.ndarray:
         for index in np.flatnonzero(bad & (reasons == None)):  # noqa: E711 - elementwise
             reasons[index] = message(index)
 
-    for name, meta in PARAMETERS.items():
+    order = [name for name in PARAMETERS if name not in batch.derived] + list(batch.derived)
+    for name in order:
+        meta = PARAMETERS[name]
         if name not in batch.values:
             continue
         values = batch.values[name]

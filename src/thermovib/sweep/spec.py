@@ -213,7 +213,8 @@ class SweepSpec:
             varied = {"truss.length": np.full(len(inputs["design"]), self.base.truss.length)}
         batch = DesignBatch.from_case(self.base, varied, **self.analysis)
         if self.axial_load == "equilibrium":
-            batch.values["truss.axial_load"] = 2.0 * batch["blanket.width"] * batch["blanket.tension_x"]
+            values = {**batch.values, "truss.axial_load": 2.0 * batch["blanket.width"] * batch["blanket.tension_x"]}
+            batch = DesignBatch(values, batch.size, derived=("truss.axial_load",))
         return batch
 
     def canonical(self) -> dict[str, Any]:

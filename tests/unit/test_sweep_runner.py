@@ -1,0 +1,245 @@
+"""Sweep runs: results, output formats, resumption after Ctrl-C and kill -9, and Dask."""
+import json
+import multiprocessing
+import os
+import signal
+import subprocess
+import sys
+import time
+import tomllib
+from pathlib import Path
+
+import numpy as np
+import pyarrow.parquet as pq
+import pytest
+from numpy.testing import assert_array_equal
+
+from thermovib.errors import InputError
+from thermovib.sweep import runner
+from thermovib.sweep.batch import evaluate_designs
+from thermovib.sweep.runner import parts_folder, read_results, run_sweep
+from thermovib.sweep.spec import load_spec, spec_from_mapping
+
+SMALL = """
+[sweep]
+modes = 2
+chunk_size = 37
+axial_load = "equilibrium"
+[analysis]
+solar_angle_deg = 60.0
+[grid]
+"truss.length" = { start = 20.0, stop = 40.0, count = 5 }
+"blanket.tension_x" = [-5.0, 60.0, 90.0]
+[monte_carlo]
+seed = 3
+samples = 20
+"damping_ratio" = { distribution = "lognormal", median = 0.002, sigma = 0.5 }
+"longeron.thermal_expansion" = { distribution = "normal", mean = 23.6e-6, std = 1.2e-6 }
+"""
+
+
+def assert_same_results(path, reference):
+    """Same schema (units, spec hash), same values (NaN where NaN), and the same bytes on disk."""
+    left, right = pq.read_table(path), pq.read_table(reference)
+    assert left.schema.equals(right.schema, check_metadata=True)
+    for name in left.column_names:
+        a, b = left.column(name).to_numpy(zero_copy_only=False), right.column(name).to_numpy(zero_copy_only=False)
+        assert_array_equal(a, b)  # NaN (invalid or failed designs) compares equal to NaN
+    assert Path(path).read_bytes() == Path(reference).read_bytes()
+
+
+def small_spec(text=SMALL):
+    return spec_from_mapping(tomllib.loads(text), "small.toml")
+
+
+def test_rows_equal_the_batch_engine_with_units_and_statuses(tmp_path):
+    spec = small_spec()
+    summary = run_sweep(spec, tmp_path / "out.parquet", progress=False)
+    table = read_results(tmp_path / "out.parquet")
+    assert table.num_rows == spec.size == 300 and summary.designs == 300
+    assert_array_equal(table.column("design").to_numpy(), np.arange(300))
+    expected = evaluate_designs(spec.batch(spec.inputs(0, spec.size)), spec.outputs, modes=2)
+    for name in spec.output_columns():
+        assert_array_equal(table.column(name).to_numpy(zero_copy_only=False), expected[name])
+    assert table.column("status").to_pylist() == list(expected["status"])
+    # The negative tension makes 100 designs invalid, with the reason, not a crash or a bare NaN.
+    assert summary.statuses == {"ok": 200, "invalid": 100, "failed": 0}
+    reasons = set(table.filter(table.column("status").to_numpy(zero_copy_only=False) == "invalid")
+                  .column("reason").to_pylist())
+    assert reasons == {"blanket.tension_x = -5 N/m: must be > 0"}
+    units = {field.name: field.metadata[b"unit"].decode() for field in table.schema}
+    assert units["truss.length"] == "m" and units["flexural_1_hz"] == "Hz" and units["truss.axial_load"] == "N"
+    assert table.schema.metadata[b"thermovib.spec_hash"].decode() == spec.digest()
+    assert not parts_folder(tmp_path / "out.parquet").exists()
+
+
+def test_csv_carries_units_and_the_same_values(tmp_path):
+    spec = small_spec()
+    run_sweep(spec, tmp_path / "out.parquet", progress=False)
+    csv_spec = small_spec(SMALL.replace("[sweep]", '[sweep]\nformat = "csv"'))
+    run_sweep(csv_spec, tmp_path / "out.csv", progress=False)
+    header = (tmp_path / "out.csv").read_text().splitlines()[:4]
+    assert header[1] == f"# spec_hash: {spec.digest()}"
+    assert "truss.length [m]" in header[2] and "flexural_1_hz [Hz]" in header[2]
+    assert header[3].startswith('"design","truss.length"')
+    parquet, csv = read_results(tmp_path / "out.parquet"), read_results(tmp_path / "out.csv")
+    for name in parquet.column_names:
+        left = parquet.column(name).to_numpy(zero_copy_only=False)
+        right = csv.column(name).to_numpy(zero_copy_only=False)
+        if left.dtype.kind == "f":
+            np.testing.assert_allclose(right, left, rtol=1e-15, equal_nan=True)
+        else:
+            assert_array_equal(right, left)
+
+
+def test_a_finished_run_is_not_recomputed_and_a_different_one_is_refused(tmp_path):
+    out = tmp_path / "out.parquet"
+    spec = small_spec()
+    run_sweep(spec, out, progress=False)
+    stamp = out.stat().st_mtime_ns
+    again = run_sweep(spec, out, progress=False)
+    assert again.chunks_computed == 0 and out.stat().st_mtime_ns == stamp and again.designs == 300
+    other = small_spec(SMALL.replace("seed = 3", "seed = 4"))
+    with pytest.raises(InputError, match="exists and is not the result of this spec; use --overwrite"):
+        run_sweep(other, out, progress=False)
+    assert out.stat().st_mtime_ns == stamp
+    assert run_sweep(other, out, progress=False, overwrite=True).chunks_computed == other.chunks
+
+
+def test_parts_of_a_different_spec_are_refused(tmp_path):
+    out = tmp_path / "out.parquet"
+    folder = parts_folder(out)
+    folder.mkdir()
+    (folder / "manifest.json").write_text(json.dumps({"spec_hash": "0" * 64}))
+    with pytest.raises(InputError, match="holds parts of a different sweep"):
+        run_sweep(small_spec(), out, progress=False)
+    assert not out.exists()
+    run_sweep(small_spec(), out, progress=False, overwrite=True)
+    assert out.exists() and not folder.exists()
+
+
+def test_interrupted_run_resumes_to_the_same_table(tmp_path, monkeypatch):
+    spec = small_spec()
+    reference = tmp_path / "reference.parquet"
+    run_sweep(spec, reference, progress=False)
+    calls = {"count": 0}
+    original = runner.compute_chunk
+
+    def interrupt_after_three(spec, index):
+        calls["count"] += 1
+        if calls["count"] > 3:
+            raise KeyboardInterrupt
+        return original(spec, index)
+
+    monkeypatch.setattr(runner, "compute_chunk", interrupt_after_three)
+    out = tmp_path / "out.parquet"
+    with pytest.raises(KeyboardInterrupt):
+        run_sweep(spec, out, progress=False)
+    monkeypatch.setattr(runner, "compute_chunk", original)
+    parts = sorted(p.name for p in parts_folder(out).iterdir())
+    assert parts == ["manifest.json", "part-00000000.parquet", "part-00000001.parquet", "part-00000002.parquet"]
+    assert not out.exists()
+    summary = run_sweep(spec, out, progress=False)
+    assert summary.chunks_computed == spec.chunks - 3
+    assert_same_results(out, reference)
+
+
+KILL_SPEC = """
+[sweep]
+modes = 2
+chunk_size = 2000
+[analysis]
+solar_angle_deg = 45.0
+damping_ratio = 0.002
+[grid]
+"truss.length" = { start = 20.0, stop = 45.0, count = 60 }
+[monte_carlo]
+seed = 11
+samples = 2000
+"blanket.tension_x" = { distribution = "uniform", low = 60.0, high = 90.0 }
+"""
+
+
+def _start(spec_path: Path, out: Path):
+    return subprocess.Popen([sys.executable, "-m", "thermovib", "sweep", str(spec_path), "--out", str(out)],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+
+
+def _wait_for_parts(out: Path, count: int, process, timeout: float = 60.0) -> None:
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        folder = parts_folder(out)
+        if folder.exists() and len(list(folder.glob("part-*.parquet"))) >= count:
+            return
+        if process.poll() is not None:
+            pytest.fail(f"sweep ended before it could be interrupted: {process.communicate()}")
+        time.sleep(0.02)
+    process.kill()
+    pytest.fail("no part files appeared")
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("how", ["kill -9", "Ctrl-C"])
+def test_a_killed_subprocess_resumes_to_the_same_table(tmp_path, how):
+    spec_path = tmp_path / "kill.toml"
+    spec_path.write_text(KILL_SPEC)
+    spec = load_spec(spec_path)
+    out = tmp_path / "out.parquet"
+    process = _start(spec_path, out)
+    _wait_for_parts(out, 2, process)
+    process.send_signal(signal.SIGKILL if how == "kill -9" else signal.SIGINT)
+    _, stderr = process.communicate(timeout=30)
+    if how == "kill -9":
+        assert process.returncode == -signal.SIGKILL
+    else:
+        assert process.returncode == 130 and stderr.strip().endswith("thermovib: interrupted")
+        assert "Traceback" not in stderr
+    assert not out.exists()
+    done = len(list(parts_folder(out).glob("part-*.parquet")))
+    assert 2 <= done < spec.chunks
+    summary = run_sweep(spec, out, progress=False)
+    assert summary.chunks_computed == spec.chunks - done
+    reference = tmp_path / "reference.parquet"
+    run_sweep(spec, reference, progress=False)
+    resumed = pq.read_table(out)
+    assert resumed.num_rows == spec.size
+    assert_array_equal(resumed.column("design").to_numpy(), np.arange(spec.size))
+    assert_same_results(out, reference)
+
+
+@pytest.fixture
+def no_leaked_processes():
+    yield
+    deadline = time.monotonic() + 10
+    while multiprocessing.active_children() and time.monotonic() < deadline:
+        time.sleep(0.1)
+    assert not multiprocessing.active_children()
+
+
+@pytest.mark.slow
+def test_dask_local_cluster_and_existing_scheduler_equal_the_serial_run(tmp_path, no_leaked_processes):
+    from dask.distributed import LocalCluster
+
+    spec = small_spec()
+    serial = tmp_path / "serial.parquet"
+    run_sweep(spec, serial, progress=False)
+    local = tmp_path / "local.parquet"
+    summary = run_sweep(spec, local, workers=2, progress=False)
+    assert summary.chunks_computed == spec.chunks
+    assert_same_results(local, serial)
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
+        remote = tmp_path / "remote.parquet"
+        run_sweep(spec, remote, scheduler=cluster.scheduler_address, progress=False)
+    assert_same_results(remote, serial)
+
+
+def test_bad_run_options(tmp_path):
+    spec = small_spec()
+    with pytest.raises(InputError, match="--workers = 0"):
+        run_sweep(spec, tmp_path / "out.parquet", workers=0)
+    with pytest.raises(InputError, match="give at most one"):
+        run_sweep(spec, tmp_path / "out.parquet", workers=2, scheduler="tcp://127.0.0.1:1")
+    (tmp_path / "folder").mkdir()
+    with pytest.raises(InputError, match="is a folder"):
+        run_sweep(spec, tmp_path / "folder")
+    assert sorted(os.listdir(tmp_path)) == ["folder"]
