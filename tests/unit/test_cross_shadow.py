@@ -83,6 +83,8 @@ def test_summary_keys_and_consistency(history):
         assert key in data
     assert data["peak_shadowed_length_fraction"] <= data["max_shadowed_length_fraction"] * (1 + 1e-9)
     assert data["tip_shadow_s"] <= data["longest_section_shadow_s"]
+    assert data["sections"][-1]["longest_shadow_s"] == pytest.approx(data["tip_shadow_s"])
+    assert all(s["longest_shadow_s"] <= s["shadow_per_period_s"] <= 2 * s["longest_shadow_s"] for s in data["sections"])
     assert data["shadow_presence_s"] >= data["longest_section_shadow_s"]
     # max over time is at least the best of a fine time sample.
     times = np.linspace(0, history.period, 97)

@@ -384,9 +384,17 @@ class CrossShadowHistory:
         from thermovib.results import provenance
 
         frames = self.frames
+        x = np.linspace(0.0, self.length, 33)
+        amplitude, phase = self.amplitude_and_phase(x)
+        longest, total = self.section_shadow_durations(x)
         return {
             **self.summary(),
             **self.frame_summary(frames),
+            "sections": [
+                {"x_over_l": xi / self.length, "amplitude_deg": math.degrees(a), "phase_deg": math.degrees(p),
+                 "longest_shadow_s": d, "shadow_per_period_s": t}
+                for xi, a, p, d, t in zip(x, amplitude, phase, longest, total)
+            ],
             "frames": [
                 {"index": frame["index"], "time_s": frame["time"], "time_over_period": frame["time"] / self.period,
                  "intervals_x_over_l": [[a / self.length, b / self.length] for a, b in frame["intervals"]]}
