@@ -156,10 +156,14 @@ def validate(batch: DesignBatch) -> np.ndarray:
     width, axial load below the Euler buckling load (Eq. 14), sun radius below its distance.
     """
     reasons = np.full(batch.size, None, dtype=object)
+    unflagged = np.ones(batch.size, dtype=bool)
 
     def flag(bad: np.ndarray, message: Callable[[int], str]) -> None:
-        for index in np.flatnonzero(bad & (reasons == None)):  # noqa: E711 - elementwise
-            reasons[index] = message(index)
+        first = bad & unflagged  # only the first reason of a design is kept
+        if first.any():
+            for index in np.flatnonzero(first):
+                reasons[index] = message(index)
+            unflagged[first] = False
 
     order = [name for name in PARAMETERS if name not in batch.derived] + list(batch.derived)
     for name in order:

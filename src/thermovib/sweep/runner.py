@@ -316,16 +316,20 @@ def _run_dask(spec: SweepSpec, missing: list[int], folder: Path, bar, *, workers
         slots = 2 * max(len(client.scheduler_info().get("workers", {})), workers or 1)
         pending = iter(missing)
         spec_future = client.scatter(spec, broadcast=True)
+        # Workers of a local cluster share this file system and write their parts themselves;
+        # those of a remote cluster send the tables back.
+        target = str(folder) if cluster is not None else None
         futures = as_completed()
         for index in _take(pending, slots):
-            futures.add(client.submit(_indexed_chunk, spec_future, index, pure=False))
+            futures.add(client.submit(_indexed_chunk, spec_future, index, target, pure=False))
         for future in futures:
-            index, table = future.result()
+            index, rows, table = future.result()
             future.release()
-            _write_part(table, folder / _PART.format(index))
-            bar.update(table.num_rows)
+            if table is not None:
+                _write_part(table, folder / _PART.format(index))
+            bar.update(rows)
             for following in _take(pending, 1):
-                futures.add(client.submit(_indexed_chunk, spec_future, following, pure=False))
+                futures.add(client.submit(_indexed_chunk, spec_future, following, target, pure=False))
     finally:
         client.close()
         if cluster is not None:
@@ -342,8 +346,13 @@ def _take(iterator, count: int) -> list:
     return out
 
 
-def _indexed_chunk(spec: SweepSpec, index: int):
-    return index, compute_chunk(spec, index)
+def _indexed_chunk(spec: SweepSpec, index: int, folder: str | None):
+    """Run on a worker: chunk ``index``, written to ``folder`` if given, else returned."""
+    table = compute_chunk(spec, index)
+    if folder is None:
+        return index, table.num_rows, table
+    _write_part(table, Path(folder) / _PART.format(index))
+    return index, table.num_rows, None
 
 
 def _merge(spec: SweepSpec, folder: Path, output: Path) -> None:
