@@ -168,10 +168,13 @@ def test_reduction_integrals_against_adaptive_quadrature(ssf):
 
 
 def test_reduction_quadrature_is_converged(ssf):
-    """16 Gauss nodes agree with 48 to rounding (K is a difference of terms, hence atol-like 1e-11)."""
+    """The a-priori node counts agree with 48 nodes to rounding (K is a difference of terms)."""
     batch = random_designs(ssf, 500, seed=9)
     omega = bm.flexural_frequencies(batch, 1)[:, 0]
     coarse, fine = bm.sdof_reduction(batch, omega), bm.sdof_reduction(batch, omega, nodes=48)
+    delta, epsilon2 = bm._wavenumbers(bm._flexural_parameters(batch), omega)
+    orders = bm._quadrature_order(np.maximum(delta, np.sqrt(epsilon2)) * batch["truss.length"])
+    assert len(set(orders)) > 1  # the sample exercises several node counts
     for name in ("stiffness", "mass", "slope_curvature_integral", "curvature_integral"):
         assert_allclose(getattr(coarse, name), getattr(fine, name), rtol=1e-11)
     # int N_b' N_b'' dx = N_b'(L)^2 / 2 because N_b'(0) = 0 (Eq. 30).
@@ -277,6 +280,8 @@ def test_evaluate_designs_refuses_bad_requests(ssf):
         bm.evaluate_designs(batch, ["frequency"])
     with pytest.raises(InputError, match="count = 0"):
         bm.flexural_frequencies(batch, 0)
+    with pytest.raises(InputError, match="nodes = 1"):
+        bm.sdof_reduction(batch, nodes=1)
     with pytest.raises(InputError, match="unknown parameter"):
         DesignBatch.from_case(ssf, {"truss.lenght": [1.0]})
     with pytest.raises(InputError, match="same length"):

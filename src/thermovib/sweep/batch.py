@@ -61,7 +61,8 @@ PARAMETERS: dict[str, dict[str, str]] = {**case_parameters(), **ANALYSIS_PARAMET
 
 # First clamped-clamped beam eigenvalue (lambda L)^2 (Blevins, Table 8-1), as in structure.modes.
 _CLAMPED_CLAMPED_LAMBDA_SQUARED = 4.730040744862704**2
-_QUADRATURE_NODES = 16
+_QUADRATURE_ORDERS = (8, 12, 16, 24, 32)
+_QUADRATURE_TOLERANCE = 1e-15
 _BLOCK = 8192  # designs per kernel pass: keeps the working set in cache
 
 
@@ -714,7 +715,7 @@ class BatchReduction:
     curvature_integral: np.ndarray
 
 
-def sdof_reduction(batch: DesignBatch, first_flexural_omega=None, *, nodes: int = _QUADRATURE_NODES) -> BatchReduction:
+def sdof_reduction(batch: DesignBatch, first_flexural_omega=None, *, nodes: int | None = None) -> BatchReduction:
     """K, M and omega_0 of Eqs. (31b, c) with the first flexural mode as N_b and N_sb (Eq. 30).
 
     Parameters
@@ -723,8 +724,8 @@ def sdof_reduction(batch: DesignBatch, first_flexural_omega=None, *, nodes: int 
     first_flexural_omega : array_like, optional
         First flexural frequency of every design [rad/s]; computed if not given.
     nodes : int, optional
-        Gauss-Legendre nodes on [0, L] (the integrands are entire with at most a few
-        oscillations; 24 nodes are converged to rounding, see the tests).
+        Gauss-Legendre nodes on [0, L] for every design. By default each design gets the
+        fewest of 8, 12, 16, 24, 32 nodes whose a-priori error bound is below 1e-15 (see Notes).
 
     Notes
     -----
@@ -732,20 +733,47 @@ def sdof_reduction(batch: DesignBatch, first_flexural_omega=None, *, nodes: int 
     N_sb(L) = N_b(L) = 1. As printed in Eq. (31b),
     K = EI int N_b''^2 - P int N_b'^2 + P int N_sb'^2 and (31c)
     M = m_x int N_b^2 + 2 b sigma_sb int N_sb^2 + M_s N_b(L)^2.
+    The blanket integrals are done in closed form. The truss integrands are sums of products
+    of sin, cos (delta x) and sinh, cosh (epsilon x), whose 2n-th derivative is at most
+    (2 kappa / L)^(2n) times the integrand's scale, kappa = max(delta, epsilon) L; the
+    n-point Gauss-Legendre error is then below (2 kappa)^(2n) (n!)^4 / ((2n + 1) ((2n)!)^3)
+    relative (Davis & Rabinowitz, Methods of Numerical Integration, Sec. 2.7), which picks n.
+    The tests compare with 48 nodes and with adaptive quadrature of the scalar mode shapes.
     """
     if first_flexural_omega is None:
         first_flexural_omega = flexural_frequencies(batch, 1)[:, 0]
     omega = np.broadcast_to(np.asarray(first_flexural_omega, dtype=float), (batch.size,))
     p = _flexural_parameters(batch)
     blanket_mass = batch["blanket.width"] * batch["blanket.mass_per_area"]
+    if nodes is None:
+        delta, epsilon2 = _wavenumbers(p, omega)
+        order = _quadrature_order(np.maximum(delta, np.sqrt(epsilon2)) * p["length"])
+    else:
+        if isinstance(nodes, bool) or not isinstance(nodes, (int, np.integer)) or nodes < 2:
+            raise InputError(f"nodes = {nodes!r}: must be an integer >= 2")
+        order = np.full(batch.size, nodes)
     columns = [np.empty(batch.size) for _ in range(4)]
-    for start in range(0, batch.size, _BLOCK):
-        window = slice(start, start + _BLOCK)
-        for column, value in zip(columns, _reduction_block(_take(p, window), omega[window], blanket_mass[window], nodes)):
-            column[window] = value
+    for count in np.unique(order):
+        group = np.flatnonzero(order == count)
+        for start in range(0, group.size, _BLOCK):
+            where = group[start:start + _BLOCK]
+            for column, value in zip(columns, _reduction_block(_take(p, where), omega[where], blanket_mass[where],
+                                                               int(count))):
+                column[where] = value
     stiffness, mass, slope_curvature, curvature = columns
     return BatchReduction(stiffness, mass, np.sqrt(stiffness / mass), np.asarray(omega, dtype=float).copy(),
                           slope_curvature, curvature)
+
+
+def _quadrature_order(kappa) -> np.ndarray:
+    """Fewest Gauss nodes of _QUADRATURE_ORDERS meeting the error bound of sdof_reduction (else the most)."""
+    order = np.full(np.shape(kappa), _QUADRATURE_ORDERS[-1])
+    with np.errstate(divide="ignore"):
+        log_kappa = np.log(2.0 * np.asarray(kappa, dtype=float))
+    for count in reversed(_QUADRATURE_ORDERS[:-1]):
+        log_factor = 4 * math.lgamma(count + 1) - 3 * math.lgamma(2 * count + 1) - math.log(2 * count + 1)
+        order = np.where(2 * count * log_kappa + log_factor < math.log(_QUADRATURE_TOLERANCE), count, order)
+    return order
 
 
 def _gauss(nodes: int):
