@@ -591,8 +591,12 @@ def _certified_roots(count, function, p, guess, number, *, resolution=1e-12, xto
     single = np.flatnonzero(~cluster)
     sub = _take(p, design[single])
     f_low, f_high = function(sub, low[single]), function(sub, high[single])
-    no_change = (f_low * f_high > 0)
-    for task in single[no_change]:
+    not_finite = ~(np.isfinite(f_low) & np.isfinite(f_high))
+    for task in single[not_finite]:
+        failure[design[task]] = (f"frequency equation is not finite on [{low[task]:.12g}, {high[task]:.12g}] rad/s "
+                                 f"(overflow); cannot certify the root")
+    no_change = (f_low * f_high > 0) | not_finite
+    for task in single[no_change & ~not_finite]:
         failure[design[task]] = (f"frequency equation has no sign change on [{low[task]:.12g}, {high[task]:.12g}] "
                                  f"rad/s although the eigenvalue count rises by one there; cannot certify the root")
     single = single[~no_change]
@@ -1002,6 +1006,15 @@ def evaluate_designs(batch: DesignBatch, outputs=tuple(OUTPUTS), *, modes: int =
                 reasons[where[failed]] = values[failed]
             else:
                 result[name][where] = values
+    # No silent NaN: an output that came out non-finite for a design marked ok fails it, by name
+    # (the margin's +inf for eta <= 0 is a value, not a failure).
+    for name, values in result.items():
+        if values.dtype == bool:
+            continue
+        bad = (status == "ok") & (np.isnan(values) if name == "flutter_margin" else ~np.isfinite(values))
+        for index in np.flatnonzero(bad):
+            status[index] = "failed"
+            reasons[index] = f"{name} = {values[index]}: not finite (overflow or a degenerate design)"
     result["status"] = status
     result["reason"] = np.where(reasons == None, "", reasons).astype(object)  # noqa: E711
     return result
