@@ -60,7 +60,8 @@ def _run(arguments) -> int:
     def render(data):
         rows = [("designs", data["designs"]), *((f"status {k}", v) for k, v in data["statuses"].items()),
                 ("chunks computed", f"{data['chunks_computed']} of {data['chunks']}"),
-                ("wall time [s]", f"{data['elapsed_s']:.2f}"), ("output", data["output"]),
+                ("wall time [s]", f"{data['elapsed_s']:.2f}"),
+                ("designs/s", f"{data['designs_per_s']:,.0f}"), ("output", data["output"]),
                 ("spec hash", data["spec_hash"][:16])]
         return table(["", "value"], rows)
 

@@ -113,9 +113,13 @@ class SweepSummary:
         Designs per status.
     chunks, chunks_computed : int
         Chunks in the sweep, and how many this run computed (the rest were resumed).
+    designs_computed : int
+        Designs this run computed.
     elapsed : float
         Wall time of this run [s].
     spec_hash : str
+    case : dict
+        The full base case.
     """
 
     output: Path
@@ -123,6 +127,7 @@ class SweepSummary:
     statuses: dict[str, int]
     chunks: int
     chunks_computed: int
+    designs_computed: int
     elapsed: float
     spec_hash: str
     case: dict[str, Any] = field(repr=False, default_factory=dict)
@@ -132,11 +137,9 @@ class SweepSummary:
 
         return {"output": str(self.output), "designs": self.designs, "statuses": self.statuses,
                 "chunks": self.chunks, "chunks_computed": self.chunks_computed,
-                "elapsed_s": self.elapsed, "designs_per_s": self.chunks_computed and self._rate(),
+                "designs_computed": self.designs_computed, "elapsed_s": self.elapsed,
+                "designs_per_s": self.designs_computed / max(self.elapsed, 1e-9),
                 "spec_hash": self.spec_hash, **provenance(self.case)}
-
-    def _rate(self) -> float:
-        return self.designs * self.chunks_computed / max(self.chunks, 1) / max(self.elapsed, 1e-9)
 
 
 def parts_folder(output: Path) -> Path:
@@ -172,8 +175,8 @@ def _existing_hash(output: Path, output_format: str) -> str | None:
     return None
 
 
-def prepare(spec: SweepSpec, output: Path, *, overwrite: bool = False) -> tuple[Path, list[int], bool]:
-    """Check ``output`` and its parts folder; return (folder, missing chunks, already done).
+def prepare(spec: SweepSpec, output: Path, *, overwrite: bool = False) -> tuple[Path, bool]:
+    """Check ``output`` and its parts folder; return (folder, whether ``output`` is already this sweep's).
 
     Raises InputError, before anything is written, if ``output`` or the folder belong to a
     different sweep and ``overwrite`` is not set.
@@ -183,8 +186,10 @@ def prepare(spec: SweepSpec, output: Path, *, overwrite: bool = False) -> tuple[
     if output.is_dir():
         raise InputError(f"--out = {str(output)!r}: is a folder; give a file name")
     if output.exists() and not overwrite:
-        if _existing_hash(output, spec.format) == digest and not folder.exists():
-            return folder, [], True
+        if _existing_hash(output, spec.format) == digest:
+            if folder.exists():  # a run that stopped between writing the result and tidying up
+                _remove_folder(folder)
+            return folder, True
         raise InputError(f"--out = {str(output)!r}: exists and is not the result of this spec; "
                          f"use --overwrite to replace it")
     manifest_path = folder / MANIFEST
@@ -198,7 +203,7 @@ def prepare(spec: SweepSpec, output: Path, *, overwrite: bool = False) -> tuple[
                 raise InputError(f"{folder}: holds parts of a different sweep (spec hash {str(recorded)[:12]}, this "
                                  f"spec {digest[:12]}); use --overwrite to discard them")
             _remove_folder(folder)
-    return folder, [], False
+    return folder, False
 
 
 def _remove_folder(folder: Path) -> None:
@@ -258,9 +263,9 @@ def run_sweep(spec: SweepSpec, output: str | Path | None = None, *, workers: int
     if output is None:
         output = Path(Path(spec.source).stem + "." + spec.format) if spec.source != "<spec>" else Path("sweep." + spec.format)
     output = Path(output)
-    folder, _, done = prepare(spec, output, overwrite=overwrite)
+    folder, done = prepare(spec, output, overwrite=overwrite)
     if done:
-        return _summary(spec, output, 0, started)
+        return _summary(spec, output, [], started)
     if output.exists():
         output.unlink()
     folder.mkdir(parents=True, exist_ok=True)
@@ -278,7 +283,7 @@ def run_sweep(spec: SweepSpec, output: str | Path | None = None, *, workers: int
         bar.close()
     _merge(spec, folder, output)
     _remove_folder(folder)
-    return _summary(spec, output, len(missing), started)
+    return _summary(spec, output, missing, started)
 
 
 def _progress_bar(spec: SweepSpec, missing: list[int], enabled: bool):
@@ -400,7 +405,7 @@ def _write_csv(spec: SweepSpec, paths, target, temporary: Path) -> None:
             writer.close()
 
 
-def _summary(spec: SweepSpec, output: Path, computed: int, started: float) -> SweepSummary:
+def _summary(spec: SweepSpec, output: Path, computed: list[int], started: float) -> SweepSummary:
     import pyarrow.compute as pc
 
     statuses = {status: 0 for status in STATUSES}
@@ -408,8 +413,9 @@ def _summary(spec: SweepSpec, output: Path, computed: int, started: float) -> Sw
     counts = pc.value_counts(table.column("status"))
     for entry in counts.to_pylist():
         statuses[entry["values"]] = entry["counts"]
-    return SweepSummary(output, table.num_rows, statuses, spec.chunks, computed, time.perf_counter() - started,
-                        spec.digest(), spec.base.to_dict())
+    designs = sum(stop - start for start, stop in map(spec.chunk_range, computed))
+    return SweepSummary(output, table.num_rows, statuses, spec.chunks, len(computed), designs,
+                        time.perf_counter() - started, spec.digest(), spec.base.to_dict())
 
 
 def read_results(path: str | Path, columns: list[str] | None = None):
