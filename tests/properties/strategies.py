@@ -28,12 +28,17 @@ def log_uniform(low: float, high: float) -> st.SearchStrategy[float]:
 def solar_arrays(draw, *, equilibrium_only: bool = False):
     """A random valid SolarArray built from the SSF preset with ``replace``."""
     length = draw(st.floats(5.0, 100.0))
-    flexural_stiffness = draw(log_uniform(1e4, 1e8))
     width = draw(st.floats(0.5, 6.0))
     tension_x = draw(log_uniform(1.0, 500.0))
-    euler = math.pi**2 * flexural_stiffness / length**2
     pull = 2.0 * width * tension_x
-    ratio = 1.0 if equilibrium_only else draw(st.sampled_from([1.0, 0.0]) | st.floats(0.0, 1.0))
+    if equilibrium_only:  # P = 2 b F_x exactly: EI large enough that this is below 0.95 P_cr
+        least = max(1e4, pull * length**2 / (0.95 * math.pi**2) * 1.001)
+        flexural_stiffness = draw(log_uniform(least, max(1e8, 10 * least)))
+        ratio = 1.0
+    else:
+        flexural_stiffness = draw(log_uniform(1e4, 1e8))
+        ratio = draw(st.sampled_from([1.0, 0.0]) | st.floats(0.0, 1.0))
+    euler = math.pi**2 * flexural_stiffness / length**2
     axial_load = ratio * min(pull, 0.95 * euler)
     return SSF.replace(**{
         "truss.length": length,

@@ -23,7 +23,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from fe_models import flexural_mesh, flexural_model, torsional_mesh, torsional_model
@@ -118,6 +118,26 @@ def test_every_root_is_a_zero_of_its_frequency_equation_and_not_a_pole(array, fa
         # Not a blanket pole: the Wittrick-Williams count really rises across the root.
         assert count_fn(array, omega * (1 - 1e-9)) < count_fn(array, omega * (1 + 1e-9))
         assert abs(math.sin(_blanket_phase(array, omega))) > 1e-9
+
+
+@PROPERTY
+@given(solar_arrays(equilibrium_only=True))
+def test_eq16_as_printed_with_p_holds_when_the_array_is_in_equilibrium(array):
+    """Eq. (16) writes P for the blanket force on the spreader bar; with P = 2 b F_x (the
+    equilibrium the paper states before Eq. 14) the literal printed form vanishes too."""
+    assume(array.truss.axial_load == array.blanket.total_tension)
+
+    def literal(mode):
+        length, load = mode.array.truss.length, mode.array.truss.axial_load
+        return np.array([
+            mode.array.truss.flexural_stiffness * float(mode.truss_shape(length, 3)),
+            load * float(mode.truss_shape(length, 1)),
+            -load * float(mode.blanket_shape(length, 1)),
+            mode.array.spreader_bar.mass * mode.omega**2 * float(mode.truss_shape(length, 0)),
+        ])
+
+    for mode in flexural_modes(array, count=MODES):
+        _assert_printed_residual_small(mode, literal)
 
 
 # ------------------------------------------------------------------------------------------
@@ -333,7 +353,14 @@ def _straddling_pair(array, family):
         stiffness = _tip_stiffness_without_blankets(array, family, pole)
         if stiffness > 0:
             field = "spreader_bar.mass" if family == "flexural" else "spreader_bar.inertia"
-            return _weaken_blankets(array.replace(**{field: stiffness / pole**2}), 1e-11), pole
+            tuned = array.replace(**{field: stiffness / pole**2})
+            # The split grows as sqrt(blanket strength): measure it on the FE model, rescale to 1e-6.
+            _, _, _, model_fn, mesh_fn = FAMILIES[family]
+            trial = _weaken_blankets(tuned, 1e-11)
+            omegas = model_fn(trial, *mesh_fn(trial, 1.5 * pole, 4)).omegas()
+            pair = np.sort(omegas[np.argsort(np.abs(omegas - pole))[:2]])
+            split = (pair[1] - pair[0]) / pole
+            return _weaken_blankets(tuned, 1e-11 * (1e-6 / split) ** 2), pole
     return None, None
 
 
@@ -349,9 +376,10 @@ def test_nearly_coincident_roots_straddling_a_pole_are_both_found(array, family)
     assert len(near) == 2
     low, high = sorted(m.omega for m in near)
     assert low < pole < high  # neither is the pole, one on each side
-    assert (high - low) / pole < 1e-5  # the case is as adversarial as intended (~1e-6 apart)
+    assert (high - low) / pole < 3e-6  # the case is as adversarial as intended (~1e-6 apart)
     for mode in near:
-        below, above = (float(cleared_fn(tuned, mode.omega * (1 + s * 1e-12))) for s in (-1, 1))
+        # Locally g ~ (omega - low)(omega - high): probe at a tenth of the gap, not at rounding level.
+        below, above = (float(cleared_fn(tuned, mode.omega + s * 0.1 * (high - low))) for s in (-1, 1))
         assert below * above <= 0.0
     probes = [pole * (1 - window), pole, pole * (1 + window)]
     library = [count_fn(tuned, omega) for omega in probes]
@@ -412,3 +440,22 @@ def test_flexural_eigenvalue_exactly_at_a_pole_when_the_clamped_pinned_beam_matc
     assert abs(near[0].omega / clamped_pinned - 1) < 1e-9
     probes = [clamped_pinned * (1 - 1e-5), clamped_pinned * (1 + 1e-5), 1.5 * clamped_pinned]
     assert [flexural_eigenvalue_count(array, w) for w in probes] == _fe_counts(array, "flexural", probes)
+
+
+@pytest.mark.parametrize("family, minimum_rate", [("flexural", 3.8), ("torsional", 5.5)])
+def test_finite_element_model_converges_from_above_at_the_hermite_rate(ssf, family, minimum_rate):
+    """Mesh convergence of the independent FE model on SSF against the library's roots.
+
+    Cubic Hermite elements converge in the eigenvalues as h^(2(p + 1 - m)): h^4 for the beam
+    (m = 2) and h^6 for the strings and the torsion rod (m = 1). Errors are positive (upper
+    bounds) and the fitted slope of log(error) vs log(h) over 6 -> 12 -> 24 elements is at least
+    the slower of the rates involved.
+    """
+    modes_fn, _, _, model_fn, _ = FAMILIES[family]
+    exact = np.array([mode.omega for mode in modes_fn(ssf, count=3)])
+    elements = np.array([6, 12, 24])
+    errors = np.array([(model_fn(ssf, n, n).omegas()[:3] - exact) / exact for n in elements])
+    assert np.all(errors > 0)
+    for mode in range(3):
+        slope = -np.polyfit(np.log(elements), np.log(errors[:, mode]), 1)[0]
+        assert slope >= minimum_rate
