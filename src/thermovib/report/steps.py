@@ -21,7 +21,7 @@ def inputs_step(array: SolarArray, context: dict[str, Any]) -> Section:
 
 
 def shadow_step(array: SolarArray, context: dict[str, Any]) -> Section:
-    from thermovib.geometry.shadow import shadow_factor, shadow_family, shadow_profile
+    from thermovib.geometry.shadow import member_shadow_factor, shadow_factor, shadow_family, shadow_profile
 
     profile = shadow_profile(array, points=201)
     ratio = profile.spacing_ratio
@@ -32,7 +32,9 @@ def shadow_step(array: SolarArray, context: dict[str, Any]) -> Section:
     columns = ["y_over_d"] + [f"shad_D_over_d_{p.spacing_ratio:g}" for p in family]
     rows = np.column_stack([family[0].position_ratio] + [p.shadow_factor for p in family]).tolist()
     centre = float(shadow_factor(0.5, ratio, 0.0, sun=array.sun))
+    canted = member_shadow_factor(array, cant_angle=array.truss.cant_angle)
     results = {
+        "shad_at_case_cant_angle": canted,
         "spacing_ratio": ratio,
         "shad_at_member_centre": centre,
         "width_averaged_shad": profile.width_averaged,
@@ -60,7 +62,7 @@ def _shape_rows(mode_set, points: int = 201):
 
 
 def modes_step(array: SolarArray, context: dict[str, Any]) -> Section:
-    from thermovib.structure.modes import blanket_modes, free_vibration
+    from thermovib.structure.modes import blanket_frequency, blanket_modes, free_vibration
 
     result = free_vibration(array, count=3)
     below = free_vibration(array, below_hz=0.3)
@@ -80,7 +82,14 @@ def modes_step(array: SolarArray, context: dict[str, Any]) -> Section:
             "blanket_with_multiplicity": int(sum(m.multiplicity for m in below.blanket)),
         },
         "blanket_modes_below_0_2_hz": [m.to_dict() for m in blanket_modes(array, below_hz=0.2)],
+        "blanket_by_mn": {f"m1n{n}": float(blanket_frequency(array, 1, n)) / (2 * math.pi) for n in range(4)},
     }
+    # The nine modes of Figs. 7-9: three flexural, three torsional and the blanket modes nearest
+    # Figs. 9a-c, (1, 0), (1, 2), (1, 3); "0.1 to 0.3 Hz" stated to one decimal is [0.05, 0.35).
+    shown = [*result.flexural.frequencies_hz, *result.torsional.frequencies_hz,
+             *(results["blanket_by_mn"][key] for key in ("m1n0", "m1n2", "m1n3"))]
+    results["shown_modes_in_stated_range"] = int(sum(0.05 <= f < 0.35 for f in shown))
+    results["shown_modes_below_0_3_hz"] = int(sum(f < 0.3 for f in shown))
     rows = []
     for mode in result.sorted_modes():
         extra = f"(m, n) = ({mode.axial_order}, {mode.transverse_order}), x{mode.multiplicity}" if mode.family == "blanket" else ""
@@ -109,9 +118,303 @@ def modes_step(array: SolarArray, context: dict[str, Any]) -> Section:
     return Section("modes", "Vibration modes and buckling (Eqs. 14-20, Figs. 7-9)", results, figures, body)
 
 
+FIG10_DAMPING_RATIO = 0.001
+"""Damping ratio of Fig. 10 and Fig. 11 (zeta = 0.1 %)."""
+
+
+def frf_step(array: SolarArray, context: dict[str, Any]) -> Section:
+    from thermovib.structure.forced import frequency_response
+
+    response = frequency_response(array, damping_ratio=FIG10_DAMPING_RATIO)
+    data = response.to_dict()
+    results = {"damping_ratio": data["damping_ratio"], "modes_used": data["modes_used"],
+               "series_change": data["series_change"], "peaks": data["peaks"]}
+    rows = [[str(peak["mode_index"]), number(peak["natural_frequency_hz"], 6), number(peak["frequency_hz"], 6),
+             number(peak["amplification"], 5), number(peak["max_amplification"], 5)] for peak in data["peaks"]]
+    body = (f"<p>Steady-state response to the base rotation &theta;<sub>0</sub> sin &Omega;t (Eqs. 21-23) with the "
+            f"quadrant-correct phase of Eq. 23c (NOTES.md), &zeta; = {number(FIG10_DAMPING_RATIO, 3)}, "
+            f"{data['modes_used']} torsional modes (series converged to {number(data['series_change'], 2)} &theta;<sub>0</sub>). "
+            "Each resonance peak is located by refinement, not read off the grid.</p>"
+            + table(["mode", "natural frequency [Hz]", "peak frequency [Hz]", "tip theta_E/theta_0", "max over x"],
+                    rows, numeric={0, 1, 2, 3, 4}))
+    point_rows = [[p["frequency_hz"], p["tip_amplification"], p.get("max_amplification", p["tip_amplification"])]
+                  for p in data["points"]]
+    figure = Figure("fig10_frequency_response", "Fig. 10: frequency response to torsional base excitation",
+                    "Elastic amplification theta_E/theta_0 at the tip and its maximum over x, zeta = 0.1 %.",
+                    response.plot().figure, ["frequency_hz", "tip_amplification", "max_amplification"], point_rows)
+    return Section("frf", "Forced torsional response (Eqs. 21-23, Fig. 10)", results, [figure], body)
+
+
+FIG11_SETTINGS = {"amplitude_deg": 5.0, "frequency_ratio": 0.95, "damping_ratio": 0.001, "tolerance_deg": 0.5}
+"""The cross-member shadowing scenario of Fig. 11: theta_0 = 5 deg, q_1 = 0.95 f_1, gamma +- 0.5 deg."""
+
+_CROSS_KEYS = ("excitation_frequency_hz", "period_s", "tip_elastic_amplification", "modes_used",
+               "max_shadowed_length_fraction", "peak_shadowed_length_fraction", "innermost_shadowed_x_over_l",
+               "longest_section_shadow_s", "longest_section_shadow_x_over_l", "tip_shadow_s", "frames_with_shadow",
+               "frame_span_periods")
+
+
+def cross_shadow_step(array: SolarArray, context: dict[str, Any]) -> Section:
+    from thermovib.geometry.cross_shadow import cross_member_shadow_history
+    from thermovib.plotting import pyplot
+    from thermovib.thermal.shadowed_segment import shadowed_segment_temperature
+
+    settings = dict(amplitude=math.radians(FIG11_SETTINGS["amplitude_deg"]),
+                    frequency_ratio=FIG11_SETTINGS["frequency_ratio"],
+                    damping_ratio=FIG11_SETTINGS["damping_ratio"],
+                    tolerance_angle=math.radians(FIG11_SETTINGS["tolerance_deg"]))
+    readings = {rotation: cross_member_shadow_history(array, rotation=rotation, **settings)
+                for rotation in ("total", "elastic")}
+    thermal = {rotation: shadowed_segment_temperature(history) for rotation, history in readings.items()}
+    results: dict[str, Any] = {"settings": dict(FIG11_SETTINGS), "cant_angle_deg": math.degrees(array.truss.cant_angle)}
+    for rotation, history in readings.items():
+        data, heat = history.to_dict(), thermal[rotation].to_dict()
+        results[rotation] = {key: data[key] for key in _CROSS_KEYS}
+        results[rotation]["frames"] = data["frames"]
+        results[rotation]["thermal"] = {key: value for key, value in heat.items()
+                                        if key not in ("case", "thermovib_version", "drop_profile")}
+    total, elastic = results["total"], results["elastic"]
+    rows = []
+    for label, key, scale, digits in (
+        ("shadowed length at the peak of the motion [% L]", "peak_shadowed_length_fraction", 100, 3),
+        ("largest shadowed length over the period [% L]", "max_shadowed_length_fraction", 100, 3),
+        ("innermost shadowed section [x/L]", "innermost_shadowed_x_over_l", 1, 3),
+        ("longest single shadow at any section [s]", "longest_section_shadow_s", 1, 3),
+        ("  ... at section [x/L]", "longest_section_shadow_x_over_l", 1, 3),
+        ("longest single shadow at the tip x = L [s]", "tip_shadow_s", 1, 3),
+        ("span of T_q/20 frames showing a shadow [T_q]", "frame_span_periods", 1, 3),
+    ):
+        rows.append([escape(label), number(scale * total[key], digits), number(scale * elastic[key], digits)])
+    for label, key, digits in (("largest temperature drop, Eq. 24 [K]", "max_temperature_drop_k", 3),
+                               ("thermal moment of that drop, Eq. 28 [N m]", "thermal_moment_n_m", 3),
+                               ("ratio to the parallel-member thermal moment", "moment_ratio", 3)):
+        rows.append([escape(label), number(total["thermal"][key], digits), number(elastic["thermal"][key], digits)])
+    body = (f"<p>Base rotation &theta;<sub>0</sub> = {number(FIG11_SETTINGS['amplitude_deg'], 3)} deg at "
+            f"q<sub>1</sub> = {number(FIG11_SETTINGS['frequency_ratio'], 3)} f<sub>1</sub> = "
+            f"{number(total['excitation_frequency_hz'], 4)} Hz (T<sub>q</sub> = {number(total['period_s'], 4)} s), "
+            f"&zeta; = {number(FIG11_SETTINGS['damping_ratio'], 3)}; a section is shadowed while its rotation is within "
+            f"&gamma; &plusmn; {number(FIG11_SETTINGS['tolerance_deg'], 2)} deg. The paper does not say which rotation "
+            "decides: <i>total</i> (the section in inertial space, physically right for a sun fixed in inertial space, the "
+            "default) or <i>elastic</i> (relative to the base). Crossing times are exact (closed form per section), "
+            "not sampled.</p>"
+            + table(["quantity", "total rotation", "elastic rotation"], rows, numeric={1, 2})
+            + f'<p class="conclusion">{escape(thermal["total"].to_dict()["conclusion"])}.</p>')
+    plt = pyplot()
+    figure, axes = plt.subplots(1, 2, figsize=(11, 4.2), layout="constrained", sharey=True)
+    for ax, (rotation, history) in zip(axes, readings.items()):
+        history.plot(ax=ax)
+        ax.set_title(f"{rotation} rotation", fontsize="small")
+    length = array.truss.length
+    shadow_rows = []
+    for rotation, history in readings.items():
+        for fraction in np.linspace(0.0, 1.0, 201):
+            for start, stop in history.section_shadow_intervals(fraction * length):
+                shadow_rows.append([rotation, fraction, start / history.period, stop / history.period])
+    fig11 = Figure("fig11_cross_shadow", "Fig. 11: cross-member shadowing during torsional oscillation",
+                   "Shadowed region of the rear longeron in the (t/T_q, x/L) plane over one period, for the total and "
+                   "the elastic rotation reading.", figure,
+                   ["rotation", "x_over_l", "shadow_start_over_period", "shadow_end_over_period"], shadow_rows)
+    segment = thermal["total"]
+    segment_figure = segment.plot().figure
+    temperature_rows = [[float(x), float(drop)] for x, drop in zip(segment.profile_x, segment.profile_drop)]
+    fig24 = Figure("eq24_segment_temperature", "Eq. 24: temperature of the longest-shadowed segment",
+                   "Isothermal shadowed segment from the unshadowed equilibrium T_0 over one period (total reading); "
+                   "CSV: temperature drop along the shadowed sections.", segment_figure,
+                   ["x_over_l", "temperature_drop_k"], temperature_rows)
+    return Section("cross_shadow", "Cross-member shadowing (Eqs. 21-24, Fig. 11)", results, [fig11, fig24], body)
+
+
+FIG12_SOLAR_ANGLES_DEG = (5.0, 10.0, 20.0, 30.0, 40.0, 50.0, 60.0, 70.0, 80.0)
+"""Solar inclinations of the SSF points of Fig. 12 ("theta_s = 5 through 80 deg")."""
+
+FIG12_DAMPING_RATIOS = (0.02, 0.002, 0.0002)
+"""Damping ratios of the Fig. 12 stability boundaries."""
+
+
+def flutter_step(array: SolarArray, context: dict[str, Any]) -> Section:
+    from thermovib.coupled.stability import stability_map
+
+    angles = [math.radians(value) for value in FIG12_SOLAR_ANGLES_DEG]
+    fig12 = stability_map(array, solar_angles=angles, damping_ratios=FIG12_DAMPING_RATIOS, cant_angle=0.0)
+    operating = stability_map(array, solar_angles=angles, damping_ratios=FIG12_DAMPING_RATIOS,
+                              cant_angle=array.truss.cant_angle)
+    data = fig12.to_dict()
+    for key in ("case", "thermovib_version"):
+        data.pop(key, None)
+    smallest = min(fig12.points, key=lambda point: point.margin)
+    results = {
+        **data,
+        "smallest_margin": {"value": smallest.margin, "solar_angle_deg": math.degrees(smallest.solar_angle),
+                            "damping_ratio": smallest.damping_ratio},
+        "at_case_cant_angle": {"cant_angle_deg": math.degrees(array.truss.cant_angle),
+                               "all_stable": operating.all_stable, "minimum_margin": operating.minimum_margin},
+    }
+    rows = [[number(math.degrees(p.solar_angle), 3), number(p.damping_ratio, 3), number(p.eta, 5),
+             number(p.eta_critical, 5), number(p.margin, 4), "stable" if p.stable else "<b>flutter</b>"]
+            for p in fig12.points]
+    reduction = fig12.reduction
+    body = (f"<p>Single-degree-of-freedom reduction with the first flexural mode (Eqs. 30-31): "
+            f"K = {number(reduction.stiffness, 6)} N/m, M = {number(reduction.mass, 6)} kg, "
+            f"&omega;<sub>0</sub> = {number(reduction.omega0, 7)} rad/s "
+            f"({number(reduction.frequency_hz, 6)} Hz; exact first flexural frequency {number(reduction.first_flexural_hz, 6)} Hz). "
+            f"T<sub>R</sub> = {number(fig12.radiation_temperature, 5)} K, &tau; = {number(fig12.thermal_time_constant, 5)} s, "
+            f"&kappa; = {number(fig12.kappa, 5)} (Eq. 36). Criterion &eta; &lt; &eta;<sub>cr</sub> = 2&zeta;/&kappa; (Eq. 37).</p>"
+            + table(["theta_s [deg]", "zeta", "eta", "eta_cr", "margin eta_cr/eta", "verdict"], rows, numeric={0, 1, 2, 3, 4}))
+    figure = Figure("fig12_stability", "Fig. 12: stability boundaries",
+                    "eta_cr = 2 zeta/kappa for each damping ratio and the case's points for gamma = 0, theta_s = 5-80 deg.",
+                    fig12.plot().figure,
+                    ["solar_angle_deg", "damping_ratio", "kappa", "eta", "eta_critical", "margin", "stable"],
+                    [[math.degrees(p.solar_angle), p.damping_ratio, p.kappa, p.eta, p.eta_critical, p.margin, int(p.stable)]
+                     for p in fig12.points])
+    return Section("flutter", "Parallel-member shadowing: thermal flutter (Eqs. 25-37, Fig. 12)", results, [figure], body)
+
+
+def environment_step(array: SolarArray, context: dict[str, Any]) -> Section:
+    from thermovib.environment.orbit import default_orbit, orbit_temperature
+    from thermovib.geometry.shadow import member_shadow_factor
+    from thermovib.plotting import pyplot
+
+    orbit = default_orbit()
+    front = orbit_temperature(array, orbit)
+    rear = orbit_temperature(array, orbit, shadow_factor=member_shadow_factor(array))
+    results = {
+        "altitude_m": orbit.altitude, "beta_angle_deg": math.degrees(orbit.beta_angle), "period_s": orbit.period,
+        "eclipse_fraction": orbit.eclipse_fraction,
+        "front_end_of_eclipse_temperature_k": front.end_of_eclipse_temperature,
+        "front_temperature_range_k": [front.minimum_temperature, front.maximum_temperature],
+        "rear_shadowed_temperature_range_k": [rear.minimum_temperature, rear.maximum_temperature],
+    }
+    plt = pyplot()
+    figure, ax = plt.subplots(figsize=(6, 3.5), layout="constrained")
+    front.plot(ax=ax)
+    ax.plot(rear.time / 60.0, rear.temperature, color="C0", label="rear longeron, shadowed all day")
+    ax.set_ylim(min(rear.minimum_temperature, front.minimum_temperature) - 5, front.maximum_temperature + 5)
+    ax.legend(fontsize="small")
+    body = (f"<p>Beyond the paper (Eq. 1 with Earth infrared and albedo): a {number(orbit.altitude / 1e3, 3)} km circular "
+            f"orbit at &beta; = {number(math.degrees(orbit.beta_angle), 3)} deg, period {number(orbit.period / 60, 4)} min, "
+            f"{number(100 * orbit.eclipse_fraction, 3)} % in eclipse. A sunlit longeron cycles between "
+            f"{number(front.minimum_temperature, 4)} K and {number(front.maximum_temperature, 4)} K; it starts the day at "
+            f"{number(front.end_of_eclipse_temperature, 4)} K, the initial temperature of the radiation model below. "
+            "Model and assumptions: thermovib.environment.orbit.</p>")
+    fig = Figure("orbit_temperature", "Orbit temperature of the longerons",
+                 "Periodic temperature over one orbit of a sunlit and of a permanently shadowed longeron; eclipse shaded.",
+                 figure, ["time_s", "front_temperature_k", "rear_temperature_k", "sunlit"],
+                 [[t, f, r, int(lit)] for t, f, r, lit in zip(front.time, front.temperature, rear.temperature, front.sunlit)])
+    return Section("environment", "Orbital environment (beyond the paper, Eq. 1)", results, [fig], body)
+
+
+RESPONSE_SOLAR_ANGLE_DEG = 80.0
+RESPONSE_DAMPING_RATIO = 0.002
+RESPONSE_DURATION_S = 1800.0
+
+
+def response_step(array: SolarArray, context: dict[str, Any]) -> Section:
+    from thermovib.coupled.response import thermal_response
+
+    start = context.get("environment", {}).get("front_end_of_eclipse_temperature_k")
+    settings = dict(solar_angle=math.radians(RESPONSE_SOLAR_ANGLE_DEG), damping_ratio=RESPONSE_DAMPING_RATIO,
+                    duration=RESPONSE_DURATION_S, cant_angle=0.0)
+    linear = thermal_response(array, model="linear", **settings)
+    radiating = thermal_response(array, model="radiation", initial_temperature=start, **settings)
+    results = {"linear": linear.summary(), "radiation": radiating.summary()}
+    body = (f"<p>Night-to-day transition with parallel-member shadowing at &theta;<sub>s</sub> = "
+            f"{number(RESPONSE_SOLAR_ANGLE_DEG, 3)} deg, &gamma; = 0, &zeta; = {number(RESPONSE_DAMPING_RATIO, 3)}: "
+            f"Eq. 33 (linear) and, beyond the paper, with longeron radiation (Eq. 26) in the loop from "
+            f"{number(radiating.initial_temperature, 4)} K. After {number(RESPONSE_DURATION_S, 4)} s the tip has moved "
+            f"{number(1e3 * linear.tip_displacement[-1], 4)} mm (linear) / {number(1e3 * radiating.tip_displacement[-1], 4)} mm "
+            f"(radiation). The vibratory part decays at {number(radiating.fitted_rate, 5)} 1/s fitted from the history, "
+            f"against Re(s) = {number(radiating.predicted_rate, 5)} 1/s from the roots of Eq. 34.</p>")
+    rows = [[t, u, q, v, ul] for t, u, q, v, ul in zip(radiating.time, radiating.tip_displacement, radiating.quasi_static,
+                                                      radiating.vibratory, np.interp(radiating.time, linear.time, linear.tip_displacement))]
+    figure = Figure("response_night_to_day", "Time-domain response after sunrise",
+                    "Tip displacement U(t) (radiation model) with its quasi-static part, and the vibratory part with "
+                    "the fitted envelope.", radiating.plot(),
+                    ["time_s", "tip_displacement_m", "quasi_static_m", "vibratory_m", "linear_model_tip_displacement_m"], rows)
+    return Section("response", "Time-domain coupled response (Eqs. 29-33, beyond the paper with Eq. 26)", results,
+                   [figure], body)
+
+
+def _is_ssf(array: SolarArray) -> bool:
+    from thermovib.cases import load_case
+
+    preset = load_case("ssf")
+    return all(getattr(array, section) == getattr(preset, section)
+               for section in ("truss", "longeron", "blanket", "spreader_bar", "sun"))
+
+
+def comparison_step(array: SolarArray, context: dict[str, Any]) -> Section:
+    from thermovib.report.comparison import compare_with_paper
+
+    if not _is_ssf(array):
+        body = ("<p>The paper's published values are for the SSF array of Table 1; this case differs from it, so "
+                "there is no value-by-value comparison. Run the report on the <code>ssf</code> preset for it.</p>")
+        return Section("paper_comparison", "Paper vs thermovib", {"applicable": False, "rows": []}, html=body)
+    rows = compare_with_paper(context)
+    html_rows = []
+    for row in rows:
+        verdict = '<span class="agrees">agrees</span>' if row["agrees"] else '<span class="differs">differs</span>'
+        html_rows.append([escape(row["quantity"]), escape(row["source"]), escape(row["paper"]), number(row["ours"], 5),
+                          number(row["difference"], 3), verdict, escape(row["note"])])
+    agreeing = sum(row["agrees"] for row in rows)
+    body = (f"<p>Every value and claim the paper states for SSF, against thermovib. Agreement rules: a printed number "
+            f"agrees if ours rounds to it at the printed digits; an &ldquo;about&rdquo; statement if ours lies in the interval "
+            f"its precision expresses; a claim if ours says the same. {agreeing} of {len(rows)} agree; the others are the "
+            f"known discrepancies, with the reason.</p>"
+            + table(["quantity", "source", "paper", "thermovib", "difference", "verdict", "note"], html_rows,
+                    numeric={3, 4}))
+    return Section("paper_comparison", "Paper vs thermovib", {"applicable": True, "agreeing": agreeing,
+                                                             "total": len(rows), "rows": rows}, html=body)
+
+
+def conclusions_step(array: SolarArray, context: dict[str, Any]) -> Section:
+    shadow, modes, cross, flutter = context["shadow"], context["modes"], context["cross_shadow"], context["flutter"]
+    counts = modes["count_below_0_3_hz"]
+    flexural, torsional = modes["flexural_hz"][0], modes["torsional_hz"][0]
+    smallest = flutter["smallest_margin"]
+    operating = flutter["at_case_cant_angle"]
+    cross_total = cross["total"]["thermal"]
+    statements = {
+        "self_shadowing": (f"Self-shadowing: a longeron directly behind another (D/d = {shadow['spacing_ratio']:.4g}) loses "
+                           f"{shadow['flux_reduction_percent']:.1f} % of the solar flux (width-averaged SHAD "
+                           f"{shadow['width_averaged_shad']:.4f}); at the case's cant angle of "
+                           f"{math.degrees(array.truss.cant_angle):.4g} deg the width-averaged SHAD is "
+                           f"{shadow['shad_at_case_cant_angle']:.4f}."),
+        "modes": (f"Modes: {counts['flexural']} flexural, {counts['torsional']} torsional and "
+                  f"{counts['blanket_with_multiplicity']} blanket modes lie below 0.3 Hz; the first flexural "
+                  f"({flexural:.4f} Hz) and torsional ({torsional:.4f} Hz) frequencies differ by "
+                  f"{100 * abs(flexural - torsional) / flexural:.2f} %. P is {100 * modes['load_ratio']:.2f} % of the "
+                  "Euler buckling load."),
+        "cross_member": (cross_total["conclusion"][0].upper() + cross_total["conclusion"][1:] + "."),
+        "parallel_member": (
+            "Parallel-member shadowing: " + ("stable" if flutter["all_stable"] else "THERMAL FLUTTER possible")
+            + f" for every point of Fig. 12 (gamma = 0, theta_s = 5-80 deg, zeta = 0.0002-0.02); smallest margin "
+              f"eta_cr/eta = {smallest['value']:.4g} at theta_s = {smallest['solar_angle_deg']:.3g} deg, zeta = "
+              f"{smallest['damping_ratio']:.3g}; at the case's cant angle of {operating['cant_angle_deg']:.4g} deg "
+            + ("also stable" if operating["all_stable"] else "flutter possible")
+            + f" (smallest margin {operating['minimum_margin']:.4g})."),
+    }
+    if "response" in context:
+        response = context["response"]["radiation"]
+        statements["time_domain"] = (
+            f"Time domain: {response['duration_s']:.4g} s after a night-to-day transition at theta_s = "
+            f"{response['solar_angle_deg']:.3g} deg the tip is displaced {1e3 * response['final_tip_displacement_m']:.3g} mm "
+            f"(quasi-static part {1e3 * response['final_quasi_static_m']:.3g} mm, still growing with the thermal time "
+            f"constant) and the vibration decays at {response['fitted_rate_per_s']:.4g} 1/s (Eq. 34 predicts "
+            f"{response['predicted_rate_per_s']:.4g} 1/s).")
+    body = "".join(f'<p class="conclusion">{escape(text)}</p>' for text in statements.values())
+    return Section("conclusions", "Conclusions (computed for this case)", statements, html=body)
+
+
 STEPS = [
     ("inputs", "case inputs", inputs_step),
     ("shadow", "shadowing factor (Fig. 3)", shadow_step),
     ("modes", "vibration modes (Figs. 7-9)", modes_step),
+    ("frf", "frequency response (Fig. 10)", frf_step),
+    ("cross_shadow", "cross-member shadowing (Fig. 11, Eq. 24)", cross_shadow_step),
+    ("flutter", "thermal flutter stability (Fig. 12)", flutter_step),
+    ("environment", "orbital environment", environment_step),
+    ("response", "time-domain response", response_step),
+    ("paper_comparison", "paper vs thermovib", comparison_step),
+    ("conclusions", "conclusions", conclusions_step),
 ]
 """(key, progress title, function) of every report step, in order."""

@@ -134,6 +134,16 @@ class TorsionalModalBasis:
             shape = -shape
         return np.sum(gains * shape, axis=-1)
 
+    def elastic_phasor_grid(self, x, frequencies, damping_ratio: float) -> np.ndarray:
+        """Theta_E(x) / theta_0 on the grid frequencies x sections, shape (len(frequencies), len(x)).
+
+        The same sum as :meth:`elastic_phasor` done as one matrix product, without forming the
+        (frequencies, sections, modes) array.
+        """
+        gains = self.modal_gains(np.atleast_1d(np.asarray(frequencies, dtype=float)), damping_ratio)
+        shapes = np.sin(np.outer(np.atleast_1d(np.asarray(x, dtype=float)), self.truss_wavenumbers))
+        return gains @ shapes.T
+
 
 def torsional_modal_basis(array: SolarArray, *, below_hz: float) -> TorsionalModalBasis:
     """Every torsional mode below ``below_hz`` with its participation factor a_n (Eq. 23b).
@@ -200,11 +210,11 @@ def converged_modal_basis(array: SolarArray, frequencies, damping_ratio: float, 
     x = np.linspace(0.0, array.truss.length, _CHECK_SECTIONS)
     cutoff = _initial_cutoff_hz(array, float(frequencies.max()))
     basis = torsional_modal_basis(array, below_hz=cutoff)
-    previous = basis.elastic_phasor(x[None, :], frequencies[:, None], damping_ratio)
+    previous = basis.elastic_phasor_grid(x, frequencies, damping_ratio)
     change = math.inf
     for _ in range(_MAX_DOUBLINGS):
         candidate = torsional_modal_basis(array, below_hz=2.0 * cutoff)
-        current = candidate.elastic_phasor(x[None, :], frequencies[:, None], damping_ratio)
+        current = candidate.elastic_phasor_grid(x, frequencies, damping_ratio)
         change = float(np.max(np.abs(current - previous)))
         cutoff, previous = 2.0 * cutoff, current
         if change < tolerance:

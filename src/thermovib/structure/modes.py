@@ -22,6 +22,7 @@ by D_2 (which clears the D_1 / D_2 of Eq. 15a). The blanket force on the spreade
 """
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, field
 from typing import Any, Literal
@@ -238,6 +239,12 @@ def torsional_eigenvalue_count(array: SolarArray, omega: float) -> int:
     return _string_fixed_count(beta * truss.length) + _string_fixed_count(wavenumber * truss.length) + int(tip < 0)
 
 
+_FAMILY_EQUATIONS = {
+    "flexural": (flexural_eigenvalue_count, flexural_frequency_function),
+    "torsional": (torsional_eigenvalue_count, torsional_frequency_function),
+}
+
+
 # --------------------------------------------------------------------------------------------
 # Mode objects
 # --------------------------------------------------------------------------------------------
@@ -425,12 +432,19 @@ def _guess(array: SolarArray) -> float:
     )
 
 
-def _certified(array, count_fn, characteristic, count, below_hz) -> list[Eigenvalue]:
+@functools.lru_cache(maxsize=256)
+def _certified_cached(array: SolarArray, family: str, count: int | None, below_hz: float | None) -> tuple[Eigenvalue, ...]:
+    count_fn, characteristic = _FAMILY_EQUATIONS[family]
     count_at = lambda omega: count_fn(array, omega)
     equation = lambda omega: float(characteristic(array, omega))
     if count is not None:
-        return first_eigenvalues(count_at, equation, count, _guess(array))
-    return eigenvalues_below(count_at, equation, 2.0 * math.pi * below_hz)
+        return tuple(first_eigenvalues(count_at, equation, count, _guess(array)))
+    return tuple(eigenvalues_below(count_at, equation, 2.0 * math.pi * below_hz))
+
+
+def _certified(array, family: str, count, below_hz) -> list[Eigenvalue]:
+    """Certified eigenvalues of a family; cached, since the arrays are immutable and hashable."""
+    return list(_certified_cached(array, family, count, below_hz))
 
 
 def _expand(roots: list[Eigenvalue], limit: int | None):
@@ -470,7 +484,7 @@ def flexural_modes(array: SolarArray, *, count: int | None = None, below_hz: flo
     0.115
     """
     _check_selection(count, below_hz)
-    roots = _certified(array, flexural_eigenvalue_count, flexural_frequency_function, count, below_hz)
+    roots = _certified(array, "flexural", count, below_hz)
     modes = [FlexuralMode(array, root.omega, index, root.multiplicity) for index, root in _expand(roots, count)]
     return ModeSet("flexural", tuple(modes), array.to_dict())
 
@@ -481,7 +495,7 @@ def torsional_modes(array: SolarArray, *, count: int | None = None, below_hz: fl
     See :func:`flexural_modes` for the parameters and guarantees.
     """
     _check_selection(count, below_hz)
-    roots = _certified(array, torsional_eigenvalue_count, torsional_frequency_function, count, below_hz)
+    roots = _certified(array, "torsional", count, below_hz)
     modes = [TorsionalMode(array, root.omega, index, root.multiplicity) for index, root in _expand(roots, count)]
     return ModeSet("torsional", tuple(modes), array.to_dict())
 
