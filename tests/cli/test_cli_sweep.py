@@ -127,3 +127,11 @@ def test_a_different_existing_result_is_refused(tiny, tmp_path, capsys):
     assert code == 2 and "use --overwrite" in err and out.read_bytes() == b"not a sweep"
     code, _, _ = run(["sweep", str(tiny), "--out", str(out), "--no-progress", "--overwrite"], capsys)
     assert code == 0 and pq.read_table(out).num_rows == 9
+
+
+@pytest.mark.slow
+def test_unreachable_scheduler_is_exit_2_and_writes_nothing(tiny, tmp_path, capsys, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    code, _, err = run(["sweep", str(tiny), "--scheduler", "tcp://127.0.0.1:1", "--no-progress"], capsys)
+    assert code == 2 and "--scheduler = 'tcp://127.0.0.1:1': cannot connect" in err and err.count("\n") == 1
+    assert sorted(os.listdir(tmp_path)) == ["tiny.toml"]

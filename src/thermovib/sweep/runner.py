@@ -21,15 +21,13 @@ from __future__ import annotations
 
 import json
 import logging
-import math
 import os
 import sys
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Iterator
+from typing import Any
 
-import numpy as np
 
 from thermovib.errors import InputError
 from thermovib.results import write_atomic
@@ -266,24 +264,47 @@ def run_sweep(spec: SweepSpec, output: str | Path | None = None, *, workers: int
     folder, done = prepare(spec, output, overwrite=overwrite)
     if done:
         return _summary(spec, output, [], started)
-    if output.exists():
-        output.unlink()
-    folder.mkdir(parents=True, exist_ok=True)
-    if not (folder / MANIFEST).exists():
-        write_atomic(folder / MANIFEST, json.dumps(_manifest(spec), indent=2) + "\n")
-    missing = _missing(spec, folder)
-    bar = _progress_bar(spec, missing, progress)
+    connection = _connect(workers, scheduler) if (workers is not None or scheduler is not None) else None
     try:
-        if workers is None and scheduler is None:
-            results: Iterator = ((index, compute_chunk(spec, index)) for index in missing)
-            _consume(results, spec, folder, bar)
-        else:
-            _run_dask(spec, missing, folder, bar, workers=workers, scheduler=scheduler)
+        if output.exists():
+            output.unlink()
+        folder.mkdir(parents=True, exist_ok=True)
+        if not (folder / MANIFEST).exists():
+            write_atomic(folder / MANIFEST, json.dumps(_manifest(spec), indent=2) + "\n")
+        missing = _missing(spec, folder)
+        bar = _progress_bar(spec, missing, progress)
+        try:
+            if connection is None:
+                _consume(((index, compute_chunk(spec, index)) for index in missing), spec, folder, bar)
+            else:
+                _run_dask(spec, missing, folder, bar, *connection)
+        finally:
+            bar.close()
     finally:
-        bar.close()
+        if connection is not None:
+            client, cluster = connection
+            client.close()
+            if cluster is not None:
+                cluster.close()
     _merge(spec, folder, output)
     _remove_folder(folder)
     return _summary(spec, output, missing, started)
+
+
+def _connect(workers: int | None, scheduler: str | None):
+    """(client, cluster): a new local cluster of ``workers`` processes, or the one at ``scheduler`` (cluster None)."""
+    try:
+        from dask.distributed import Client, LocalCluster
+    except ImportError:
+        raise InputError("--workers / --scheduler need dask[distributed]: pip install 'thermovib[sweep]'") from None
+    if scheduler is not None:
+        try:
+            return Client(scheduler, timeout="5s"), None
+        except (OSError, TimeoutError, ValueError) as error:
+            raise InputError(f"--scheduler = {scheduler!r}: cannot connect ({error})") from None
+    cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None,
+                           silence_logs=logging.ERROR)
+    return Client(cluster), cluster
 
 
 def _progress_bar(spec: SweepSpec, missing: list[int], enabled: bool):
@@ -301,44 +322,26 @@ def _consume(results, spec: SweepSpec, folder: Path, bar) -> None:
         bar.update(table.num_rows)
 
 
-def _run_dask(spec: SweepSpec, missing: list[int], folder: Path, bar, *, workers: int | None,
-              scheduler: str | None) -> None:
-    try:
-        from dask.distributed import Client, LocalCluster, as_completed
-    except ImportError:
-        raise InputError("--workers / --scheduler need dask[distributed]: pip install 'thermovib[sweep]'") from None
-    cluster = None
-    if scheduler is not None:
-        try:
-            client = Client(scheduler, timeout="10s")
-        except (OSError, TimeoutError) as error:
-            raise InputError(f"--scheduler = {scheduler!r}: cannot connect ({error})") from None
-    else:
-        cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None,
-                               silence_logs=logging.ERROR)
-        client = Client(cluster)
-    try:
-        slots = 2 * max(len(client.scheduler_info().get("workers", {})), workers or 1)
-        pending = iter(missing)
-        spec_future = client.scatter(spec, broadcast=True)
-        # Workers of a local cluster share this file system and write their parts themselves;
-        # those of a remote cluster send the tables back.
-        target = str(folder) if cluster is not None else None
-        futures = as_completed()
-        for index in _take(pending, slots):
-            futures.add(client.submit(_indexed_chunk, spec_future, index, target, pure=False))
-        for future in futures:
-            index, rows, table = future.result()
-            future.release()
-            if table is not None:
-                _write_part(table, folder / _PART.format(index))
-            bar.update(rows)
-            for following in _take(pending, 1):
-                futures.add(client.submit(_indexed_chunk, spec_future, following, target, pure=False))
-    finally:
-        client.close()
-        if cluster is not None:
-            cluster.close()
+def _run_dask(spec: SweepSpec, missing: list[int], folder: Path, bar, client, cluster) -> None:
+    from dask.distributed import as_completed
+
+    slots = 2 * max(len(client.scheduler_info().get("workers", {})), 1)
+    pending = iter(missing)
+    spec_future = client.scatter(spec, broadcast=True)
+    # Workers of a local cluster share this file system and write their parts themselves;
+    # those of a remote cluster send the tables back.
+    target = str(folder) if cluster is not None else None
+    futures = as_completed()
+    for index in _take(pending, slots):
+        futures.add(client.submit(_indexed_chunk, spec_future, index, target, pure=False))
+    for future in futures:
+        index, rows, table = future.result()
+        future.release()
+        if table is not None:
+            _write_part(table, folder / _PART.format(index))
+        bar.update(rows)
+        for following in _take(pending, 1):
+            futures.add(client.submit(_indexed_chunk, spec_future, following, target, pure=False))
 
 
 def _take(iterator, count: int) -> list:
