@@ -47,11 +47,54 @@ def test_results_equal_library_values(results, ssf):
     assert results["modes"]["euler_buckling_load_n"] == ssf.truss.euler_buckling_load
 
 
+def test_later_analyses_equal_library_values(results, ssf):
+    import math
+
+    from thermovib.coupled.stability import stability_map
+    from thermovib.geometry.cross_shadow import cross_member_shadow_history
+    from thermovib.structure.forced import frequency_response
+    from thermovib.thermal.shadowed_segment import shadowed_segment_temperature
+
+    angles = [math.radians(a) for a in (5, 10, 20, 30, 40, 50, 60, 70, 80)]
+    fig12 = stability_map(ssf, solar_angles=angles, damping_ratios=[0.02, 0.002, 0.0002], cant_angle=0.0)
+    assert results["flutter"]["kappa"] == fig12.kappa
+    assert [p["eta"] for p in results["flutter"]["points"]] == [p.eta for p in fig12.points]
+    assert results["flutter"]["all_stable"] is True
+    history = cross_member_shadow_history(ssf, rotation="elastic")
+    assert results["cross_shadow"]["elastic"]["longest_section_shadow_s"] == history.to_dict()["longest_section_shadow_s"]
+    drop = shadowed_segment_temperature(history).to_dict()["max_temperature_drop_k"]
+    assert results["cross_shadow"]["elastic"]["thermal"]["max_temperature_drop_k"] == drop
+    peaks = frequency_response(ssf, damping_ratio=0.001).to_dict()["peaks"]
+    assert results["frf"]["peaks"] == json.loads(json.dumps(peaks))
+
+
+def test_paper_comparison_for_ssf(results):
+    table = results["paper_comparison"]
+    assert table["applicable"] is True
+    rows = {row["quantity"]: row for row in table["rows"]}
+    assert rows["first flexural frequency [Hz]"]["agrees"] is True
+    # The known discrepancies are reported as such, not hidden (see tests/validation).
+    assert rows["second flexural frequency [Hz]"]["agrees"] is False
+    assert rows["third blanket mode [Hz], nearest Eq. 20 mode (1, 3)"]["agrees"] is False
+    assert table["agreeing"] == sum(row["agrees"] for row in table["rows"]) and table["total"] == len(rows)
+    assert set(results["conclusions"]) >= {"self_shadowing", "modes", "cross_member", "parallel_member"}
+    assert "cannot drive" in results["conclusions"]["cross_member"]
+
+
+def test_other_case_has_no_paper_table(tmp_path, ssf):
+    from thermovib.report.steps import comparison_step
+
+    section = comparison_step(ssf.replace(**{"truss.length": 40.0}), {})
+    assert section.results == {"applicable": False, "rows": []}
+
+
 def test_every_figure_file_is_valid(report, results):
     import matplotlib.image
 
     figures = results["report"]["figures"]
-    assert len(figures) >= 4
+    assert set(figures) >= {"fig03_shad", "fig07_flexural_modes", "fig08_torsional_modes", "fig09_blanket_modes",
+                            "fig10_frequency_response", "fig11_cross_shadow", "eq24_segment_temperature",
+                            "fig12_stability", "response_night_to_day"}
     for name, files in figures.items():
         png, svg, data = (report / files[kind] for kind in ("png", "svg", "csv"))
         assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n", name
