@@ -125,9 +125,20 @@ samples = {samples}
 """
 
 
+def _chunk_rows(spec, index: int) -> int:
+    """Worker task of the compute-only measurement: evaluate chunk ``index``, return its row count."""
+    from thermovib.sweep.runner import compute_chunk
+
+    return compute_chunk(spec, index).num_rows
+
+
 def dask_speedup(folder: Path, designs_count: int, chunk: int) -> dict:
-    """Designs/s of run_sweep on 1 and 2 local Dask workers (cluster start-up not timed)."""
-    from dask.distributed import LocalCluster
+    """Designs/s on 1 and 2 local Dask workers (cluster start-up not timed).
+
+    ``run_sweep`` end to end (parts written by the workers, then merged by this process) and
+    the compute alone (every chunk evaluated on the workers, nothing written).
+    """
+    from dask.distributed import Client, LocalCluster, wait
 
     from thermovib.sweep.runner import run_sweep
     from thermovib.sweep.spec import load_spec
@@ -136,15 +147,22 @@ def dask_speedup(folder: Path, designs_count: int, chunk: int) -> dict:
     path = folder / "dask.toml"
     path.write_text(SPEC.format(chunk=chunk, points=points, samples=max(designs_count // points, 1)))
     spec = load_spec(path)
-    rates = {}
+    rates, compute = {}, {}
     for workers in (1, 2):
-        with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
-            out = folder / f"dask-{workers}.parquet"
+        with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None) as cluster, \
+                Client(cluster) as client:
             started = time.perf_counter()
-            run_sweep(spec, out, scheduler=cluster.scheduler_address, progress=False)
+            run_sweep(spec, folder / f"dask-{workers}.parquet", scheduler=cluster.scheduler_address, progress=False)
             rates[workers] = spec.size / (time.perf_counter() - started)
+            shared = client.scatter(spec, broadcast=True)
+            started = time.perf_counter()
+            futures = [client.submit(_chunk_rows, shared, index, pure=False) for index in range(spec.chunks)]
+            wait(futures)
+            assert sum(f.result() for f in futures) == spec.size
+            compute[workers] = spec.size / (time.perf_counter() - started)
     return {"designs": spec.size, "rate_1_worker": rates[1], "rate_2_workers": rates[2],
-            "speedup": rates[2] / rates[1]}
+            "speedup": rates[2] / rates[1], "compute_1_worker": compute[1], "compute_2_workers": compute[2],
+            "compute_speedup": compute[2] / compute[1]}
 
 
 def large(folder: Path, total: int, chunk: int) -> dict:
@@ -223,6 +241,8 @@ def main(argv=None) -> int:
     d = figures["dask"]
     print(f"dask           {d['rate_1_worker']:12,.0f} designs/s on 1 worker, {d['rate_2_workers']:,.0f} on 2: "
           f"speed-up {d['speedup']:.2f} ({d['designs']:,} designs through run_sweep, Parquet)")
+    print(f"dask compute   {d['compute_1_worker']:12,.0f} designs/s on 1 worker, {d['compute_2_workers']:,.0f} on 2: "
+          f"speed-up {d['compute_speedup']:.2f} (chunks evaluated on the workers, nothing written)")
     if "large" in figures:
         g = figures["large"]
         print(f"10M designs    {g['elapsed_s']:12.1f} s ({g['designs_per_s']:,.0f} designs/s), peak RSS "
