@@ -42,7 +42,7 @@ import json
 import math
 import tomllib
 import zlib
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -225,7 +225,10 @@ class SweepSpec:
             "thermovib_version": __version__,
             "base": self.base.to_dict(),
             "analysis": self.analysis,
-            "grid": [[axis.name, axis.values.tolist()] for axis in self.grid],
+            # Each axis by its size, ends and the hash of its exact values (compact for huge grids).
+            "grid": [[axis.name, int(axis.values.size), float(axis.values[0]), float(axis.values[-1]),
+                      hashlib.sha256(np.ascontiguousarray(axis.values, dtype="<f8").tobytes()).hexdigest()]
+                     for axis in self.grid],
             "monte_carlo": {"seed": self.seed, "samples": self.samples, "block": SAMPLE_BLOCK,
                             "parameters": [[r.name, r.distribution, r.arguments] for r in self.random]},
             "outputs": list(self.outputs),
@@ -236,8 +239,17 @@ class SweepSpec:
 
     def digest(self) -> str:
         """SHA-256 of :meth:`canonical`: equal exactly when two specs give the same parts."""
-        text = json.dumps(self.canonical(), sort_keys=True, separators=(",", ":"))
-        return hashlib.sha256(text.encode()).hexdigest()
+        return _digest(self)
+
+
+def _digest(spec: SweepSpec) -> str:
+    # Cached on the (frozen) spec object, outside its fields: every chunk's schema carries it.
+    cached = spec.__dict__.get("_digest")
+    if cached is None:
+        text = json.dumps(spec.canonical(), sort_keys=True, separators=(",", ":"))
+        cached = hashlib.sha256(text.encode()).hexdigest()
+        object.__setattr__(spec, "_digest", cached)
+    return cached
 
 
 # --------------------------------------------------------------------------------------------
@@ -499,4 +511,4 @@ def load_spec(path: str | Path, *, case: str | None = None) -> SweepSpec:
     except tomllib.TOMLDecodeError as error:
         raise InputError(f"{path}: malformed TOML: {error}") from None
     spec = spec_from_mapping(data, str(path), base_dir=path.parent, case=case)
-    return SweepSpec(**{**spec.__dict__, "source": str(path)})
+    return replace(spec, source=str(path))
