@@ -25,6 +25,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
 import resource
 import subprocess
 import sys
@@ -197,6 +198,7 @@ def main(argv=None) -> int:
     parser.add_argument("--json", action="store_true", help="print the figures as JSON")
     arguments = parser.parse_args(argv)
 
+    load_before = os.getloadavg()[0]
     base, varied = designs(arguments.designs)
     engine(base, {k: v[:arguments.chunk] for k, v in varied.items()}, arguments.chunk)  # warm-up
     elapsed, batch = min((engine(base, varied, arguments.chunk) for _ in range(3)), key=lambda r: r[0])
@@ -229,6 +231,7 @@ def main(argv=None) -> int:
         if arguments.large:
             figures["large"] = large(Path(folder), 10_000_000, 50_000)
 
+    figures["load_average"] = [load_before, os.getloadavg()[0]]  # other processes distort the Dask figures
     if arguments.json:
         print(json.dumps(figures, indent=2))
         return 0
@@ -247,6 +250,8 @@ def main(argv=None) -> int:
         g = figures["large"]
         print(f"10M designs    {g['elapsed_s']:12.1f} s ({g['designs_per_s']:,.0f} designs/s), peak RSS "
               f"{g['peak_rss_mib']:.0f} MiB (target < 1024), output {g['output_mib']:.0f} MiB")
+    print(f"load average   {figures['load_average'][0]:12.2f} before, {figures['load_average'][1]:.2f} after "
+          f"(on {os.cpu_count()} CPUs; anything else running slows the Dask runs first)")
     return 0
 
 
