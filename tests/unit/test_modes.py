@@ -132,3 +132,33 @@ def test_free_vibration_defaults_to_three_modes_per_family(ssf):
     result = free_vibration(ssf)
     assert (len(result.flexural), len(result.torsional), len(result.blanket)) == (3, 3, 3)
     assert [mode.omega for mode in result.sorted_modes()] == sorted(mode.omega for mode in result.sorted_modes())
+
+
+# A long, flexible truss (found by a hypothesis campaign): at its 8th flexural mode
+# epsilon L = 23, so cosh(eps L) = 5e9 and the hyperbolic terms of Eq. (15a) cancel.
+SLENDER_CASE = {
+    "truss.length": 54.0, "truss.axial_load": 0.0, "truss.mass_per_length": 10**1.5,
+    "truss.torsional_inertia_per_length": 1.0, "truss.flexural_stiffness": 1e4,
+    "truss.torsional_stiffness": 1e4, "blanket.separation": 0.0, "blanket.width": 1.0,
+    "blanket.tension_x": 10**2.5, "blanket.tension_y": 1.0, "blanket.mass_per_area": 0.1,
+    "spreader_bar.mass": 1.0, "spreader_bar.inertia": 1.0,
+}
+
+
+def test_cleared_flexural_equation_is_accurate_for_a_slender_truss(ssf):
+    """Regression: phi of Eq. (15a) was evaluated as D1 sin - D2 cos - D1 delta sinh/eps + D2 cosh,
+    whose hyperbolic terms cancel to eps cosh(eps L) ~ 1e-6 of phi(L); the cleared Eq. (16) then
+    put its root 6.5e-8 (relative) off the eigenvalue that the Wittrick-Williams count brackets,
+    and flexural_modes(count=8) raised ConvergenceError (count check failed). The 8th frequency,
+    3.23602665 rad/s, is the h^4 Richardson limit of the FE model of tests/properties (meshes of
+    40-320 beam elements: 3.2361253, 3.2360329, 3.2360270, 3.2360267 rad/s) and the count's jump.
+    """
+    array = ssf.replace(**SLENDER_CASE)
+    modes = flexural_modes(array, count=8)
+    assert modes[-1].omega == pytest.approx(3.23602665, rel=3e-9)
+    assert flexural_eigenvalue_count(array, modes[-1].omega * (1 - 1e-10)) == 7
+    assert flexural_eigenvalue_count(array, modes[-1].omega * (1 + 1e-10)) == 8
+    # The shape is accurate too: M_y(L) = -EI phi''(L) = 0 to rounding of O(1) terms.
+    mode = modes[-1]
+    curvature = np.abs(mode.truss_shape(np.linspace(0, array.truss.length, 101), 2)).max()
+    assert abs(float(mode.truss_shape(array.truss.length, 2))) <= 1e-12 * curvature

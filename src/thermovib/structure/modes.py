@@ -82,14 +82,34 @@ def _beam_basis(delta, epsilon, x):
     )
 
 
-def _flexural_coefficients(truss: Truss, omega):
-    """Coefficients of Phi = D2 * phi (Eq. 15a) on the basis of :func:`_beam_basis`."""
+def _flexural_shape(truss: Truss, omega, x):
+    """Phi = D2 * phi (Eq. 15a) and its derivatives 0..3 at x, shape (4 orders, ...).
+
+    D1 sin(dx) - D2 cos(dx) - D1 (d/e) sinh(ex) + D2 cosh(ex) written with the identity
+    sinh(eL) cosh(ex) - cosh(eL) sinh(ex) = sinh(e(L - x)) as
+    D1 sin(dx) - D2 cos(dx) - d^3 cos(dL) sinh(ex)/e + d^2 sin(dL) cosh(ex) + d e^2 sinh(e(L-x))/e:
+    the printed form cancels terms of size cosh(eL) (e^23 for a slender truss's eighth mode),
+    which put the roots of Eq. (16) off by ~1e-7; this form has no such cancellation.
+    """
     delta, epsilon = beam_wavenumbers(truss, omega)
     length = truss.length
+    delta, epsilon, x = np.broadcast_arrays(delta, epsilon, np.asarray(x, dtype=float))
     d1 = delta**2 * np.cos(delta * length) + epsilon**2 * np.cosh(epsilon * length)  # Eq. (15c)
     d2 = delta**2 * np.sin(delta * length) + delta * epsilon**2 * _sinhc(epsilon, length)
-    # phi = (D1/D2) sin - cos - (D1/D2)(delta/eps) sinh + cosh, times D2:
-    return delta, epsilon, np.array([d1, -d2, -d1 * delta, d2])
+    sin, cos = np.sin(delta * x), np.cos(delta * x)
+    trig, trig_slope = d1 * sin - d2 * cos, delta * (d1 * cos + d2 * sin)
+    along, cosh = _sinhc(epsilon, x), np.cosh(epsilon * x)
+    back, cosh_back = _sinhc(epsilon, length - x), np.cosh(epsilon * (length - x))
+    near = -delta**3 * np.cos(delta * length)  # coefficient of sinh(ex)/e
+    far = delta**2 * np.sin(delta * length)  # coefficient of cosh(ex)
+    tail = delta * epsilon**2  # coefficient of sinh(e(L-x))/e
+    e2 = epsilon * epsilon
+    return np.array([
+        trig + near * along + far * cosh + tail * back,
+        trig_slope + near * cosh + far * e2 * along - tail * cosh_back,
+        -delta**2 * trig + e2 * (near * along + far * cosh + tail * back),
+        -delta**2 * trig_slope + e2 * (near * cosh + far * e2 * along - tail * cosh_back),
+    ])
 
 
 def flexural_frequency_function(array: SolarArray, omega):
@@ -108,9 +128,7 @@ def flexural_frequency_function(array: SolarArray, omega):
     """
     truss, blanket = array.truss, array.blanket
     omega = np.asarray(omega, dtype=float)
-    delta, epsilon, coefficients = _flexural_coefficients(truss, omega)
-    basis = _beam_basis(delta, epsilon, truss.length)
-    shape, slope, _, third = (np.sum(coefficients * basis[order], axis=0) for order in range(4))
+    shape, slope, _, third = _flexural_shape(truss, omega, truss.length)
     wavenumber = blanket.wave_slowness * omega
     kl = wavenumber * truss.length
     return (
@@ -274,19 +292,13 @@ class FlexuralMode:
         """Natural frequency f = omega / 2 pi [Hz]."""
         return self.omega / (2.0 * math.pi)
 
-    @property
-    def _coefficients(self):
-        delta, epsilon, coefficients = _flexural_coefficients(self.array.truss, self.omega)
-        tip = float(np.sum(coefficients * _beam_basis(delta, epsilon, self.array.truss.length)[0]))
-        return delta, epsilon, coefficients / tip
-
     def truss_shape(self, x, derivative: int = 0) -> np.ndarray:
         """phi^(derivative)(x) of Eq. (15a), normalised to phi(L) = 1 [m^-derivative]."""
         if derivative not in (0, 1, 2, 3):
             raise InputError(f"derivative = {derivative}: must be 0, 1, 2 or 3")
-        delta, epsilon, coefficients = self._coefficients
-        basis = _beam_basis(delta, epsilon, np.asarray(x, dtype=float))[derivative]
-        return np.tensordot(coefficients, basis, axes=(0, 0))
+        truss = self.array.truss
+        tip = float(_flexural_shape(truss, self.omega, truss.length)[0])
+        return _flexural_shape(truss, self.omega, x)[derivative] / tip
 
     def blanket_shape(self, x, derivative: int = 0) -> np.ndarray:
         """psi^(derivative)(x) of Eq. (15b) with phi(L) = 1."""
