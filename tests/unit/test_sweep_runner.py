@@ -197,8 +197,11 @@ def test_a_killed_subprocess_resumes_to_the_same_table(tmp_path, how):
     assert not out.exists()
     done = len(list(parts_folder(out).glob("part-*.parquet")))
     assert 2 <= done < spec.chunks
+    if how == "kill -9":
+        assert list(tmp_path.glob(".out.parquet.*.tmp"))  # the result being merged as parts arrive
     summary = run_sweep(spec, out, progress=False)
     assert summary.chunks_computed == spec.chunks - done
+    assert not list(tmp_path.glob(".*.tmp"))
     reference = tmp_path / "reference.parquet"
     run_sweep(spec, reference, progress=False)
     resumed = pq.read_table(out)

@@ -9,13 +9,14 @@ A run of a :class:`~thermovib.sweep.spec.SweepSpec` with output ``OUT`` works in
   the moment it is computed, so a part file that exists is complete.
 
 A run that is interrupted (Ctrl-C, kill -9, a lost worker) and started again with the same
-spec computes only the missing chunks; a folder with a different spec hash is refused. When
-every chunk is present the parts are streamed, in design order, into ``OUT`` (again through a
-temporary file) and the folder is removed. The result does not depend on the interruption,
-the chunk order or the number of workers: every chunk is a pure function of (spec, index).
+spec computes only the missing chunks; a folder with a different spec hash is refused. While
+the run goes on, the parts are appended in design order to a temporary file next to ``OUT``,
+which is renamed to ``OUT`` when the last part is in; then the folder is removed. The result
+does not depend on the interruption, the chunk order or the number of workers: every chunk is
+a pure function of (spec, index), and the tests check that the files are byte-identical.
 
 Memory is bounded by the chunk size: designs are generated per chunk, at most two chunks per
-worker are in flight, and the final file is assembled one part at a time.
+worker are in flight, and the result is assembled one part at a time.
 """
 from __future__ import annotations
 
@@ -272,12 +273,20 @@ def run_sweep(spec: SweepSpec, output: str | Path | None = None, *, workers: int
         if not (folder / MANIFEST).exists():
             write_atomic(folder / MANIFEST, json.dumps(_manifest(spec), indent=2) + "\n")
         missing = _missing(spec, folder)
+        for stray in output.parent.glob(f".{output.name}.*.tmp"):  # a result half-merged by a killed run
+            stray.unlink(missing_ok=True)
         bar = _progress_bar(spec, missing, progress)
+        merger = _Merger(spec, folder, output)
         try:
+            merger.advance()  # parts left by an interrupted run go in first
             if connection is None:
-                _consume(((index, compute_chunk(spec, index)) for index in missing), spec, folder, bar)
+                _consume(((index, compute_chunk(spec, index)) for index in missing), folder, bar, merger)
             else:
-                _run_dask(spec, missing, folder, bar, *connection)
+                _run_dask(spec, missing, folder, bar, merger, *connection)
+            merger.finish()
+        except BaseException:
+            merger.abort()
+            raise
         finally:
             bar.close()
     finally:
@@ -286,7 +295,6 @@ def run_sweep(spec: SweepSpec, output: str | Path | None = None, *, workers: int
             client.close()
             if cluster is not None:
                 cluster.close()
-    _merge(spec, folder, output)
     _remove_folder(folder)
     return _summary(spec, output, missing, started)
 
@@ -316,13 +324,14 @@ def _progress_bar(spec: SweepSpec, missing: list[int], enabled: bool):
                 disable=not enabled, dynamic_ncols=True, smoothing=0.05, desc="sweep")
 
 
-def _consume(results, spec: SweepSpec, folder: Path, bar) -> None:
+def _consume(results, folder: Path, bar, merger: "_Merger") -> None:
     for index, table in results:
         _write_part(table, folder / _PART.format(index))
         bar.update(table.num_rows)
+        merger.advance(index, table)
 
 
-def _run_dask(spec: SweepSpec, missing: list[int], folder: Path, bar, client, cluster) -> None:
+def _run_dask(spec: SweepSpec, missing: list[int], folder: Path, bar, merger: "_Merger", client, cluster) -> None:
     from dask.distributed import as_completed
 
     slots = 2 * max(len(client.scheduler_info().get("workers", {})), 1)
@@ -340,6 +349,7 @@ def _run_dask(spec: SweepSpec, missing: list[int], folder: Path, bar, client, cl
         if table is not None:
             _write_part(table, folder / _PART.format(index))
         bar.update(rows)
+        merger.advance(index, table)
         for following in _take(pending, 1):
             futures.add(client.submit(_indexed_chunk, spec_future, following, target, pure=False))
 
@@ -363,49 +373,70 @@ def _indexed_chunk(spec: SweepSpec, index: int, folder: str | None):
     return index, table.num_rows, None
 
 
-def _merge(spec: SweepSpec, folder: Path, output: Path) -> None:
-    """Stream the parts, in design order, into ``output`` (atomically)."""
-    import pyarrow.parquet as pq
+class _Merger:
+    """Appends the parts, in design order, to a temporary result file as they become available.
 
-    paths = [folder / _PART.format(index) for index in range(spec.chunks)]
-    missing = [p.name for p in paths if not p.exists()]
-    if missing:
-        raise InputError(f"{folder}: parts missing after the run: {', '.join(missing[:3])}")
-    target = schema(spec)
-    temporary = output.with_name(f".{output.name}.{os.getpid()}.tmp")
-    output.parent.mkdir(parents=True, exist_ok=True)
-    try:
+    Merging overlaps the computation; the file is renamed to the result only when every part is
+    in. An interrupted run leaves no result (the temporary file is removed, or ignored and
+    rewritten from the parts by the next run).
+    """
+
+    def __init__(self, spec: SweepSpec, folder: Path, output: Path) -> None:
+        import pyarrow.csv as pcsv
+        import pyarrow.parquet as pq
+
+        from thermovib import __version__
+
+        self.spec, self.folder, self.output = spec, folder, output
+        self.schema = schema(spec)
+        self.next = 0
+        self.temporary = output.with_name(f".{output.name}.{os.getpid()}.tmp")
+        output.parent.mkdir(parents=True, exist_ok=True)
+        self.stream = None
         if spec.format == "parquet":
-            with pq.ParquetWriter(temporary, target) as writer:
-                for path in paths:
-                    writer.write_table(pq.read_table(path, schema=target))
+            self.writer = pq.ParquetWriter(self.temporary, self.schema)
         else:
-            _write_csv(spec, paths, target, temporary)
-        os.replace(temporary, output)
-    except BaseException:
-        temporary.unlink(missing_ok=True)
-        raise
+            units = ", ".join(f"{name} [{meta['unit'] or '-'}]" for name, meta in columns(spec).items())
+            self.stream = open(self.temporary, "wb")
+            self.stream.write((f"# thermovib {__version__} sweep of {spec.source}\n"
+                               f"# spec_hash: {spec.digest()}\n# units: {units}\n").encode())
+            self.writer = pcsv.CSVWriter(self.stream, self.schema, write_options=pcsv.WriteOptions(include_header=True))
 
+    def _path(self, index: int) -> Path:
+        return self.folder / _PART.format(index)
 
-def _write_csv(spec: SweepSpec, paths, target, temporary: Path) -> None:
-    """CSV with '#' header lines: the thermovib version, the spec hash and every column's unit."""
-    import pyarrow.csv as pcsv
-    import pyarrow.parquet as pq
+    def advance(self, index: int | None = None, table=None) -> None:
+        """Append every part that is next in order; ``table`` is part ``index`` if already in memory."""
+        import pyarrow.parquet as pq
 
-    from thermovib import __version__
+        while self.next < self.spec.chunks and self._path(self.next).exists():
+            if table is not None and index == self.next:
+                part = table
+            else:
+                part = pq.read_table(self._path(self.next), schema=self.schema)
+            self.writer.write_table(part)
+            self.next += 1
 
-    units = ", ".join(f"{name} [{meta['unit'] or '-'}]" for name, meta in columns(spec).items())
-    with open(temporary, "wb") as stream:
-        stream.write((f"# thermovib {__version__} sweep of {spec.source}\n"
-                      f"# spec_hash: {spec.digest()}\n# units: {units}\n").encode())
-        writer = None
-        for path in paths:
-            table = pq.read_table(path, schema=target)
-            if writer is None:
-                writer = pcsv.CSVWriter(stream, target, write_options=pcsv.WriteOptions(include_header=True))
-            writer.write_table(table)
-        if writer is not None:
-            writer.close()
+    def finish(self) -> None:
+        self.advance()
+        if self.next != self.spec.chunks:
+            raise InputError(f"{self.folder}: {_PART.format(self.next)} missing after the run")
+        self._close()
+        os.replace(self.temporary, self.output)
+
+    def abort(self) -> None:
+        try:
+            self._close()
+        finally:
+            self.temporary.unlink(missing_ok=True)
+
+    def _close(self) -> None:
+        if self.writer is not None:
+            self.writer.close()
+            self.writer = None
+        if self.stream is not None:
+            self.stream.close()
+            self.stream = None
 
 
 def _summary(spec: SweepSpec, output: Path, computed: list[int], started: float) -> SweepSummary:
