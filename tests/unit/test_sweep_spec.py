@@ -226,3 +226,16 @@ def test_unreadable_specs(tmp_path):
     bad.write_text("[sweep\n")
     with pytest.raises(InputError, match="malformed TOML"):
         load_spec(bad)
+
+
+def test_the_documented_example_parses():
+    """The spec layout shown in the docstring of thermovib.sweep.spec is valid."""
+    import textwrap
+
+    import thermovib.sweep.spec as module
+
+    doc = module.__doc__
+    block = doc[doc.index("    [sweep]"):doc.index("Parameter names are")]
+    spec = parse(textwrap.dedent(block))
+    assert spec.grid_shape == (11, 5, 3) and spec.samples == 100 and spec.axial_load == "equilibrium"
+    assert spec.outputs == ("flexural_hz", "torsional_hz", "flutter_margin") and spec.modes == 3

@@ -12,7 +12,6 @@ A spec names a base case, the parameters to vary and the outputs wanted::
 
     [analysis]                    # values of the analysis parameters not varied
     solar_angle_deg = 30.0
-    damping_ratio = 0.002
 
     [grid]                        # Cartesian product, last key fastest
     "truss.length" = { start = 20.0, stop = 45.0, count = 11 }
