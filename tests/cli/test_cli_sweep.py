@@ -135,3 +135,16 @@ def test_unreachable_scheduler_is_exit_2_and_writes_nothing(tiny, tmp_path, caps
     code, _, err = run(["sweep", str(tiny), "--scheduler", "tcp://127.0.0.1:1", "--no-progress"], capsys)
     assert code == 2 and "--scheduler = 'tcp://127.0.0.1:1': cannot connect" in err and err.count("\n") == 1
     assert sorted(os.listdir(tmp_path)) == ["tiny.toml"]
+
+
+def test_fig12_example_spec_is_stable_everywhere(tmp_path, capsys):
+    """Fig. 12: the SSF points for gamma = 0, theta_s = 5-80 deg lie below every boundary."""
+    out = tmp_path / "fig12.csv"
+    code, _, err = run(["sweep", str(EXAMPLES / "sweep-fig12.toml"), "--format", "csv", "--out", str(out),
+                        "--no-progress"], capsys)
+    assert code == 0, err
+    from thermovib.sweep.runner import read_results
+
+    table = read_results(out)
+    assert table.num_rows == 16 * 3 and all(table.column("stable").to_pylist())
+    assert min(table.column("flutter_margin").to_pylist()) > 1
