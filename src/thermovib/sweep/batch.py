@@ -648,6 +648,14 @@ def flexural_frequencies(batch: DesignBatch, count: int = 1) -> np.ndarray:
     Eqs. (15)-(16) with the Wittrick-Williams count of
     :func:`thermovib.structure.modes.flexural_eigenvalue_count`; equal to
     :func:`thermovib.structure.modes.flexural_modes` to rounding.
+
+    Examples
+    --------
+    >>> from thermovib import load_case
+    >>> batch = DesignBatch.from_case(load_case("ssf"), {"truss.length": [32.92, 40.0]})
+    >>> np.round(flexural_frequencies(batch, 2) / (2 * np.pi), 4)
+    array([[0.1152, 0.2215],
+           [0.0918, 0.1723]])
     """
     _check_count(count)
     return _raise_failures(_flexural_roots(batch, count), "flexural")
