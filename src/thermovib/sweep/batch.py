@@ -487,13 +487,15 @@ def _guess(batch: DesignBatch) -> np.ndarray:
         np.sqrt(batch["truss.torsional_stiffness"] / batch["truss.torsional_inertia_per_length"]))
 
 
-def _chandrupatla(function, p, low, high, f_low, f_high, xtol):
+def _chandrupatla(function, p, low, high, f_low, f_high, xtol, *, iterations: int = 200):
     """Roots of ``function(p, x)`` in the sign-changing brackets [low, high], elementwise.
 
     Chandrupatla (Adv. Eng. Softw. 28, 1997, 145-149): inverse quadratic interpolation when it
-    is safe, bisection otherwise; an element is done when its bracket is below ``xtol`` or the
-    function vanishes, and the end of the bracket with the smaller |f| is returned. Converged
-    elements leave the working set, so each iteration evaluates only the unfinished ones.
+    is safe, bisection otherwise, and (as in Brent's method) bisection whenever two steps have
+    not halved the bracket, so each element converges at least a third as fast as bisection.
+    An element is done when its bracket is below ``xtol`` or the function vanishes; the end of
+    the bracket with the smaller |f| is returned. Converged elements leave the working set.
+    Elements not done after ``iterations`` steps are NaN.
     """
     root = np.where(f_low == 0, low, high)
     index = np.flatnonzero((f_low != 0) & (f_high != 0))
@@ -501,8 +503,11 @@ def _chandrupatla(function, p, low, high, f_low, f_high, xtol):
     fa, fb, fc = f_high[index], f_low[index], f_high[index]
     tol = xtol[index]
     t = np.full(index.size, 0.5)
+    width = np.abs(b - a)
+    width_before = np.full(index.size, np.inf)
     p = _take(p, index)
-    for _ in range(200):
+    eps2 = 2.0 * np.finfo(float).eps
+    for _ in range(iterations):
         if index.size == 0:
             return root
         xt = a + t * (b - a)
@@ -513,23 +518,27 @@ def _chandrupatla(function, p, low, high, f_low, f_high, xtol):
         b = np.where(same, b, a)
         fb = np.where(same, fb, fa)
         a, fa = xt, ft
-        best = np.abs(fa) < np.abs(fb)
-        xm = np.where(best, a, b)
-        tlim = (2.0 * np.finfo(float).eps * np.abs(xm) + tol) / np.abs(b - c)
-        done = (tlim > 0.5) | (fa == 0) | (fb == 0)
+        xm = np.where(np.abs(fa) < np.abs(fb), a, b)
+        bracket = np.abs(b - a)
+        tlim = (eps2 * np.abs(xm) + tol) / bracket
+        done = (tlim > 0.5) | (fa == 0)
         if done.any():
             root[index[done]] = xm[done]
             keep = ~done
-            index, a, b, c, fa, fb, fc, tol, tlim = (v[keep] for v in (index, a, b, c, fa, fb, fc, tol, tlim))
+            index, a, b, c, fa, fb, fc, tol, tlim, bracket, width = (
+                v[keep] for v in (index, a, b, c, fa, fb, fc, tol, tlim, bracket, width))
+            width_before = width_before[keep]
             p = _take(p, keep)
         with np.errstate(divide="ignore", invalid="ignore"):
             xi = (a - b) / (c - b)
             phi = (fa - fb) / (fc - fb)
-            interpolate = (phi * phi < xi) & ((1.0 - phi) ** 2 < 1.0 - xi)
+            interpolate = (phi * phi < xi) & ((1.0 - phi) ** 2 < 1.0 - xi) & (bracket <= 0.5 * width_before)
             t = np.where(interpolate,
                          fa / (fb - fa) * fc / (fb - fc) + (c - a) / (b - a) * fa / (fc - fa) * fb / (fc - fb), 0.5)
         t = np.minimum(np.maximum(t, tlim), 1.0 - tlim)
-    raise ConvergenceError("bracketed root solver did not converge in 200 iterations")
+        width_before, width = width, bracket
+    root[index] = np.nan
+    return root
 
 
 @dataclass(frozen=True)
@@ -603,6 +612,9 @@ def _certified_roots(count, function, p, guess, number, *, resolution=1e-12, xto
     sub = _take(p, design[single])
     roots = _chandrupatla(function, sub, low[single], high[single], f_low[~no_change], f_high[~no_change],
                           xtol * high[single])
+    for task in single[np.isnan(roots)]:
+        failure[design[task]] = (f"bracketed root solver did not converge on [{low[task]:.12g}, {high[task]:.12g}] "
+                                 f"rad/s in 200 iterations")
     step = np.maximum(1e-8 * roots, 2 * xtol * high[single])
     wrong = ((count(sub, roots - step) != count_low[single]) | (count(sub, roots + step) != count_high[single]))
     for task, root in zip(single[wrong], roots[wrong]):
