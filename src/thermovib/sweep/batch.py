@@ -996,7 +996,8 @@ def evaluate_designs(batch: DesignBatch, outputs=tuple(OUTPUTS), *, modes: int =
     dict of str to numpy.ndarray
         The columns of :func:`output_columns` (float64, ``stable`` bool), ``status`` (one of
         :data:`STATUSES`) and ``reason`` (the one-line message of an invalid or failed design,
-        "" otherwise). Outputs of invalid designs, and those a failure prevented, are NaN.
+        "" otherwise). Outputs of invalid designs, and those a failure prevented, are NaN
+        (``stable`` is False there; the status says why).
 
     Notes
     -----
