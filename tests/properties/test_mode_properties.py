@@ -8,14 +8,23 @@ mode code).
 
 Tolerances
 ----------
-* Root residuals: the roots are refined to xtol = 1e-14 relative, so the printed equations,
-  divided by the largest of their terms, vanish to ~1e-12 unless the equation is ill
-  conditioned; 1e-8 leaves room for the cancellation in the cosh/sinh terms of Eq. (15a).
+* Root residuals: the roots are refined to xtol = 1e-14 relative. The printed equations,
+  divided by their largest term, must vanish to RESIDUAL = 1e-8 plus 1e-12 times their
+  condition number |d(residual)/d ln omega| / max|term| (large next to a pole, where the
+  blanket term goes as cot kL); the cleared equation must change sign within 1e-9 relative.
+* Shapes: boundary values to 1e-10 of the shape's scale; Eqs. (5), (7), (8) via central
+  differences with kappa h = 1e-4 (truncation ~1e-9) to 1e-6.
 * FE: cubic Hermite elements, consistent mass, exact geometric stiffness. The FE eigenvalues
   bound the exact ones from above (min-max) and decrease under the nested refinement
   coarse -> fine (elements doubled). Beam eigenvalue errors go as h^4, string and rod ones as
   h^6, so the fine-mesh error is at most (coarse - fine) / 15; the tests allow (coarse - fine),
-  plus a rounding floor 1e3 eps lambda_max / lambda_i of the generalised eigensolver.
+  plus a rounding floor 1e3 eps lambda_max / lambda_i of the generalised eigensolver. With the
+  meshes used (3 to 6 elements per radian of the fastest wave) the first four frequencies agree
+  to 1e-6 relative, which is also asserted.
+* Counts: at the midpoints between consecutive exact eigenvalues J_library = J_FE = index,
+  whenever the gap exceeds 4 times the FE error bound; J_FE <= J_library at any frequency
+  (min-max, no resolution needed). Closer pairs are built on purpose in the adversarial tests
+  at the end, with FE meshes fine enough to resolve them.
 """
 from __future__ import annotations
 
