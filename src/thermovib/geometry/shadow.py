@@ -37,7 +37,7 @@ def _edge_heights(position_ratio, spacing_ratio, cant_angle, half_angle, project
     """Unclamped upper edge b/R_s (Eq. 3b) and lower edge a/R_s = b/R_s - s/R_s (Eq. 3e)."""
     # Eq. (3d): beta = gamma + atan(-y_p / D), with y_p / D = (y_p / d) / (D / d).
     beta = cant_angle + np.arctan(-position_ratio / spacing_ratio)
-    upper = (half_angle - beta) / half_angle  # Eq. (3b); Eq. (3a) is its beta = 0 special case
+    upper = (half_angle - beta) / half_angle  # Eq. (3b); Eq. (3a) is the centred case, beta = -alpha s / (2 R_s)
     return upper, upper - projection_ratio
 
 
