@@ -309,3 +309,22 @@ def test_pole_regression_case_of_the_scalar_path(ssf):
     assert bm.flexural_eigenvalue_counts(batch, pole * (1 - 1e-12))[0] == 5
     assert_allclose(bm.flexural_frequencies(batch, 4)[0], [m.omega for m in scalar.flexural_modes(array, count=4)],
                     rtol=RTOL)
+
+
+def test_slender_truss_high_modes_match_scalar_path(ssf):
+    """The batch Eq. (16) uses the cancellation-free Phi of structure.modes: for the slender truss
+    of tests/unit/test_modes.py (eps L = 23 at the 8th mode) the printed form cancels terms of size
+    cosh(eps L) and moves the root off the counted eigenvalue."""
+    from thermovib.structure.modes import flexural_modes
+    from thermovib.sweep.batch import flexural_frequencies
+
+    array = ssf.replace(**{  # SLENDER_CASE of tests/unit/test_modes.py
+        "truss.length": 54.0, "truss.axial_load": 0.0, "truss.mass_per_length": 10**1.5,
+        "truss.torsional_inertia_per_length": 1.0, "truss.flexural_stiffness": 1e4,
+        "truss.torsional_stiffness": 1e4, "blanket.separation": 0.0, "blanket.width": 1.0,
+        "blanket.tension_x": 10**2.5, "blanket.tension_y": 1.0, "blanket.mass_per_area": 0.1,
+        "spreader_bar.mass": 1.0, "spreader_bar.inertia": 1.0,
+    })
+    batch_omegas = flexural_frequencies(DesignBatch.from_case(array, {}), count=8)[0]
+    scalar_omegas = np.array([mode.omega for mode in flexural_modes(array, count=8)])
+    np.testing.assert_allclose(batch_omegas, scalar_omegas, rtol=1e-10)

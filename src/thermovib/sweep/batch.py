@@ -320,9 +320,14 @@ def _flexural_function(p, omega):
     d2_delta = delta * delta
     d1 = d2_delta * cos_d + e2 * cosh_e  # Eq. (15c)
     d2 = d2_delta * sin_d + delta * e2 * sinh_e
-    shape = d1 * sin_d - d2 * cos_d - d1 * delta * sinh_e + d2 * cosh_e
-    slope = delta * (d1 * cos_d + d2 * sin_d - d1 * cosh_e) + d2 * e2 * sinh_e
-    third = -d2_delta * delta * (d1 * cos_d + d2 * sin_d) - d1 * delta * e2 * cosh_e + d2 * e2 * e2 * sinh_e
+    # Phi(L) and its derivatives in the cancellation-free form of structure.modes._flexural_shape
+    # (the printed Eq. 15a cancels hyperbolic terms of size cosh(eps L) for slender trusses).
+    trig, trig_slope = d1 * sin_d - d2 * cos_d, delta * (d1 * cos_d + d2 * sin_d)
+    near, far, tail = -d2_delta * delta * cos_d, d2_delta * sin_d, delta * e2
+    shape = trig + near * sinh_e + far * cosh_e
+    hyperbolic_slope = near * cosh_e + far * e2 * sinh_e - tail
+    slope = trig_slope + hyperbolic_slope
+    third = -d2_delta * trig_slope + e2 * hyperbolic_slope
     wavenumber = p["slowness"] * omega
     sin_k, cos_k = _sincos(wavenumber * p["length"])
     return (sin_k * (p["stiffness"] * third + p["load"] * slope + p["tip_mass"] * omega * omega * shape)
