@@ -268,7 +268,27 @@ _FAMILY_EQUATIONS = {
 # --------------------------------------------------------------------------------------------
 
 @dataclass(frozen=True)
-class FlexuralMode:
+class _TrussMode:
+    """What flexural and torsional modes share: the array, omega, order and multiplicity."""
+
+    array: SolarArray = field(repr=False)
+    omega: float
+    index: int
+    multiplicity: int = 1
+
+    @property
+    def frequency_hz(self) -> float:
+        """Natural frequency f = omega / 2 pi [Hz]."""
+        return self.omega / (2.0 * math.pi)
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"family": self.family, "index": self.index, "frequency_hz": self.frequency_hz,
+                "period_s": 1.0 / self.frequency_hz, "omega_rad_s": self.omega,
+                "multiplicity": self.multiplicity}
+
+
+@dataclass(frozen=True)
+class FlexuralMode(_TrussMode):
     """A flexural mode (Eq. 15): truss shape phi(x) and blanket shape psi(x), phi(L) = 1.
 
     Attributes
@@ -281,16 +301,7 @@ class FlexuralMode:
         Number of modes sharing the frequency (1 unless the count found a repeated root).
     """
 
-    array: SolarArray = field(repr=False)
-    omega: float
-    index: int
-    multiplicity: int = 1
     family: str = "flexural"
-
-    @property
-    def frequency_hz(self) -> float:
-        """Natural frequency f = omega / 2 pi [Hz]."""
-        return self.omega / (2.0 * math.pi)
 
     def truss_shape(self, x, derivative: int = 0) -> np.ndarray:
         """phi^(derivative)(x) of Eq. (15a), normalised to phi(L) = 1 [m^-derivative]."""
@@ -309,30 +320,15 @@ class FlexuralMode:
         base = [np.sin(wavenumber * x), wavenumber * np.cos(wavenumber * x), -wavenumber**2 * np.sin(wavenumber * x)]
         return base[derivative] / math.sin(wavenumber * self.array.truss.length)
 
-    def to_dict(self) -> dict[str, Any]:
-        return {"family": self.family, "index": self.index, "frequency_hz": self.frequency_hz,
-                "period_s": 1.0 / self.frequency_hz, "omega_rad_s": self.omega,
-                "multiplicity": self.multiplicity}
-
-
 @dataclass(frozen=True)
-class TorsionalMode:
+class TorsionalMode(_TrussMode):
     """A torsional mode (Eq. 17): truss twist Gamma(x) = sin(beta x), blanket Lambda(x).
 
     Normalisation as printed in Eq. (17): Gamma(x) = sin(sqrt(I_x/GJ) omega x) (with the omega
     that NOTES.md restores), Lambda(L) = Gamma(L).
     """
 
-    array: SolarArray = field(repr=False)
-    omega: float
-    index: int
-    multiplicity: int = 1
     family: str = "torsional"
-
-    @property
-    def frequency_hz(self) -> float:
-        """Natural frequency [Hz]."""
-        return self.omega / (2.0 * math.pi)
 
     @property
     def truss_wavenumber(self) -> float:
@@ -360,11 +356,6 @@ class TorsionalMode:
         length = self.array.truss.length
         scale = math.sin(self.truss_wavenumber * length) / math.sin(k * length)
         return scale * [np.sin(k * x), k * np.cos(k * x), -k**2 * np.sin(k * x)][derivative]
-
-    def to_dict(self) -> dict[str, Any]:
-        return {"family": self.family, "index": self.index, "frequency_hz": self.frequency_hz,
-                "period_s": 1.0 / self.frequency_hz, "omega_rad_s": self.omega,
-                "multiplicity": self.multiplicity}
 
 
 @dataclass(frozen=True)
