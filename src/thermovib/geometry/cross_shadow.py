@@ -313,7 +313,7 @@ class CrossShadowHistory:
         for index in np.nonzero(present[:-1] != present[1:])[0]:
             left, right = times[index], times[index + 1]
             inside_left = present[index]
-            for _ in range(60):
+            for _ in range(44):  # T / (_TIMES 2^44): far below the resolution of the period
                 middle = 0.5 * (left + right)
                 if bool(self.shadowed_intervals(middle)) == inside_left:
                     left = middle

@@ -88,6 +88,8 @@ def _write_figure(folder: Path, item: Figure) -> dict[str, str]:
 
     png, svg, data = folder / f"{item.name}.png", folder / f"{item.name}.svg", folder / f"{item.name}.csv"
     item.figure.savefig(png, dpi=110)
+    # Keep the layout the PNG computed: a second constrained-layout pass would double the cost.
+    item.figure.set_layout_engine("none")
     item.figure.savefig(svg)
     pyplot().close(item.figure)
     with open(data, "w", newline="", encoding="utf-8") as stream:

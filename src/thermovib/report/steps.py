@@ -155,7 +155,7 @@ _CROSS_KEYS = ("excitation_frequency_hz", "period_s", "tip_elastic_amplification
 
 
 def cross_shadow_step(array: SolarArray, context: dict[str, Any]) -> Section:
-    from thermovib.geometry.cross_shadow import cross_member_shadow_history
+    from thermovib.geometry.cross_shadow import cross_member_shadow_history, shadow_tracking
     from thermovib.plotting import pyplot
     from thermovib.thermal.shadowed_segment import shadowed_segment_temperature
 
@@ -163,8 +163,11 @@ def cross_shadow_step(array: SolarArray, context: dict[str, Any]) -> Section:
                     frequency_ratio=FIG11_SETTINGS["frequency_ratio"],
                     damping_ratio=FIG11_SETTINGS["damping_ratio"],
                     tolerance_angle=math.radians(FIG11_SETTINGS["tolerance_deg"]))
-    readings = {rotation: cross_member_shadow_history(array, rotation=rotation, **settings)
-                for rotation in ("total", "elastic")}
+    # One steady-state response (Eq. 23) serves both readings; only the tracking differs.
+    first = cross_member_shadow_history(array, rotation="total", **settings)
+    readings = {"total": first,
+                "elastic": shadow_tracking(first.response, cant_angle=array.truss.cant_angle,
+                                           tolerance_angle=settings["tolerance_angle"], rotation="elastic", array=array)}
     thermal = {rotation: shadowed_segment_temperature(history) for rotation, history in readings.items()}
     results: dict[str, Any] = {"settings": dict(FIG11_SETTINGS), "cant_angle_deg": math.degrees(array.truss.cant_angle)}
     for rotation, history in readings.items():
@@ -315,7 +318,9 @@ def response_step(array: SolarArray, context: dict[str, Any]) -> Section:
     settings = dict(solar_angle=math.radians(RESPONSE_SOLAR_ANGLE_DEG), damping_ratio=RESPONSE_DAMPING_RATIO,
                     duration=RESPONSE_DURATION_S, cant_angle=0.0)
     linear = thermal_response(array, model="linear", **settings)
-    radiating = thermal_response(array, model="radiation", initial_temperature=start, **settings)
+    # rtol 1e-8: the integrator error is ~rtol of the vibration amplitude (tests/unit/test_response.py),
+    # far below what the plot or the fitted rate resolve.
+    radiating = thermal_response(array, model="radiation", initial_temperature=start, rtol=1e-8, **settings)
     results = {"linear": linear.summary(), "radiation": radiating.summary()}
     body = (f"<p>Night-to-day transition with parallel-member shadowing at &theta;<sub>s</sub> = "
             f"{number(RESPONSE_SOLAR_ANGLE_DEG, 3)} deg, &gamma; = 0, &zeta; = {number(RESPONSE_DAMPING_RATIO, 3)}: "
