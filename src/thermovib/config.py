@@ -215,6 +215,11 @@ class SolarArray:
             if not isinstance(getattr(self, section), kind):
                 raise InputError(f"{section}: must be a {kind.__name__}, got {type(getattr(self, section)).__name__}")
 
+    @property
+    def longeron_heat_capacity(self) -> float:
+        """rho c d [J/(m^2 K)]: a longeron's heat capacity per unit area of its sunlit face (Eqs. 24, 26, 36a)."""
+        return self.longeron.density * self.longeron.specific_heat * self.truss.longeron_width
+
     def replace(self, **changes: Any) -> "SolarArray":
         """A copy with fields changed; ``"truss.length": 40.0`` style keys reach into sections."""
         top: dict[str, Any] = {}

@@ -31,6 +31,7 @@ import numpy as np
 
 from thermovib.config import SolarArray
 from thermovib.coupled.reduction import SdofReduction, sdof_reduction
+from thermovib import checks
 from thermovib.errors import InputError
 from thermovib.thermal.parallel_member import (
     _cant,
@@ -48,11 +49,7 @@ DEFAULT_KAPPA_DECADES = 2.0
 
 def check_damping_ratio(damping_ratio) -> float:
     """``damping_ratio`` as a float after checking 0 < zeta < 1."""
-    if isinstance(damping_ratio, bool) or not isinstance(damping_ratio, (int, float)) \
-            or not (math.isfinite(damping_ratio) and 0 < damping_ratio < 1):
-        shown = f"{damping_ratio:g}" if isinstance(damping_ratio, (int, float)) else repr(damping_ratio)
-        raise InputError(f"damping_ratio = {shown}: must be in (0, 1)")
-    return float(damping_ratio)
+    return checks.damping_ratio(damping_ratio)
 
 
 def _structural_sections(case: dict[str, Any]) -> tuple:

@@ -172,7 +172,7 @@ def orbit_temperature(array: SolarArray, orbit: CircularOrbit | None = None, *, 
     if not 0.0 <= shadow_factor <= 1.0:
         raise InputError(f"shadow_factor = {shadow_factor}: must be in [0, 1]")
     longeron, sun = array.longeron, array.sun
-    capacity = longeron.density * longeron.specific_heat * array.truss.longeron_width  # rho c d [J/(m^2 K)]
+    capacity = array.longeron_heat_capacity
     period, half_eclipse = orbit.period, math.pi * orbit.eclipse_fraction
     earth = orbit.view_factor * (longeron.emissivity * orbit.earth_infrared_flux)
     albedo = orbit.view_factor * longeron.absorptivity * orbit.albedo * sun.flux * math.cos(orbit.beta_angle)

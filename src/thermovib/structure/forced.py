@@ -29,6 +29,7 @@ import numpy as np
 from scipy.optimize import minimize_scalar
 
 from thermovib.config import SolarArray
+from thermovib import checks
 from thermovib.errors import ConvergenceError, InputError
 from thermovib.structure.modes import torsional_modes
 
@@ -54,12 +55,7 @@ def _check_positive(name: str, value: float, unit: str = "") -> float:
 
 def check_damping_ratio(damping_ratio: float) -> float:
     """Return ``damping_ratio`` as a float, refusing anything outside (0, 1)."""
-    if isinstance(damping_ratio, bool) or not isinstance(damping_ratio, (int, float, np.floating)) \
-            or not math.isfinite(damping_ratio):
-        raise InputError(f"damping_ratio = {damping_ratio!r}: must be a finite number in (0, 1)")
-    if not 0.0 < damping_ratio < 1.0:
-        raise InputError(f"damping_ratio = {damping_ratio:.6g}: must be in (0, 1)")
-    return float(damping_ratio)
+    return checks.damping_ratio(damping_ratio)
 
 
 def check_rotation(rotation: str) -> str:

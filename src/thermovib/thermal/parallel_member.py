@@ -64,12 +64,6 @@ def check_solar_angle(solar_angle) -> float:
     return float(solar_angle)
 
 
-def _heat_capacity_per_area(array: SolarArray) -> float:
-    """rho c d [J/(m^2 K)]: heat capacity per unit absorbing area of a longeron (Eq. 24)."""
-    longeron = array.longeron
-    return longeron.density * longeron.specific_heat * array.truss.longeron_width
-
-
 def heating_rate_difference(array: SolarArray, shadow_factor: float | None = None) -> float:
     """alpha (1 - SHAD) q_s / (rho c d) [K/s]: growth rate of Delta T at normal incidence, no radiation.
 
@@ -78,7 +72,7 @@ def heating_rate_difference(array: SolarArray, shadow_factor: float | None = Non
     The coefficient of Eq. (27); equal to T_R / tau by Eqs. (36a, 36d).
     """
     shad = _rear_shadow_factor(array, shadow_factor)
-    return array.longeron.absorptivity * (1.0 - shad) * array.sun.flux / _heat_capacity_per_area(array)
+    return array.longeron.absorptivity * (1.0 - shad) * array.sun.flux / array.longeron_heat_capacity
 
 
 def radiation_temperature(array: SolarArray, shadow_factor: float | None = None) -> float:
@@ -113,7 +107,7 @@ def thermal_time_constant(array: SolarArray, shadow_factor: float | None = None)
     ``shadow_factor`` as in :func:`radiation_temperature`.
     """
     temperature = radiation_temperature(array, shadow_factor)
-    return _heat_capacity_per_area(array) / (4.0 * STEFAN_BOLTZMANN * array.longeron.emissivity * temperature**3)
+    return array.longeron_heat_capacity / (4.0 * STEFAN_BOLTZMANN * array.longeron.emissivity * temperature**3)
 
 
 def thermal_moment(array: SolarArray, temperature_difference, cant_angle: float | None = None):
@@ -176,7 +170,7 @@ def longeron_heating_rates(array: SolarArray, front, rear, normal_flux, shadow_f
         SHAD of the rear longeron [-].
     """
     longeron = array.longeron
-    capacity = _heat_capacity_per_area(array)
+    capacity = array.longeron_heat_capacity
     emission = 4.0 * STEFAN_BOLTZMANN * longeron.emissivity
     absorbed = longeron.absorptivity * np.asarray(normal_flux, dtype=float)
     front, rear = np.asarray(front, dtype=float), np.asarray(rear, dtype=float)
@@ -216,7 +210,7 @@ def end_of_eclipse_temperature(array: SolarArray, eclipse_duration: float = DEFA
             or not (math.isfinite(eclipse_duration) and eclipse_duration >= 0):
         raise InputError(f"eclipse_duration = {eclipse_duration!r} s: must be finite and >= 0")
     equilibrium = sunlit_equilibrium_temperature(array)
-    cooling = 12.0 * STEFAN_BOLTZMANN * array.longeron.emissivity / _heat_capacity_per_area(array)
+    cooling = 12.0 * STEFAN_BOLTZMANN * array.longeron.emissivity / array.longeron_heat_capacity
     return (equilibrium**-3 + cooling * eclipse_duration) ** (-1.0 / 3.0)
 
 

@@ -46,11 +46,6 @@ _RTOL = 1e-10
 _PERIODIC_RESIDUAL = 1e-9  # K
 
 
-def _heat_capacity_per_area(array: SolarArray) -> float:
-    longeron = array.longeron
-    return longeron.density * longeron.specific_heat * array.truss.longeron_width  # rho c d, Eq. (24)
-
-
 def unshadowed_temperature(array: SolarArray) -> float:
     """T_0 = (alpha q_s / 4 sigma epsilon)^(1/4) [K]: a sunlit longeron in equilibrium (Eq. 24, SHAD = 1)."""
     return sunlit_equilibrium_temperature(array)
@@ -99,7 +94,7 @@ class _Segment:
     """Eq. (24) for the deviation u = T - T_0 of one segment with a periodic shadow pattern."""
 
     def __init__(self, array: SolarArray, intervals, period: float, shadow_factor: float):
-        self.capacity = _heat_capacity_per_area(array)
+        self.capacity = array.longeron_heat_capacity
         self.emission = 4.0 * STEFAN_BOLTZMANN * array.longeron.emissivity
         self.absorbed = array.longeron.absorptivity * array.sun.flux
         self.reference = unshadowed_temperature(array)

@@ -1,0 +1,20 @@
+"""Checks of analysis parameters shared by several analyses (the case itself is checked in config).
+
+Each returns the value as a float or raises :class:`~thermovib.errors.InputError` with a
+one-line message naming the parameter, the value and what is allowed.
+"""
+from __future__ import annotations
+
+import math
+import numbers
+
+from thermovib.errors import InputError
+
+
+def damping_ratio(value) -> float:
+    """Modal damping ratio zeta: a finite number in (0, 1)."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise InputError(f"damping_ratio = {value!r} (not a number): must be in (0, 1)")
+    if not (math.isfinite(value) and 0.0 < value < 1.0):
+        raise InputError(f"damping_ratio = {float(value):g}: must be in (0, 1)")
+    return float(value)
