@@ -126,10 +126,20 @@ def width_averaged_shadow_factor(spacing_ratio, cant_angle=0.0, *, sun: Sun) -> 
     spacing_ratio, cant_angle = np.broadcast_arrays(
         np.asarray(spacing_ratio, dtype=float), np.asarray(cant_angle, dtype=float)
     )
-    projection = _projection_ratio(spacing_ratio, sun)
+    if np.any(~(spacing_ratio > 0)):
+        raise InputError(f"spacing ratio D/d = {np.min(spacing_ratio)}: must be > 0")
+    return _width_average(spacing_ratio, cant_angle, sun.half_angle, _projection_ratio(spacing_ratio, sun))
+
+
+def _width_average(spacing_ratio, cant_angle, half_angle, projection_ratio) -> np.ndarray:
+    """The width average of SHAD (see :func:`width_averaged_shadow_factor`) on broadcast arrays.
+
+    ``half_angle`` (alpha [rad]) and ``projection_ratio`` (s / R_s, Eq. 2) may be per design, as
+    in :func:`thermovib.sweep.batch.width_averaged_shadow`.
+    """
     cuts = np.sort(
         np.concatenate(
-            [np.zeros((1,) + spacing_ratio.shape), _breakpoints(spacing_ratio, cant_angle, sun.half_angle, projection),
+            [np.zeros((1,) + spacing_ratio.shape), _breakpoints(spacing_ratio, cant_angle, half_angle, projection_ratio),
              np.ones((1,) + spacing_ratio.shape)]
         ),
         axis=0,
@@ -137,12 +147,15 @@ def width_averaged_shadow_factor(spacing_ratio, cant_angle=0.0, *, sun: Sun) -> 
     unit = 0.5 * (_GAUSS_NODES + 1.0)
     mapped = unit * unit * (3.0 - 2.0 * unit)
     jacobian = 6.0 * unit * (1.0 - unit) * 0.5 * _GAUSS_WEIGHTS
+    column = lambda v: np.asarray(v)[..., None]
     total = np.zeros(spacing_ratio.shape)
     for start, stop in zip(cuts[:-1], cuts[1:]):
         span = stop - start
-        positions = start[..., None] + span[..., None] * mapped
-        values = shadow_factor(positions, spacing_ratio[..., None], cant_angle[..., None], sun=sun)
-        total += span * np.sum(values * jacobian, axis=-1)
+        positions = column(start) + column(span) * mapped
+        upper, lower = _edge_heights(positions, column(spacing_ratio), column(cant_angle),
+                                     column(half_angle), column(projection_ratio))
+        covered = (_covered_area_function(upper) - _covered_area_function(lower)) / math.pi
+        total += span * np.sum(np.clip(1.0 - covered, 0.0, 1.0) * jacobian, axis=-1)
     return total
 
 

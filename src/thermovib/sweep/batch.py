@@ -26,7 +26,7 @@ import numpy as np
 
 from thermovib.config import _CHECKS, SECTIONS, STEFAN_BOLTZMANN, SolarArray, _format_value
 from thermovib.errors import ConvergenceError, InputError
-from thermovib.geometry.shadow import _breakpoints, _covered_area_function, _edge_heights
+from thermovib.geometry.shadow import _width_average
 
 ANALYSIS_PARAMETERS: dict[str, dict[str, str]] = {
     "solar_angle": {"symbol": "theta_s", "unit": "rad", "check": "angle",
@@ -198,9 +198,6 @@ def euler_buckling_load(batch: DesignBatch) -> np.ndarray:
 # Shadowing: Eqs. (2)-(4)
 # --------------------------------------------------------------------------------------------
 
-_GAUSS_SHADOW = np.polynomial.legendre.leggauss(24)
-
-
 def width_averaged_shadow(batch: DesignBatch, cant_angle=0.0) -> np.ndarray:
     """Width-averaged SHAD of the shadowed longeron of every design [-].
 
@@ -219,36 +216,15 @@ def width_averaged_shadow(batch: DesignBatch, cant_angle=0.0) -> np.ndarray:
     """
     spacing_ratio = batch["truss.longeron_spacing"] / batch["truss.longeron_width"]
     half_angle = np.arcsin(batch["sun.radius"] / batch["sun.distance"])
-    distance_ratio = batch["sun.distance"] / batch["sun.radius"]
+    projection = (batch["sun.distance"] / batch["sun.radius"]) / spacing_ratio  # Eq. (2), s / R_s
     cant = np.broadcast_to(np.asarray(cant_angle, dtype=float), spacing_ratio.shape)
-    keys = np.stack([spacing_ratio, half_angle, distance_ratio, cant], axis=1)
+    keys = np.stack([spacing_ratio, cant, half_angle, projection], axis=1)
     if keys.shape[0] == 0:
         return np.empty(0)
     if np.all(keys == keys[0]):
         return np.full(keys.shape[0], _width_average(*keys[:1].T)[0])
     unique, inverse = np.unique(keys, axis=0, return_inverse=True)
     return _width_average(*unique.T)[inverse.reshape(-1)]
-
-
-def _width_average(spacing_ratio, half_angle, distance_ratio, cant_angle) -> np.ndarray:
-    projection = distance_ratio / spacing_ratio  # Eq. (2), s / R_s
-    cuts = np.sort(np.concatenate([np.zeros((1,) + spacing_ratio.shape),
-                                   _breakpoints(spacing_ratio, cant_angle, half_angle, projection),
-                                   np.ones((1,) + spacing_ratio.shape)]), axis=0)
-    nodes, weights = _GAUSS_SHADOW
-    unit = 0.5 * (nodes + 1.0)
-    mapped = unit * unit * (3.0 - 2.0 * unit)
-    jacobian = 6.0 * unit * (1.0 - unit) * 0.5 * weights
-    total = np.zeros(spacing_ratio.shape)
-    column = lambda v: v[..., None]
-    for start, stop in zip(cuts[:-1], cuts[1:]):
-        span = stop - start
-        positions = column(start) + column(span) * mapped
-        upper, lower = _edge_heights(positions, column(spacing_ratio), column(cant_angle),
-                                     column(half_angle), column(projection))
-        covered = (_covered_area_function(upper) - _covered_area_function(lower)) / math.pi
-        total += span * np.sum(np.clip(1.0 - covered, 0.0, 1.0) * jacobian, axis=-1)
-    return total
 
 
 # --------------------------------------------------------------------------------------------
