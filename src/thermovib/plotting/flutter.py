@@ -2,8 +2,6 @@
 from __future__ import annotations
 
 import math
-import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
@@ -78,16 +76,12 @@ def plot_response(response, axes=None):
 
 def save_figure(figure, path) -> Path:
     """Save ``figure`` to ``path`` atomically (temporary file in the same folder, then rename)."""
+    from thermovib.results import atomic_target
+
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=path.suffix)
-    os.close(handle)
     try:
-        figure.savefig(temporary, format=path.suffix.lstrip(".").lower())
-        os.replace(temporary, path)
-    except BaseException:
-        Path(temporary).unlink(missing_ok=True)
-        raise
+        with atomic_target(path, suffix=path.suffix) as temporary:
+            figure.savefig(temporary, format=path.suffix.lstrip(".").lower())
     finally:
         pyplot().close(figure)
     return path

@@ -31,7 +31,7 @@ from typing import Any
 
 
 from thermovib.errors import InputError
-from thermovib.results import write_atomic
+from thermovib.results import atomic_target, write_atomic
 from thermovib.sweep.batch import STATUSES, evaluate_designs
 from thermovib.sweep.spec import SweepSpec
 
@@ -220,13 +220,8 @@ def _missing(spec: SweepSpec, folder: Path) -> list[int]:
 def _write_part(table, path: Path) -> None:
     import pyarrow.parquet as pq
 
-    temporary = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-    try:
+    with atomic_target(path) as temporary:
         pq.write_table(table, temporary)
-        os.replace(temporary, path)
-    except BaseException:
-        temporary.unlink(missing_ok=True)
-        raise
 
 
 def run_sweep(spec: SweepSpec, output: str | Path | None = None, *, workers: int | None = None,
