@@ -36,11 +36,11 @@ from typing import Any
 
 import numpy as np
 
+from thermovib import checks
 from thermovib.config import SolarArray
 from thermovib.coupled.reduction import SdofReduction, _gauss_legendre
 from thermovib.coupled.stability import (
     FlutterPoint,
-    check_damping_ratio,
     flutter_point,
     resolve_reduction,
     thermal_coupling_coefficient,
@@ -318,7 +318,7 @@ def thermal_response(array: SolarArray, *, solar_angle: float, damping_ratio: fl
     if model not in MODELS:
         raise InputError(f"model = {model!r}: must be one of {', '.join(MODELS)}")
     theta = check_solar_angle(solar_angle)
-    zeta = check_damping_ratio(damping_ratio)
+    zeta = checks.damping_ratio(damping_ratio)
     duration = _check_positive_duration(duration)
     gamma = _cant(array, cant_angle)
     shad = _rear_shadow_factor(array, shadow_factor)

@@ -47,11 +47,6 @@ DEFAULT_KAPPA_DECADES = 2.0
 """Half-width of the default kappa range of the boundary curves of a stability map [decades]."""
 
 
-def check_damping_ratio(damping_ratio) -> float:
-    """``damping_ratio`` as a float after checking 0 < zeta < 1."""
-    return checks.damping_ratio(damping_ratio)
-
-
 def _structural_sections(case: dict[str, Any]) -> tuple:
     truss = {key: value for key, value in case["truss"].items() if key != "cant_angle"}
     return truss, case["blanket"], case["spreader_bar"]
@@ -119,7 +114,7 @@ def characteristic_coefficients(array: SolarArray, *, solar_angle: float, dampin
     c_0 = C sin(theta_s) int N_b' N_b'' dx / M, with C of Eq. (32c).
     """
     theta = check_solar_angle(solar_angle)
-    zeta = check_damping_ratio(damping_ratio)
+    zeta = checks.damping_ratio(damping_ratio)
     reduction = resolve_reduction(array, reduction)
     coupling = thermal_coupling_coefficient(array, cant_angle=cant_angle, shadow_factor=shadow_factor)
     constant = coupling * math.sin(theta) * reduction.slope_curvature_integral / reduction.mass
@@ -318,7 +313,7 @@ def flutter_point(array: SolarArray, *, solar_angle: float, damping_ratio: float
     True
     """
     theta = check_solar_angle(solar_angle)
-    zeta = check_damping_ratio(damping_ratio)
+    zeta = checks.damping_ratio(damping_ratio)
     gamma = _cant(array, cant_angle)
     shad = _rear_shadow_factor(array, shadow_factor)
     reduction = resolve_reduction(array, reduction)
@@ -470,7 +465,7 @@ def stability_map(array: SolarArray, *, solar_angles, damping_ratios, cant_angle
     for angle in angles:
         check_solar_angle(float(angle))
     for zeta in dampings:
-        check_damping_ratio(float(zeta))
+        checks.damping_ratio(float(zeta))
     if isinstance(boundary_points, bool) or not isinstance(boundary_points, int) or boundary_points < 2:
         raise InputError(f"boundary_points = {boundary_points!r}: must be an integer >= 2")
     gamma = _cant(array, cant_angle)

@@ -53,11 +53,6 @@ def _check_positive(name: str, value: float, unit: str = "") -> float:
     return float(value)
 
 
-def check_damping_ratio(damping_ratio: float) -> float:
-    """Return ``damping_ratio`` as a float, refusing anything outside (0, 1)."""
-    return checks.damping_ratio(damping_ratio)
-
-
 def check_rotation(rotation: str) -> str:
     """Return ``rotation`` if it is "total" or "elastic"."""
     if rotation not in ROTATIONS:
@@ -349,7 +344,7 @@ def _check_response_inputs(amplitude, frequency, damping_ratio, tolerance):
     return (
         _check_positive("amplitude", amplitude, " rad"),
         _check_positive("frequency", frequency, " rad/s"),
-        check_damping_ratio(damping_ratio),
+        checks.damping_ratio(damping_ratio),
         _check_positive("tolerance", tolerance),
     )
 
@@ -514,7 +509,7 @@ def frequency_response(array: SolarArray, *, damping_ratio: float = 0.001, frequ
     amplification within min(10 zeta omega_n, half the distance to the neighbouring modes) of
     omega_n; a maximum found on the edge of that window is not a peak and is not reported.
     """
-    damping_ratio = check_damping_ratio(damping_ratio)
+    damping_ratio = checks.damping_ratio(damping_ratio)
     tolerance = _check_positive("tolerance", tolerance)
     if isinstance(points, bool) or not isinstance(points, int) or not 2 <= points <= 100000:
         raise InputError(f"points = {points!r}: must be an integer in [2, 100000]")
