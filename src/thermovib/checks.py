@@ -18,3 +18,12 @@ def damping_ratio(value) -> float:
     if not (math.isfinite(value) and 0.0 < value < 1.0):
         raise InputError(f"damping_ratio = {float(value):g}: must be in (0, 1)")
     return float(value)
+
+
+def solar_angle(value) -> float:
+    """Inclination theta_s of the solar vector [rad]: finite, |theta_s| < 90 deg (lit side faces the sun)."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+        raise InputError(f"solar_angle = {value!r}: must be a finite angle [rad]")
+    if not abs(value) < math.pi / 2:
+        raise InputError(f"solar_angle = {math.degrees(value):.6g} deg: must be in (-90, 90) deg")
+    return float(value)

@@ -49,7 +49,6 @@ from thermovib.errors import ConvergenceError, InputError
 from thermovib.thermal.parallel_member import (
     _cant,
     _rear_shadow_factor,
-    check_solar_angle,
     check_temperature,
     end_of_eclipse_temperature,
     heating_rate_difference,
@@ -317,7 +316,7 @@ def thermal_response(array: SolarArray, *, solar_angle: float, damping_ratio: fl
     """
     if model not in MODELS:
         raise InputError(f"model = {model!r}: must be one of {', '.join(MODELS)}")
-    theta = check_solar_angle(solar_angle)
+    theta = checks.solar_angle(solar_angle)
     zeta = checks.damping_ratio(damping_ratio)
     duration = _check_positive_duration(duration)
     gamma = _cant(array, cant_angle)

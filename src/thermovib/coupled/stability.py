@@ -36,7 +36,6 @@ from thermovib.errors import InputError
 from thermovib.thermal.parallel_member import (
     _cant,
     _rear_shadow_factor,
-    check_solar_angle,
     heating_rate_difference,
     radiation_temperature,
     thermal_moment,
@@ -90,7 +89,7 @@ def stability_parameter(array: SolarArray, *, solar_angle: float, cant_angle: fl
         SHAD of the rear longeron (default as in
         :func:`~thermovib.thermal.parallel_member.radiation_temperature`).
     """
-    theta = check_solar_angle(solar_angle)
+    theta = checks.solar_angle(solar_angle)
     gamma = _cant(array, cant_angle)
     reduction = resolve_reduction(array, reduction)
     truss = array.truss
@@ -113,7 +112,7 @@ def characteristic_coefficients(array: SolarArray, *, solar_angle: float, dampin
 
     c_0 = C sin(theta_s) int N_b' N_b'' dx / M, with C of Eq. (32c).
     """
-    theta = check_solar_angle(solar_angle)
+    theta = checks.solar_angle(solar_angle)
     zeta = checks.damping_ratio(damping_ratio)
     reduction = resolve_reduction(array, reduction)
     coupling = thermal_coupling_coefficient(array, cant_angle=cant_angle, shadow_factor=shadow_factor)
@@ -312,7 +311,7 @@ def flutter_point(array: SolarArray, *, solar_angle: float, damping_ratio: float
     >>> point.stable
     True
     """
-    theta = check_solar_angle(solar_angle)
+    theta = checks.solar_angle(solar_angle)
     zeta = checks.damping_ratio(damping_ratio)
     gamma = _cant(array, cant_angle)
     shad = _rear_shadow_factor(array, shadow_factor)
@@ -463,7 +462,7 @@ def stability_map(array: SolarArray, *, solar_angles, damping_ratios, cant_angle
     angles = _angle_list(solar_angles, "solar_angles")
     dampings = _angle_list(damping_ratios, "damping_ratios")
     for angle in angles:
-        check_solar_angle(float(angle))
+        checks.solar_angle(float(angle))
     for zeta in dampings:
         checks.damping_ratio(float(zeta))
     if isinstance(boundary_points, bool) or not isinstance(boundary_points, int) or boundary_points < 2:

@@ -28,6 +28,7 @@ from typing import Any
 
 import numpy as np
 
+from thermovib import checks
 from thermovib.config import STEFAN_BOLTZMANN, SolarArray
 from thermovib.errors import ConvergenceError, InputError
 
@@ -53,15 +54,6 @@ def _cant(array: SolarArray, cant_angle: float | None) -> float:
     if isinstance(cant_angle, bool) or not isinstance(cant_angle, (int, float)) or not abs(cant_angle) < math.pi / 2:
         raise InputError(f"cant_angle = {cant_angle!r} rad: must be in (-90, 90) deg")
     return float(cant_angle)
-
-
-def check_solar_angle(solar_angle) -> float:
-    """``solar_angle`` as a float after checking |theta_s| < 90 deg (the lit side faces the sun)."""
-    if isinstance(solar_angle, bool) or not isinstance(solar_angle, (int, float)) or not math.isfinite(solar_angle):
-        raise InputError(f"solar_angle = {solar_angle!r}: must be a finite angle [rad]")
-    if not abs(solar_angle) < math.pi / 2:
-        raise InputError(f"solar_angle = {math.degrees(solar_angle):.6g} deg: must be in (-90, 90) deg")
-    return float(solar_angle)
 
 
 def heating_rate_difference(array: SolarArray, shadow_factor: float | None = None) -> float:
@@ -151,7 +143,7 @@ def temperature_difference_without_radiation(array: SolarArray, time, *, solar_a
     numpy.ndarray or float
         alpha (1 - SHAD) q_s cos(theta_s) t / (rho c d) [K].
     """
-    theta = check_solar_angle(solar_angle)
+    theta = checks.solar_angle(solar_angle)
     time = _check_times(time)
     result = heating_rate_difference(array, shadow_factor) * math.cos(theta) * time
     return float(result) if result.ndim == 0 else result
@@ -180,7 +172,7 @@ def longeron_heating_rates(array: SolarArray, front, rear, normal_flux, shadow_f
 
 def sunlit_equilibrium_temperature(array: SolarArray, *, shadow_factor: float = 1.0, solar_angle: float = 0.0) -> float:
     """Equilibrium temperature of a longeron receiving SHAD q_s cos(theta_s) [K] (Eq. 24 at rest)."""
-    theta = check_solar_angle(solar_angle)
+    theta = checks.solar_angle(solar_angle)
     if not 0 <= shadow_factor <= 1:
         raise InputError(f"shadow_factor = {shadow_factor!r}: must be in [0, 1]")
     longeron = array.longeron
@@ -303,7 +295,7 @@ def longeron_temperatures(array: SolarArray, time, *, solar_angle: float, shadow
     """
     from scipy.integrate import solve_ivp
 
-    theta = check_solar_angle(solar_angle)
+    theta = checks.solar_angle(solar_angle)
     times = _check_times(np.atleast_1d(time))
     if times.size and np.any(np.diff(times) <= 0):
         raise InputError("time: must be strictly increasing")
