@@ -136,3 +136,16 @@ def test_installed_command_exit_code(tmp_path):
                             capture_output=True, text=True)
     assert result.returncode == 2
     assert result.stdout == "" and result.stderr.startswith("thermovib: error: ") and "Traceback" not in result.stderr
+
+
+@pytest.mark.parametrize("command", [["respond", "--csv"], ["flutter", "--plot"], ["report", "--quiet", "--out"]])
+def test_unwritable_output_one_line_exit_2(tmp_path, capsys, command):
+    blocker = tmp_path / "file"
+    blocker.write_text("not a folder\n")
+    before = set(os.listdir(tmp_path))
+    suffix = {"--csv": "x.csv", "--plot": "x.png", "--out": "report"}[command[-1]]
+    code, out, err = run([*command, str(blocker / suffix)], capsys)
+    assert code == 2
+    assert out == ""
+    assert err.startswith("thermovib: error: ") and err.count("\n") == 1 and "Traceback" not in err
+    assert set(os.listdir(tmp_path)) == before

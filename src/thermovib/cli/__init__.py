@@ -2,8 +2,9 @@
 
 Each command is a module of this package with ``register(subparsers)``; it parses its options,
 calls the library and prints a table, or the result's ``to_dict()`` as JSON with ``--json``.
-Bad input prints one line ``thermovib: error: ...`` and exits with code 2; a numerical failure
-exits with code 1. Neither prints a traceback or writes a file.
+Bad input (including a path that cannot be written) prints one line ``thermovib: error: ...`` and
+exits with code 2; a numerical failure exits with code 1. Neither prints a traceback or writes a
+file.
 """
 from __future__ import annotations
 
@@ -70,6 +71,10 @@ def main(argv: list[str] | None = None) -> int:
         return 130
     except BrokenPipeError:
         return 0
+    except OSError as error:  # an output (or input) path that cannot be written or read
+        where = f"{error.filename}: " if error.filename else ""
+        print(f"thermovib: error: {where}{error.strerror or error}", file=sys.stderr)
+        return 2
 
 
 def run() -> None:
