@@ -60,6 +60,25 @@ def require(condition: bool, message: str) -> None:
         raise InputError(message)
 
 
+def check_angles_deg(values, option: str) -> None:
+    """Refuse any angle [deg] outside (-90, 90), naming ``option``."""
+    for value in values:
+        require(abs(value) < 90, f"{option} = {value:g}: must be in (-90, 90) deg")
+
+
+def check_dampings(values, option: str = "--damping") -> None:
+    """Refuse any damping ratio outside (0, 1), naming ``option``."""
+    for value in values:
+        require(0 < value < 1, f"{option} = {value:g}: must be in (0, 1)")
+
+
+def check_plot_file(path: str | None, option: str = "--plot") -> None:
+    """Refuse a figure file name that does not end in .png, .pdf or .svg (``None``: no figure)."""
+    if path is not None:
+        require(path.rsplit(".", 1)[-1].lower() in ("png", "pdf", "svg"),
+                f"{option} = {path!r}: must end in .png, .pdf or .svg")
+
+
 def emit(data: dict[str, Any], as_json: bool, render: Callable[[dict[str, Any]], str]) -> None:
     """Print ``data`` as JSON, or the text ``render(data)``."""
     from thermovib.results import to_json

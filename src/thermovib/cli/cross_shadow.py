@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import math
 
-from thermovib.cli._common import add_case_option, add_json_option, emit, finite_float, load, require, table
+from thermovib.cli._common import add_case_option, add_json_option, check_dampings, emit, finite_float, load, require, table
 
 
 def register(subparsers) -> None:
@@ -30,7 +30,7 @@ def _run(arguments) -> int:
 
     require(arguments.theta0_deg > 0, f"--theta0-deg = {arguments.theta0_deg:g}: must be > 0")
     require(arguments.frequency_ratio > 0, f"--frequency-ratio = {arguments.frequency_ratio:g}: must be > 0")
-    require(0 < arguments.damping < 1, f"--damping = {arguments.damping:g}: must be in (0, 1)")
+    check_dampings([arguments.damping])
     array = load(arguments)
     cant = math.degrees(abs(array.truss.cant_angle))
     require(0 < arguments.tolerance_deg < cant,

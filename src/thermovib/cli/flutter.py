@@ -3,7 +3,10 @@ from __future__ import annotations
 
 import math
 
-from thermovib.cli._common import add_case_option, add_json_option, emit, finite_float, float_list, load, require, table
+from thermovib.cli._common import (
+    add_case_option, add_json_option, check_angles_deg, check_dampings, check_plot_file, emit, finite_float, float_list,
+    load, table,
+)
 
 FIG12_SOLAR_ANGLES_DEG = (5.0, 10.0, 20.0, 30.0, 40.0, 50.0, 60.0, 70.0, 80.0)
 """theta_s of the SSF design points of Fig. 12 ("theta_s = 5 through 80 deg")."""
@@ -29,25 +32,13 @@ def register(subparsers) -> None:
     parser.set_defaults(handler=_run)
 
 
-def check_angles_deg(values, option: str) -> None:
-    for value in values:
-        require(abs(value) < 90, f"{option} = {value:g}: must be in (-90, 90) deg")
-
-
-def check_dampings(values, option: str = "--damping") -> None:
-    for value in values:
-        require(0 < value < 1, f"{option} = {value:g}: must be in (0, 1)")
-
-
 def _run(arguments) -> int:
     from thermovib.coupled.stability import stability_map
 
     check_angles_deg(arguments.theta_s_deg, "--theta-s-deg")
     check_angles_deg([arguments.cant_deg], "--cant-deg")
     check_dampings(arguments.damping)
-    if arguments.plot is not None:
-        require(arguments.plot.rsplit(".", 1)[-1].lower() in ("png", "pdf", "svg"),
-                f"--plot = {arguments.plot!r}: must end in .png, .pdf or .svg")
+    check_plot_file(arguments.plot)
     result = stability_map(
         load(arguments),
         solar_angles=[math.radians(value) for value in arguments.theta_s_deg],

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import math
 
-from thermovib.cli._common import add_case_option, add_json_option, emit, finite_float, load, require, table
+from thermovib.cli._common import add_case_option, add_json_option, check_dampings, emit, finite_float, load, require, table
 
 
 def register(subparsers) -> None:
@@ -23,7 +23,7 @@ def register(subparsers) -> None:
 def _run(arguments) -> int:
     from thermovib.structure.forced import frequency_response
 
-    require(0 < arguments.damping < 1, f"--damping = {arguments.damping:g}: must be in (0, 1)")
+    check_dampings([arguments.damping])
     for option, value in (("--from", arguments.frequency_min), ("--to", arguments.frequency_max)):
         require(value is None or value > 0, f"{option} = {value} Hz: must be > 0")
     if arguments.frequency_min is not None and arguments.frequency_max is not None:

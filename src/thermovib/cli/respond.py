@@ -3,8 +3,10 @@ from __future__ import annotations
 
 import math
 
-from thermovib.cli._common import add_case_option, add_json_option, emit, finite_float, load, require, table
-from thermovib.cli.flutter import check_angles_deg, check_dampings
+from thermovib.cli._common import (
+    add_case_option, add_json_option, check_angles_deg, check_dampings, check_plot_file, emit, finite_float, load,
+    require, table,
+)
 
 
 def register(subparsers) -> None:
@@ -45,9 +47,7 @@ def _run(arguments) -> int:
         require(arguments.model == "radiation", "--initial-temperature-k: only used with --model radiation")
         require(arguments.initial_temperature_k > 0,
                 f"--initial-temperature-k = {arguments.initial_temperature_k:g}: must be > 0")
-    if arguments.plot is not None:
-        require(arguments.plot.rsplit(".", 1)[-1].lower() in ("png", "pdf", "svg"),
-                f"--plot = {arguments.plot!r}: must end in .png, .pdf or .svg")
+    check_plot_file(arguments.plot)
     response = thermal_response(
         load(arguments),
         solar_angle=math.radians(arguments.theta_s_deg),
