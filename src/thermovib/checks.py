@@ -27,3 +27,12 @@ def solar_angle(value) -> float:
     if not abs(value) < math.pi / 2:
         raise InputError(f"solar_angle = {math.degrees(value):.6g} deg: must be in (-90, 90) deg")
     return float(value)
+
+
+def integer(value, name: str, minimum: int, maximum: int | None = None) -> int:
+    """A count or size: a Python int (not bool) >= ``minimum`` and, if given, <= ``maximum``."""
+    allowed = f">= {minimum}" if maximum is None else f"in [{minimum}, {maximum}]"
+    if isinstance(value, bool) or not isinstance(value, int) or value < minimum \
+            or (maximum is not None and value > maximum):
+        raise InputError(f"{name} = {value!r}: must be an integer {allowed}")
+    return value

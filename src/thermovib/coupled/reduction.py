@@ -25,6 +25,7 @@ from typing import Any, Callable
 
 import numpy as np
 
+from thermovib import checks
 from thermovib.config import SolarArray
 from thermovib.errors import InputError
 
@@ -224,8 +225,7 @@ def sdof_reduction(array: SolarArray, shape=None, *, quadrature_order: int = DEF
     >>> round(reduction.omega0 / reduction.first_flexural_omega, 4)
     1.0
     """
-    if isinstance(quadrature_order, bool) or not isinstance(quadrature_order, int) or quadrature_order < 4:
-        raise InputError(f"quadrature_order = {quadrature_order!r}: must be an integer >= 4")
+    checks.integer(quadrature_order, "quadrature_order", 4)
     if shape is None:
         return _default_reduction(array, quadrature_order)
     return _reduce(array, shape, quadrature_order)

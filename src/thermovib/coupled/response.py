@@ -259,12 +259,6 @@ def _check_positive_duration(duration) -> float:
     return float(duration)
 
 
-def _check_int(value, name: str, low: int) -> int:
-    if isinstance(value, bool) or not isinstance(value, int) or value < low:
-        raise InputError(f"{name} = {value!r}: must be an integer >= {low}")
-    return value
-
-
 def thermal_response(array: SolarArray, *, solar_angle: float, damping_ratio: float, duration: float,
                      model: str = "linear", cant_angle: float | None = None,
                      initial_temperature: float | None = None, rtol: float = DEFAULT_RTOL,
@@ -321,7 +315,7 @@ def thermal_response(array: SolarArray, *, solar_angle: float, damping_ratio: fl
     duration = _check_positive_duration(duration)
     gamma = _cant(array, cant_angle)
     shad = _rear_shadow_factor(array, shadow_factor)
-    samples_per_period = _check_int(samples_per_period, "samples_per_period", 8)
+    samples_per_period = checks.integer(samples_per_period, "samples_per_period", 8)
     if model == "radiation":
         start = end_of_eclipse_temperature(array) if initial_temperature is None else check_temperature(initial_temperature)
     elif initial_temperature is not None:
@@ -329,7 +323,7 @@ def thermal_response(array: SolarArray, *, solar_angle: float, damping_ratio: fl
     else:
         start = None
     if model != "linear":
-        nodes = _check_int(nodes, "nodes", 2)
+        nodes = checks.integer(nodes, "nodes", 2)
         if isinstance(rtol, bool) or not isinstance(rtol, (int, float)) or not 1e-13 <= rtol <= 1e-4:
             raise InputError(f"rtol = {rtol!r}: must be in [1e-13, 1e-4]")
     reduction = resolve_reduction(array, reduction)

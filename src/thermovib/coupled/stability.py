@@ -465,8 +465,7 @@ def stability_map(array: SolarArray, *, solar_angles, damping_ratios, cant_angle
         checks.solar_angle(float(angle))
     for zeta in dampings:
         checks.damping_ratio(float(zeta))
-    if isinstance(boundary_points, bool) or not isinstance(boundary_points, int) or boundary_points < 2:
-        raise InputError(f"boundary_points = {boundary_points!r}: must be an integer >= 2")
+    checks.integer(boundary_points, "boundary_points", 2)
     gamma = _cant(array, cant_angle)
     shad = _rear_shadow_factor(array, shadow_factor)
     reduction = resolve_reduction(array, reduction)

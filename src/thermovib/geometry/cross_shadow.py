@@ -26,6 +26,7 @@ from typing import Any
 import numpy as np
 from scipy.optimize import brentq, minimize_scalar
 
+from thermovib import checks
 from thermovib.config import SolarArray
 from thermovib.errors import InputError
 from thermovib.structure.forced import (
@@ -429,8 +430,7 @@ def shadow_tracking(response: TorsionalResponse, *, cant_angle: float, tolerance
     """Track the shadows of a given torsional response (see :func:`cross_member_shadow_history`)."""
     check_rotation(rotation)
     tolerance_angle = check_tolerance_angle(tolerance_angle, cant_angle)
-    if isinstance(frames, bool) or not isinstance(frames, int) or not 1 <= frames <= 10000:
-        raise InputError(f"frames = {frames!r}: must be an integer in [1, 10000]")
+    checks.integer(frames, "frames", 1, 10000)
     return CrossShadowHistory(response, rotation, float(cant_angle), tolerance_angle, frames, array)
 
 

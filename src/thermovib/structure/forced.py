@@ -511,8 +511,7 @@ def frequency_response(array: SolarArray, *, damping_ratio: float = 0.001, frequ
     """
     damping_ratio = checks.damping_ratio(damping_ratio)
     tolerance = _check_positive("tolerance", tolerance)
-    if isinstance(points, bool) or not isinstance(points, int) or not 2 <= points <= 100000:
-        raise InputError(f"points = {points!r}: must be an integer in [2, 100000]")
+    checks.integer(points, "points", 2, 100000)
     first = first_torsional_frequency(array)
     frequency_min = 0.5 * first if frequency_min is None else _check_positive("frequency_min", frequency_min, " rad/s")
     frequency_max = 3.0 * first if frequency_max is None else _check_positive("frequency_max", frequency_max, " rad/s")

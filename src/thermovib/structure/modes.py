@@ -29,6 +29,7 @@ from typing import Any, Literal
 
 import numpy as np
 
+from thermovib import checks
 from thermovib.config import SolarArray, Truss
 from thermovib.errors import InputError
 from thermovib.structure.roots import Eigenvalue, eigenvalues_below, first_eigenvalues
@@ -421,8 +422,8 @@ def _blanket_multiplicity(transverse_order: int) -> int:
 def _check_selection(count: int | None, below_hz: float | None) -> None:
     if (count is None) == (below_hz is None):
         raise InputError("give exactly one of count (the first N modes) and below_hz (all modes below f_max)")
-    if count is not None and (isinstance(count, bool) or not isinstance(count, int) or count < 1):
-        raise InputError(f"count = {count!r}: must be an integer >= 1")
+    if count is not None:
+        checks.integer(count, "count", 1)
     if below_hz is not None and not (isinstance(below_hz, (int, float)) and math.isfinite(below_hz) and below_hz > 0):
         raise InputError(f"below_hz = {below_hz!r}: must be a finite frequency > 0 Hz")
 

@@ -34,6 +34,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
 
+from thermovib import checks
 from thermovib.config import STEFAN_BOLTZMANN, SolarArray
 from thermovib.errors import ConvergenceError, InputError
 from thermovib.thermal.parallel_member import sunlit_equilibrium_temperature, thermal_moment
@@ -450,8 +451,7 @@ def shadowed_segment_temperature(history, *, array: SolarArray | None = None, sh
     array = history.array if array is None else array
     if array is None:
         raise InputError("array: required when the history does not carry its array")
-    if isinstance(sections, bool) or not isinstance(sections, int) or not 2 <= sections <= 10000:
-        raise InputError(f"sections = {sections!r}: must be an integer in [2, 10000]")
+    checks.integer(sections, "sections", 2, 10000)
     if not (isinstance(significance, (int, float)) and 0 < significance < 1):
         raise InputError(f"significance = {significance!r}: must be in (0, 1)")
     longest, worst_x = history.longest_section_shadow
