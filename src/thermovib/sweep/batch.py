@@ -25,6 +25,7 @@ from typing import Any, Callable, Mapping
 import numpy as np
 
 from thermovib.config import _CHECKS, SECTIONS, STEFAN_BOLTZMANN, SolarArray, _format_value
+from thermovib.coupled.reduction import _gauss_legendre
 from thermovib.errors import ConvergenceError, InputError
 from thermovib.geometry.shadow import _width_average
 
@@ -781,14 +782,9 @@ def _quadrature_order(kappa) -> np.ndarray:
     return order
 
 
-def _gauss(nodes: int):
-    points, weights = np.polynomial.legendre.leggauss(nodes)
-    return 0.5 * (points + 1.0), 0.5 * weights
-
-
 def _reduction_block(p, omega, blanket_mass, nodes):
     length = p["length"]
-    unit, weights = _gauss(nodes)
+    unit, weights = _gauss_legendre(1.0, nodes)
     x = length[:, None] * unit                       # (n, q)
     w = length[:, None] * weights
     delta, epsilon2 = _wavenumbers(p, omega)
