@@ -92,10 +92,7 @@ def _write_figure(folder: Path, item: Figure) -> dict[str, str]:
     item.figure.set_layout_engine("none")
     item.figure.savefig(svg)
     pyplot().close(item.figure)
-    with open(data, "w", newline="", encoding="utf-8") as stream:
-        writer = csv.writer(stream)
-        writer.writerow(item.columns)
-        writer.writerows(item.rows)
+    data.write_text(csv_text(item.columns, item.rows), encoding="utf-8", newline="")
     return {"png": f"figures/{png.name}", "svg": f"figures/{svg.name}", "csv": f"figures/{data.name}"}
 
 
