@@ -18,10 +18,11 @@ from thermovib.errors import InputError
 STEFAN_BOLTZMANN = 5.670374419e-8
 """Stefan-Boltzmann constant sigma [W/(m^2 K^4)] (CODATA 2018, exact in SI)."""
 
+# Each predicate works on a float and elementwise on an array (sweep.batch uses them on arrays).
 _CHECKS = {
     "positive": (lambda v: v > 0, "must be > 0"),
     "nonnegative": (lambda v: v >= 0, "must be >= 0"),
-    "fraction": (lambda v: 0 < v <= 1, "must be in (0, 1]"),
+    "fraction": (lambda v: (v > 0) & (v <= 1), "must be in (0, 1]"),
     "angle": (lambda v: abs(v) < math.pi / 2, "must be in (-90, 90) deg"),
 }
 

@@ -37,14 +37,8 @@ ANALYSIS_PARAMETERS: dict[str, dict[str, str]] = {
 }
 """Analysis parameters that are not part of a case (Eqs. 32a, 36b)."""
 
-# The checks of config._CHECKS in array form (same messages), and the analysis ones.
-_ARRAY_CHECKS = {
-    "positive": lambda v: v > 0,
-    "nonnegative": lambda v: v >= 0,
-    "fraction": lambda v: (v > 0) & (v <= 1),
-    "angle": lambda v: np.abs(v) < math.pi / 2,
-    "damping": lambda v: (v > 0) & (v < 1),
-}
+# The checks of config._CHECKS (they work elementwise), and the analysis ones.
+_ARRAY_CHECKS = {**{name: check for name, (check, _) in _CHECKS.items()}, "damping": lambda v: (v > 0) & (v < 1)}
 _MESSAGES = {**{name: message for name, (_, message) in _CHECKS.items()}, "damping": "must be in (0, 1)"}
 
 
