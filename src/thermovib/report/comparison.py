@@ -6,7 +6,6 @@ The paper's values live in ``paper_values.toml`` beside this module, each with i
 """
 from __future__ import annotations
 
-import math
 import tomllib
 from importlib import resources
 from typing import Any
@@ -64,7 +63,3 @@ def compare_with_paper(results: dict[str, Any]) -> list[dict[str, Any]]:
             "note": entry.get("note", ""),
         })
     return rows
-
-
-def is_finite_number(value: Any) -> bool:
-    return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
