@@ -11,6 +11,15 @@ import numbers
 from thermovib.errors import InputError
 
 
+def number(value, name: str) -> float:
+    """Any finite real number (not bool)."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise InputError(f"{name} = {value!r}: must be a number")
+    if not math.isfinite(value):
+        raise InputError(f"{name} = {value}: must be finite")
+    return float(value)
+
+
 def damping_ratio(value) -> float:
     """Modal damping ratio zeta: a finite number in (0, 1)."""
     if isinstance(value, bool) or not isinstance(value, numbers.Real):

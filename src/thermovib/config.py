@@ -13,6 +13,7 @@ import math
 from dataclasses import dataclass, field, fields, replace
 from typing import Any
 
+from thermovib import checks
 from thermovib.errors import InputError
 
 STEFAN_BOLTZMANN = 5.670374419e-8
@@ -48,10 +49,7 @@ class _Validated:
                 continue
             value = getattr(self, spec.name)
             where = f"{self._section}.{spec.name}"
-            if isinstance(value, bool) or not isinstance(value, (int, float)):
-                raise InputError(f"{where} = {value!r}: must be a number")
-            if not math.isfinite(value):
-                raise InputError(f"{where} = {value}: must be finite")
+            checks.number(value, where)
             check, allowed = _CHECKS[spec.metadata["check"]]
             if not check(value):
                 raise InputError(f"{where} = {_format_value(value, spec.metadata['unit'])}: {allowed}")

@@ -47,6 +47,7 @@ from typing import Any
 
 import numpy as np
 
+from thermovib import checks
 from thermovib.errors import InputError
 from thermovib.sweep.batch import OUTPUTS, PARAMETERS, DesignBatch, output_columns
 
@@ -255,22 +256,6 @@ def _digest(spec: SweepSpec) -> str:
 # Parsing
 # --------------------------------------------------------------------------------------------
 
-def _number(value, where: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise InputError(f"{where} = {value!r}: must be a number")
-    if not math.isfinite(value):
-        raise InputError(f"{where} = {value}: must be finite")
-    return float(value)
-
-
-def _integer(value, where: str, minimum: int) -> int:
-    if isinstance(value, bool) or not isinstance(value, int):
-        raise InputError(f"{where} = {value!r}: must be an integer >= {minimum}")
-    if value < minimum:
-        raise InputError(f"{where} = {value}: must be an integer >= {minimum}")
-    return value
-
-
 def _flatten(table: dict[str, Any], where: str, leaf_keys: set[str], control: set[str]) -> dict[str, Any]:
     """Parameter name -> definition; unquoted dotted keys (nested tables of a section) flattened."""
     out: dict[str, Any] = {}
@@ -310,18 +295,18 @@ def _grid_axis(name: str, definition, where: str) -> GridAxis:
         values = definition["values"]
         if not isinstance(values, list) or not values:
             raise InputError(f"{key}.values = {values!r}: must be a non-empty list of numbers")
-        return GridAxis(name, np.array([_number(v, f"{key}.values") for v in values]))
+        return GridAxis(name, np.array([checks.number(v, f"{key}.values") for v in values]))
     for required in ("start", "stop"):
         if required not in definition:
             raise InputError(f"{key}.{required}: missing (a range needs start, stop and count or step)")
-    start, stop = _number(definition["start"], f"{key}.start"), _number(definition["stop"], f"{key}.stop")
+    start, stop = checks.number(definition["start"], f"{key}.start"), checks.number(definition["stop"], f"{key}.stop")
     spacing = definition.get("spacing", "linear")
     if spacing not in ("linear", "log"):
         raise InputError(f"{key}.spacing = {spacing!r}: must be 'linear' or 'log'")
     if ("count" in definition) == ("step" in definition):
         raise InputError(f"{key}: give exactly one of count and step")
     if "count" in definition:
-        count = _integer(definition["count"], f"{key}.count", 1)
+        count = checks.integer(definition["count"], f"{key}.count", 1)
         if count == 1 and start != stop:
             raise InputError(f"{key}.count = 1: needs start = stop (use a list for one value)")
         if spacing == "log":
@@ -331,7 +316,7 @@ def _grid_axis(name: str, definition, where: str) -> GridAxis:
         return GridAxis(name, np.linspace(start, stop, count))
     if spacing == "log":
         raise InputError(f"{key}.spacing = 'log': needs count, not step")
-    step = _number(definition["step"], f"{key}.step")
+    step = checks.number(definition["step"], f"{key}.step")
     if step == 0 or (stop - start) * step < 0:
         raise InputError(f"{key}.step = {step:g}: must be non-zero and lead from start = {start:g} to stop = {stop:g}")
     count = int(math.floor((stop - start) / step * (1 + 1e-12) + 1e-9)) + 1
@@ -356,7 +341,7 @@ def _random_parameter(name: str, definition, where: str) -> RandomParameter:
     for option in names:
         if option not in definition:
             raise InputError(f"{key}.{option}: missing (a {distribution} distribution needs {' and '.join(names)})")
-        arguments[option] = _number(definition[option], f"{key}.{option}")
+        arguments[option] = checks.number(definition[option], f"{key}.{option}")
     if distribution == "uniform" and not arguments["low"] < arguments["high"]:
         raise InputError(f"{key}: low = {arguments['low']:g} must be < high = {arguments['high']:g}")
     if distribution == "normal" and not arguments["std"] > 0:
@@ -420,10 +405,10 @@ def _parse(data, sweep, source, base_dir, case, load_case) -> SweepSpec:
             raise InputError(f"sweep.outputs: {name!r}: unknown output; allowed: {', '.join(OUTPUTS)}")
     if len(set(outputs)) != len(outputs):
         raise InputError(f"sweep.outputs = {outputs!r}: lists an output twice")
-    modes = _integer(sweep.get("modes", 1), "sweep.modes", 1)
+    modes = checks.integer(sweep.get("modes", 1), "sweep.modes", 1)
     if modes > _MAX_MODES:
         raise InputError(f"sweep.modes = {modes}: must be <= {_MAX_MODES}")
-    chunk_size = _integer(sweep.get("chunk_size", DEFAULT_CHUNK_SIZE), "sweep.chunk_size", 1)
+    chunk_size = checks.integer(sweep.get("chunk_size", DEFAULT_CHUNK_SIZE), "sweep.chunk_size", 1)
     output_format = sweep.get("format", "parquet")
     if output_format not in FORMATS:
         raise InputError(f"sweep.format = {output_format!r}: must be one of {', '.join(FORMATS)}")
@@ -449,8 +434,8 @@ def _parse(data, sweep, source, base_dir, case, load_case) -> SweepSpec:
             raise InputError("monte_carlo.seed: missing (an integer >= 0 makes the samples reproducible)")
         if "samples" not in monte_carlo:
             raise InputError("monte_carlo.samples: missing (samples per grid point, an integer >= 1)")
-        seed = _integer(monte_carlo["seed"], "monte_carlo.seed", 0)
-        samples = _integer(monte_carlo["samples"], "monte_carlo.samples", 1)
+        seed = checks.integer(monte_carlo["seed"], "monte_carlo.seed", 0)
+        samples = checks.integer(monte_carlo["samples"], "monte_carlo.samples", 1)
     else:
         for key in ("seed", "samples"):
             if key in monte_carlo:
@@ -471,7 +456,7 @@ def _parse(data, sweep, source, base_dir, case, load_case) -> SweepSpec:
         if key in names:
             raise InputError(f"analysis.{key}: also varied; give it in one place")
         meta = SPEC_PARAMETERS[key]
-        analysis[meta["parameter"]] = _number(value, f"analysis.{key}") * meta["scale"]
+        analysis[meta["parameter"]] = checks.number(value, f"analysis.{key}") * meta["scale"]
     flutter = [o for o in outputs if o not in ("shadow_factor", "flexural_hz", "torsional_hz")]
     if flutter:
         for key in ("solar_angle_deg", "damping_ratio"):
