@@ -49,8 +49,6 @@ class SdofReduction:
         K of Eq. (31b) [N/m].
     mass : float
         M of Eq. (31c) [kg].
-    omega0 : float
-        sqrt(K / M) [rad/s]: the Rayleigh-quotient approximation of the first flexural frequency.
     first_flexural_omega : float
         The exact first flexural natural frequency of Eq. (16) [rad/s].
     slope_curvature_integral : float
@@ -79,7 +77,6 @@ class SdofReduction:
 
     stiffness: float
     mass: float
-    omega0: float
     first_flexural_omega: float
     slope_curvature_integral: float
     curvature_integral: float
@@ -94,6 +91,11 @@ class SdofReduction:
     slope_at_nodes: np.ndarray = field(repr=False)
     curvature_at_nodes: np.ndarray = field(repr=False)
     case: dict[str, Any] = field(repr=False, default_factory=dict)
+
+    @property
+    def omega0(self) -> float:
+        """sqrt(K / M) [rad/s] (Eq. 31a): the Rayleigh-quotient approximation of the first flexural frequency."""
+        return math.sqrt(self.stiffness / self.mass)
 
     @property
     def first_flexural_hz(self) -> float:
@@ -270,7 +272,6 @@ def _reduce(array: SolarArray, shape, quadrature_order: int) -> SdofReduction:
     return SdofReduction(
         stiffness=stiffness,
         mass=mass,
-        omega0=math.sqrt(stiffness / mass),
         first_flexural_omega=first_omega,
         slope_curvature_integral=integral(slope * curvature),
         curvature_integral=integral(curvature),
