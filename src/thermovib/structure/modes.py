@@ -484,7 +484,7 @@ def flexural_modes(array: SolarArray, *, count: int | None = None, below_hz: flo
     Examples
     --------
     >>> from thermovib import load_case
-    >>> round(flexural_modes(load_case("ssf"), count=1).frequencies_hz[0], 3)
+    >>> round(float(flexural_modes(load_case("ssf"), count=1).frequencies_hz[0]), 3)
     0.115
     """
     _check_selection(count, below_hz)
