@@ -140,14 +140,26 @@ class CrossShadowHistory:
             out.append((t_start, t_start + (end - start) / frequency))
         return sorted(out)
 
+    def band_phases(self, amplitude) -> tuple[np.ndarray, np.ndarray]:
+        """Phases u = Omega t + psi [rad] where a section of ``amplitude`` A [rad] meets the band.
+
+        Returns (enter, inner): asin((|gamma| - epsilon) / A) and asin(min((|gamma| + epsilon) / A, 1)),
+        NaN where A <= |gamma| - epsilon (never shadowed). The rising pass is [enter, inner], the
+        falling one [pi - inner, pi - enter]; they join (inner = pi / 2) when A <= |gamma| + epsilon.
+        """
+        low, high = self.band
+        amplitude = np.asarray(amplitude, dtype=float)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            enter = np.where(amplitude > low, np.arcsin(np.minimum(low / amplitude, 1.0)), np.nan)
+            inner = np.where(amplitude > low, np.arcsin(np.minimum(high / amplitude, 1.0)), np.nan)
+        return enter, inner
+
     def shadow_duration(self, amplitude) -> np.ndarray:
         """Longest single shadow [s] of a section whose rotation amplitude is ``amplitude`` [rad]."""
         low, high = self.band
         amplitude = np.asarray(amplitude, dtype=float)
-        safe = np.maximum(amplitude, low)
-        single = np.pi - 2.0 * np.arcsin(np.minimum(low / safe, 1.0))
-        double = np.arcsin(np.minimum(high / safe, 1.0)) - np.arcsin(np.minimum(low / safe, 1.0))
-        phase = np.where(amplitude <= low, 0.0, np.where(amplitude <= high, single, double))
+        enter, inner = self.band_phases(amplitude)
+        phase = np.where(amplitude <= low, 0.0, np.where(amplitude <= high, np.pi - 2.0 * enter, inner - enter))
         return phase / self.response.frequency
 
     def section_shadow_durations(self, x) -> tuple[np.ndarray, np.ndarray]:

@@ -10,12 +10,9 @@ from thermovib.plotting import pyplot
 
 def _pass_boundaries(history, x):
     """Entry/exit times of the rising and falling passes of each section, in periods (NaN if never shadowed)."""
-    low, high = history.band
     amplitude, phase = history.amplitude_and_phase(x)
     frequency, period = history.response.frequency, history.period
-    with np.errstate(invalid="ignore", divide="ignore"):
-        enter = np.where(amplitude > low, np.arcsin(np.minimum(low / amplitude, 1.0)), np.nan)
-        inner = np.where(amplitude > low, np.arcsin(np.minimum(high / amplitude, 1.0)), np.nan)
+    enter, inner = history.band_phases(amplitude)
     to_time = lambda u: ((u - phase) / frequency) / period
     shift = np.floor(np.nanmin(to_time(enter))) if np.any(np.isfinite(enter)) else 0.0
     rising = (to_time(enter) - shift, to_time(inner) - shift)
