@@ -213,6 +213,35 @@ class SolarArray:
         ):
             if not isinstance(getattr(self, section), kind):
                 raise InputError(f"{section}: must be a {kind.__name__}, got {type(getattr(self, section)).__name__}")
+        stiffness = self.static_tip_stiffness
+        if not stiffness > 0:
+            raise InputError(
+                f"truss.axial_load = {self.truss.axial_load:.6g} N: the truss buckles statically against the "
+                f"blankets' pull 2 b F_x = {self.blanket.total_tension:.6g} N (static tip stiffness "
+                f"{stiffness:.4g} N/m, must be > 0); in equilibrium P = 2 b F_x (Eq. 9a)"
+            )
+
+    @property
+    def static_tip_stiffness(self) -> float:
+        """Static lateral stiffness of the array at the spreader bar [N/m].
+
+        The truss as a cantilever under the compression P (clamped base, moment-free tip,
+        Eq. 11a), k_b = EI lambda^3 cos(lambda L) / (sin(lambda L) - lambda L cos(lambda L)) with
+        lambda^2 = P / EI (3 EI / L^3 at P = 0), plus the blankets as a string, 2 b F_x / L.
+        The array is statically stable only while this is positive (and P is below the Euler load
+        of Eq. 14, which keeps the tip-held truss stable). With P = 2 b F_x, as Eq. (9a) requires
+        in equilibrium, it vanishes exactly at the Euler load; with P > 2 b F_x it vanishes sooner,
+        down to the cantilever's pi^2 EI / (4 L^2). The batch engine (sweep.batch) mirrors it.
+        """
+        truss = self.truss
+        length, stiffness = truss.length, truss.flexural_stiffness
+        argument = length * math.sqrt(truss.axial_load / stiffness)  # lambda L
+        if argument < 1e-3:  # series of x^3 cos x / (3 (sin x - x cos x)) = 1 - x^2/10 + ...
+            beam = 3.0 * stiffness / length**3 * (1.0 - argument**2 / 10.0)
+        else:
+            beam = (stiffness * argument**3 / length**3 * math.cos(argument)
+                    / (math.sin(argument) - argument * math.cos(argument)))
+        return beam + self.blanket.total_tension / length
 
     @property
     def longeron_heat_capacity(self) -> float:

@@ -92,6 +92,10 @@ def _case_with(tmp_path, edit):
         (lambda t: t.replace("radius = 695700000.0", "radius = 2e11"), "sun.radius = 2e+11 m: must be < sun.distance"),
         (lambda t: t.replace("length = 32.92", "length = nan"), "truss.length = nan: must be finite"),
         (lambda t: t.replace("cant_angle_deg = 10.0", "cant_angle_deg = 95.0"), "truss.cant_angle = 95 deg"),
+        # P below the Euler load but far above the blankets' pull 2 b F_x: the cantilevered truss
+        # buckles statically (beyond pi^2 EI / 4 L^2 = 10 976 N with almost no blanket restoring force).
+        (lambda t: t.replace("tension_x = 75.92", "tension_x = 1.0").replace("axial_load = 667.2", "axial_load = 12000.0"),
+         "truss.axial_load = 12000 N: the truss buckles statically against the blankets' pull 2 b F_x = 8.788 N"),
     ],
 )
 def test_bad_case_file_one_line_exit_2(tmp_path, capsys, edit, fragment):

@@ -251,25 +251,49 @@ def test_validate_gives_the_dataclass_messages(ssf):
 def test_evaluate_designs_statuses_and_reasons(ssf):
     batch = DesignBatch.from_case(ssf, {
         # valid; above buckling; P above the blanket pull 2 b F_x with a long soft truss: the
-        # clamped-free column buckles (a natural frequency at ~0), which the count detects.
+        # clamped-free column buckles statically (negative static tip stiffness), refused at input.
         "truss.axial_load": [667.2, 5e4, 667.2],
         "blanket.tension_x": [75.92, 75.92, 45.2],
         "truss.length": [32.92, 32.92, 70.5],
         "truss.flexural_stiffness": [4.821e6, 4.821e6, 6.6e5],
     }, solar_angle=0.5, damping_ratio=0.002)
     result = bm.evaluate_designs(batch, modes=2)
-    assert list(result["status"]) == ["ok", "invalid", "failed"]
+    assert list(result["status"]) == ["ok", "invalid", "invalid"]
     assert result["reason"][0] == ""
     assert "Euler buckling load" in result["reason"][1]
-    assert result["reason"][2].startswith("flexural modes: a natural frequency lies below")
-    with pytest.raises(ConvergenceError):
-        scalar.flexural_modes(design(ssf, batch, 2), count=1)
+    assert "buckles statically against the blankets' pull" in result["reason"][2]
+    # The scalar path refuses the same design with the same message.
+    with pytest.raises(InputError) as refused:
+        design(ssf, batch, 2)
+    assert result["reason"][2] in str(refused.value)
     assert np.isnan(result["flexural_1_hz"][1:]).all() and np.isnan(result["flutter_margin"][1:]).all()
     assert not result["stable"][1:].any()
-    # Outputs a failure did not touch are still given.
-    assert np.isfinite(result["torsional_1_hz"][2]) and np.isfinite(result["shadow_factor"][2])
     for name in bm.output_columns(bm.OUTPUTS, 2):
         assert np.isfinite(result[name][0]) or name == "flutter_margin"
+
+
+def test_static_tip_stiffness_matches_scalar_and_the_eigenvalue_count(ssf):
+    """The batch static stiffness equals SolarArray.static_tip_stiffness, and its sign decides
+    whether the Wittrick-Williams count finds a flexural frequency at ~0 (static buckling)."""
+    import dataclasses
+
+    from thermovib.structure.modes import flexural_eigenvalue_count
+
+    weak = ssf.replace(**{"blanket.tension_x": 1.0})
+    euler = weak.truss.euler_buckling_load
+    loads = euler * np.array([0.0, 0.1, 0.24, 0.249, 0.26, 0.5, 0.9])
+    batch = DesignBatch.from_case(weak, {"truss.axial_load": loads})
+    stiffness = bm.static_tip_stiffness(batch)
+    for load, value in zip(loads, stiffness):
+        truss = dataclasses.replace(weak.truss, axial_load=float(load))
+        # Bypass SolarArray's own check to probe the unstable side with the count.
+        array = object.__new__(type(weak))
+        for item in dataclasses.fields(weak):
+            object.__setattr__(array, item.name, getattr(weak, item.name))
+        object.__setattr__(array, "truss", truss)
+        assert value == pytest.approx(array.static_tip_stiffness, rel=1e-12)
+        assert flexural_eigenvalue_count(array, 1e-6) == (0 if value > 0 else 1)
+    assert (stiffness > 0).tolist() == [True, True, True, True, False, False, False]
 
 
 def test_evaluate_designs_refuses_bad_requests(ssf):

@@ -117,7 +117,18 @@ def test_preload_beyond_the_blanket_pull_can_buckle_below_euler_and_is_refused(s
     """With P > 2 b F_x the string's tip restoring force no longer balances the preload and the
     cantilever buckles below the Euler load of Eq. (14) that the case validation checks: the
     search must raise rather than return modes of a buckled truss."""
-    array = ssf.replace(**{"truss.axial_load": 0.9 * ssf.truss.euler_buckling_load, "blanket.tension_x": 1.0})
+    changes = {"truss.axial_load": 0.9 * ssf.truss.euler_buckling_load, "blanket.tension_x": 1.0}
+    # Refused as input: SolarArray checks the static tip stiffness.
+    with pytest.raises(InputError, match="buckles statically against the blankets' pull"):
+        ssf.replace(**changes)
+    # And the search itself still refuses such an array if it is built past that check.
+    import dataclasses
+
+    valid = ssf.replace(**{"blanket.tension_x": 1.0})
+    array = object.__new__(type(valid))
+    for item in dataclasses.fields(valid):
+        object.__setattr__(array, item.name, getattr(valid, item.name))
+    object.__setattr__(array, "truss", dataclasses.replace(valid.truss, axial_load=changes["truss.axial_load"]))
     with pytest.raises(ConvergenceError, match="instability"):
         flexural_modes(array, count=1)
 

@@ -179,9 +179,31 @@ def validate(batch: DesignBatch) -> np.ndarray:
     load = batch["truss.axial_load"]
     flag(load >= buckling, lambda i: f"truss.axial_load = {load[i]:.6g} N: must be below the Euler buckling load "
                                      f"{buckling[i]:.6g} N of Eq. (14) (a buckled truss has no modes)")
+    tension = 2.0 * batch["blanket.width"] * batch["blanket.tension_x"]
+    with np.errstate(invalid="ignore", divide="ignore"):
+        tip = static_tip_stiffness(batch)
+    flag(~(tip > 0) & unflagged, lambda i: (
+        f"truss.axial_load = {load[i]:.6g} N: the truss buckles statically against the blankets' pull "
+        f"2 b F_x = {tension[i]:.6g} N (static tip stiffness {tip[i]:.4g} N/m, must be > 0); in equilibrium "
+        "P = 2 b F_x (Eq. 9a)"))
     radius, distance = batch["sun.radius"], batch["sun.distance"]
     flag(radius >= distance, lambda i: f"sun.radius = {radius[i]:.6g} m: must be < sun.distance = {distance[i]:.6g} m")
     return reasons
+
+
+def static_tip_stiffness(batch: DesignBatch) -> np.ndarray:
+    """Static lateral stiffness at the spreader bar of every design [N/m].
+
+    :attr:`thermovib.config.SolarArray.static_tip_stiffness` over arrays: the cantilever truss
+    under P, EI lambda^3 cos(lambda L) / (sin(lambda L) - lambda L cos(lambda L)), plus 2 b F_x / L.
+    """
+    length, stiffness = batch["truss.length"], batch["truss.flexural_stiffness"]
+    argument = length * np.sqrt(batch["truss.axial_load"] / stiffness)
+    small = argument < 1e-3
+    safe = np.where(small, 1.0, argument)
+    beam = np.where(small, 3.0 * stiffness / length**3 * (1.0 - argument**2 / 10.0),
+                    stiffness * safe**3 / length**3 * np.cos(safe) / (np.sin(safe) - safe * np.cos(safe)))
+    return beam + 2.0 * batch["blanket.width"] * batch["blanket.tension_x"] / length
 
 
 def euler_buckling_load(batch: DesignBatch) -> np.ndarray:
