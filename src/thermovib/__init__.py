@@ -1,26 +1,37 @@
 """thermovib: thermally induced vibrations and thermal flutter of split-blanket solar arrays.
 
-Implements Johnston & Thornton, "Thermally Induced Vibrations of a Self-Shadowed Split-Blanket
-Solar Array" (J. Spacecraft and Rockets), and extends it.
+Implements E. A. Thornton, G. P. Chini and D. W. Gulik, "Thermally Induced Vibrations of a
+Self-Shadowed Split-Blanket Solar Array", Journal of Spacecraft and Rockets 32(2), 1995,
+pp. 302-311, and extends it. Every analysis takes a :class:`SolarArray` (``load_case("ssf")``
+or a TOML case file) and returns a result object with ``to_dict()``, ``to_table()`` and
+``plot()``; :func:`evaluate_designs` runs the same kernels on arrays of designs.
 """
-from importlib.metadata import PackageNotFoundError, version as _version
 
-try:
-    __version__ = _version("thermovib")
-except PackageNotFoundError:  # running from a source tree without installation
-    __version__ = "0.0.0+unknown"
-
-from thermovib.errors import ConvergenceError, InputError
+from thermovib.cases import case_to_toml, load_case, preset_names
 from thermovib.config import (
+    STEFAN_BOLTZMANN,
     Blanket,
     LongeronThermal,
     SolarArray,
     SpreaderBar,
     Sun,
     Truss,
-    STEFAN_BOLTZMANN,
 )
-from thermovib.cases import load_case, case_to_toml, preset_names
+from thermovib.cross_member.segment import shadowed_segment_temperature
+from thermovib.cross_member.tracking import cross_member_shadow_history
+from thermovib.designs import DesignBatch
+from thermovib.environment.orbit import CircularOrbit, orbit_temperature
+from thermovib.errors import ConvergenceError, InputError
+from thermovib.evaluation import evaluate_designs
+from thermovib.geometry.shadow import member_shadow_factor, shadow_factor, shadow_profile
+from thermovib.parallel_member.reduction import sdof_reduction
+from thermovib.parallel_member.response import thermal_response
+from thermovib.parallel_member.stability import flutter_point, stability_map
+from thermovib.results import thermovib_version
+from thermovib.structure.forced import frequency_response, torsional_response
+from thermovib.structure.modes import blanket_modes, flexural_modes, free_vibration, torsional_modes
+
+__version__ = thermovib_version()
 
 __all__ = [
     "__version__",
@@ -33,7 +44,26 @@ __all__ = [
     "Sun",
     "SolarArray",
     "STEFAN_BOLTZMANN",
+    "DesignBatch",
+    "CircularOrbit",
     "load_case",
     "case_to_toml",
     "preset_names",
+    "shadow_factor",
+    "member_shadow_factor",
+    "shadow_profile",
+    "free_vibration",
+    "flexural_modes",
+    "torsional_modes",
+    "blanket_modes",
+    "torsional_response",
+    "frequency_response",
+    "cross_member_shadow_history",
+    "shadowed_segment_temperature",
+    "sdof_reduction",
+    "flutter_point",
+    "stability_map",
+    "thermal_response",
+    "orbit_temperature",
+    "evaluate_designs",
 ]

@@ -1,70 +1,168 @@
-"""The solar-array model: frozen dataclasses in SI units.
+"""The solar-array model: frozen dataclasses in SI units, their ranges and the laws linking them.
 
-Every field carries metadata (paper symbol, unit, description, allowed range) used for
-validation, case files, and the report's input table. Angles are stored in radians; case files
-give them in degrees (keys ending ``_deg``). Derived quantities are properties.
+Every field carries metadata (paper symbol, unit, description, the name of its range rule in
+:data:`thermovib.validation.RULES`) used for validation, case files, sweeps and the report's
+input table. Angles are stored in radians; case files give them in degrees (keys ending
+``_deg``). Derived quantities are properties.
 
-Symbols follow Johnston & Thornton, Table 1 and the Nomenclature; where the paper reuses a
-letter (a, b, alpha, epsilon) the field name says what it is.
+The relations between fields (:data:`RELATIONS`) are written once, elementwise: the
+dataclasses check them for one design, :class:`~thermovib.designs.DesignBatch` for many.
+
+Symbols follow E. A. Thornton, G. P. Chini and D. W. Gulik, "Thermally Induced Vibrations of a
+Self-Shadowed Split-Blanket Solar Array", J. Spacecraft and Rockets 32(2), 1995, pp. 302-311,
+Table 1 and the Nomenclature; where the paper reuses a letter (a, b, alpha, epsilon) the field
+name says what it is.
 """
+
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field, fields, replace
-from typing import Any
+from typing import Any, ClassVar
 
-from thermovib import checks
+import numpy as np
+
+from thermovib import validation
 from thermovib.errors import InputError
+from thermovib.validation import Check, Relation, Values
 
 STEFAN_BOLTZMANN = 5.670374419e-8
 """Stefan-Boltzmann constant sigma [W/(m^2 K^4)] (CODATA 2018, exact in SI)."""
 
-# Each predicate works on a float and elementwise on an array (sweep.batch uses them on arrays).
-_CHECKS = {
-    "positive": (lambda v: v > 0, "must be > 0"),
-    "nonnegative": (lambda v: v >= 0, "must be >= 0"),
-    "fraction": (lambda v: (v > 0) & (v <= 1), "must be in (0, 1]"),
-    "angle": (lambda v: abs(v) < math.pi / 2, "must be in (-90, 90) deg"),
-}
+PRELOADS = ("stated", "equilibrium")
+"""How the axial load P is set: as stated in the case, or P = 2 b F_x (Eq. 9a, equilibrium)."""
 
 
 def _spec(symbol: str, unit: str, description: str, check: str) -> Any:
     return field(metadata={"symbol": symbol, "unit": unit, "description": description, "check": check})
 
 
-def _format_value(value: float, unit: str) -> str:
-    if unit == "rad":
-        return f"{math.degrees(value):.6g} deg"
-    return f"{value:.6g} {unit}".rstrip()
+# --------------------------------------------------------------------------------------------
+# Laws linking fields (elementwise: floats or arrays of designs)
+# --------------------------------------------------------------------------------------------
 
+def euler_buckling_load(flexural_stiffness, length, order=1):
+    """P_cr = n^2 pi^2 EI / L^2 [N] (Eq. 14): the truss with its tip held on the load's line of action."""
+    return order**2 * math.pi**2 * flexural_stiffness / length**2
+
+
+def static_tip_stiffness(length, flexural_stiffness, axial_load, blanket_pull):
+    """Static lateral stiffness of the array at the spreader bar [N/m].
+
+    Parameters
+    ----------
+    length, flexural_stiffness, axial_load : float or array
+        L [m], EI [N m^2], P [N].
+    blanket_pull : float or array
+        Force of both blankets on the spreader bar, 2 b F_x [N].
+
+    Returns
+    -------
+    float or numpy.ndarray
+        The truss as a cantilever under the compression P (clamped base, moment-free tip,
+        Eq. 11a), k_b = EI lambda^3 cos(lambda L) / (sin(lambda L) - lambda L cos(lambda L)),
+        lambda^2 = P / EI (3 EI / L^3 at P = 0), plus the blankets as a string, 2 b F_x / L.
+
+    Notes
+    -----
+    The array is statically stable only while this is positive and P is below the Euler load of
+    Eq. (14). With P = 2 b F_x, as Eq. (9a) requires in equilibrium, it vanishes exactly at the
+    Euler load; with P > 2 b F_x it vanishes sooner, down to the cantilever's pi^2 EI / (4 L^2).
+    """
+    argument = length * np.sqrt(axial_load / flexural_stiffness)  # lambda L
+    small = argument < 1e-3  # x^3 cos x / (3 (sin x - x cos x)) = 1 - x^2/10 + ...
+    safe = np.where(small, 1.0, argument)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        beam = np.where(small, 3.0 * flexural_stiffness / length**3 * (1.0 - argument**2 / 10.0),
+                        flexural_stiffness * safe**3 / length**3 * np.cos(safe)
+                        / (np.sin(safe) - safe * np.cos(safe)))
+        return beam + blanket_pull / length
+
+
+def _pull(values: Values):
+    return 2.0 * values["blanket.width"] * values["blanket.tension_x"]
+
+
+def _euler(values: Values):
+    return euler_buckling_load(values["truss.flexural_stiffness"], values["truss.length"])
+
+
+def _tip_stiffness(values: Values):
+    return static_tip_stiffness(values["truss.length"], values["truss.flexural_stiffness"],
+                                values["truss.axial_load"], _pull(values))
+
+
+def _at(value, index):
+    return value if index is None else value[index]
+
+
+RELATIONS: dict[str, Relation] = {
+    "longeron_spacing": Relation(
+        "truss.longeron_spacing", ("truss.longeron_spacing", "truss.longeron_width"),
+        lambda v: np.logical_not(v["truss.longeron_spacing"] > v["truss.longeron_width"]),
+        lambda v, i: (f"truss.longeron_spacing = {_at(v['truss.longeron_spacing'], i):.6g} m: must be > "
+                      f"truss.longeron_width = {_at(v['truss.longeron_width'], i):.6g} m (longerons may not overlap)")),
+    "euler_load": Relation(
+        "truss.axial_load", ("truss.axial_load", "truss.flexural_stiffness", "truss.length"),
+        lambda v: np.logical_not(v["truss.axial_load"] < _euler(v)),
+        lambda v, i: (f"truss.axial_load = {_at(v['truss.axial_load'], i):.6g} N: must be below the Euler buckling "
+                      f"load {_at(_euler(v), i):.6g} N of Eq. (14) (a buckled truss has no modes)")),
+    "sun_radius": Relation(
+        "sun.radius", ("sun.radius", "sun.distance"),
+        lambda v: np.logical_not(v["sun.radius"] < v["sun.distance"]),
+        lambda v, i: (f"sun.radius = {_at(v['sun.radius'], i):.6g} m: must be < sun.distance = "
+                      f"{_at(v['sun.distance'], i):.6g} m")),
+    "static_stability": Relation(
+        "truss.axial_load", ("truss.axial_load", "truss.flexural_stiffness", "truss.length", "blanket.width",
+                             "blanket.tension_x"),
+        lambda v: np.logical_not(_tip_stiffness(v) > 0),
+        lambda v, i: (f"truss.axial_load = {_at(v['truss.axial_load'], i):.6g} N: the truss buckles statically "
+                      f"against the blankets' pull 2 b F_x = {_at(_pull(v), i):.6g} N (static tip stiffness "
+                      f"{_at(_tip_stiffness(v), i):.4g} N/m, must be > 0); in equilibrium P = 2 b F_x (Eq. 9a)")),
+}
+"""Laws linking the fields of a case, by name; see :data:`SECTION_RELATIONS` for where each is checked."""
+
+SECTION_RELATIONS: dict[str, tuple[str, ...]] = {
+    "truss": ("longeron_spacing", "euler_load"),
+    "longeron": (),
+    "blanket": (),
+    "spreader_bar": (),
+    "sun": ("sun_radius",),
+    "array": ("static_stability",),
+}
+"""The relations each section checks after its own fields ("array": those spanning sections)."""
+
+
+# --------------------------------------------------------------------------------------------
+# Sections
+# --------------------------------------------------------------------------------------------
 
 class _Validated:
-    """Mixin: checks every field against its metadata on construction."""
+    """Mixin: checks every field against its metadata, then the section's relations."""
 
-    _section = ""
+    _section: ClassVar[str] = ""
 
     def __post_init__(self) -> None:
+        values: dict[str, float] = {}
         for spec in fields(self):  # type: ignore[arg-type]
-            if "check" not in spec.metadata:
-                continue
-            value = getattr(self, spec.name)
-            where = f"{self._section}.{spec.name}"
-            checks.number(value, where)
-            check, allowed = _CHECKS[spec.metadata["check"]]
-            if not check(value):
-                raise InputError(f"{where} = {_format_value(value, spec.metadata['unit'])}: {allowed}")
-            object.__setattr__(self, spec.name, float(value))
-        self._check_relations()
+            name = f"{self._section}.{spec.name}"
+            values[name] = validation.number(getattr(self, spec.name), name)
+            object.__setattr__(self, spec.name, values[name])
+        checks = validation.field_checks(section_fields(type(self)))
+        checks += [Check(RELATIONS[name].field, relation=RELATIONS[name]) for name in SECTION_RELATIONS[self._section]]
+        validation.first_violation(checks, values)
 
-    def _check_relations(self) -> None:
-        pass
+
+def section_fields(kind: type) -> dict[str, dict[str, str]]:
+    """Dotted field name -> metadata (symbol, unit, description, check) of a section class."""
+    return {f"{kind._section}.{spec.name}": dict(spec.metadata) for spec in fields(kind)}  # type: ignore[attr-defined]
 
 
 @dataclass(frozen=True)
 class Truss(_Validated):
     """Central truss modelled as an equivalent Bernoulli-Euler beam and torsion rod (Eqs. 5, 7)."""
 
-    _section = "truss"
+    _section: ClassVar[str] = "truss"
     length: float = _spec("L", "m", "solar-array (truss) length", "positive")
     axial_load: float = _spec("P", "N", "central-truss axial compressive force", "nonnegative")
     mass_per_length: float = _spec("m_x", "kg/m", "beam mass per unit length", "positive")
@@ -77,28 +175,15 @@ class Truss(_Validated):
     longeron_spacing: float = _spec("D", "m", "shadower-shadowed longeron separation", "positive")
     cant_angle: float = _spec("gamma", "rad", "truss cant angle", "angle")
 
-    def _check_relations(self) -> None:
-        if self.longeron_spacing <= self.longeron_width:
-            raise InputError(
-                f"truss.longeron_spacing = {self.longeron_spacing:.6g} m: must be > "
-                f"truss.longeron_width = {self.longeron_width:.6g} m (longerons may not overlap)"
-            )
-        if self.axial_load >= self.euler_buckling_load:
-            raise InputError(
-                f"truss.axial_load = {self.axial_load:.6g} N: must be below the Euler buckling load "
-                f"{self.euler_buckling_load:.6g} N of Eq. (14) (a buckled truss has no modes)"
-            )
-
     @property
     def euler_buckling_load(self) -> float:
         """First Euler buckling load P_cr = pi^2 EI / L^2 [N] (Eq. 14, n = 1)."""
-        return math.pi**2 * self.flexural_stiffness / self.length**2
+        return float(euler_buckling_load(self.flexural_stiffness, self.length))
 
     def buckling_load(self, order: int) -> float:
         """Euler buckling load of order n, P_cr = n^2 pi^2 EI / L^2 [N] (Eq. 14)."""
-        if order < 1:
-            raise InputError(f"buckling order = {order}: must be >= 1")
-        return order**2 * self.euler_buckling_load
+        order = validation.integer(order, "buckling order", 1)
+        return float(euler_buckling_load(self.flexural_stiffness, self.length, order))
 
     @property
     def longeron_area(self) -> float:
@@ -112,7 +197,7 @@ class Truss(_Validated):
 
     @property
     def longeron_modulus(self) -> float:
-        """Longeron Young's modulus E = EI / I [Pa] (not in Table 1; see NOTES.md on Eq. 28)."""
+        """Longeron Young's modulus E = EI / I [Pa] (Eq. 28; Table 1 gives EI, not E)."""
         return self.flexural_stiffness / self.section_second_moment
 
 
@@ -120,7 +205,7 @@ class Truss(_Validated):
 class LongeronThermal(_Validated):
     """Longeron material and surface properties (Eqs. 24, 26, 27)."""
 
-    _section = "longeron"
+    _section: ClassVar[str] = "longeron"
     density: float = _spec("rho", "kg/m^3", "longeron density", "positive")
     specific_heat: float = _spec("c", "J/(kg K)", "longeron specific heat", "positive")
     absorptivity: float = _spec("alpha", "", "longeron solar absorptivity", "fraction")
@@ -132,7 +217,7 @@ class LongeronThermal(_Validated):
 class Blanket(_Validated):
     """One of the two identical pretensioned solar blankets, modelled as a membrane (Eq. 8)."""
 
-    _section = "blanket"
+    _section: ClassVar[str] = "blanket"
     separation: float = _spec("a", "m", "central truss to solar-blanket separation", "nonnegative")
     width: float = _spec("b", "m", "solar-blanket width", "positive")
     tension_x: float = _spec("F_x", "N/m", "longitudinal membrane tension", "positive")
@@ -141,18 +226,23 @@ class Blanket(_Validated):
 
     @property
     def total_tension(self) -> float:
-        """Force of both blankets on the spreader bar, 2 b F_x [N] (equals P in equilibrium)."""
+        """Force of both blankets on the spreader bar, 2 b F_x [N] (equals P in equilibrium, Eq. 9a)."""
         return 2.0 * self.width * self.tension_x
 
     @property
+    def span_cubes(self) -> float:
+        """(b + a)^3 - a^3 [m^3]: the moment of the blanket pair's strip about the truss axis (Eqs. 18, 22b)."""
+        return (self.width + self.separation) ** 3 - self.separation**3
+
+    @property
     def torsional_tension(self) -> float:
-        """Rotational string stiffness of the pair, (2/3) F_x [(b+a)^3 - a^3] [N m] (Eq. 18)."""
-        return 2.0 / 3.0 * self.tension_x * ((self.width + self.separation) ** 3 - self.separation**3)
+        """Rotational string stiffness of the pair, F_I = (2/3) F_x [(b+a)^3 - a^3] [N m] (Eq. 18)."""
+        return 2.0 / 3.0 * self.tension_x * self.span_cubes
 
     @property
     def rotary_inertia_per_length(self) -> float:
         """Mass moment of inertia of the pair per length, I_sb = (2/3)[(b+a)^3 - a^3] sigma_sb [kg m] (Eq. 22b)."""
-        return 2.0 / 3.0 * self.mass_per_area * ((self.width + self.separation) ** 3 - self.separation**3)
+        return 2.0 / 3.0 * self.mass_per_area * self.span_cubes
 
     @property
     def wave_slowness(self) -> float:
@@ -164,7 +254,7 @@ class Blanket(_Validated):
 class SpreaderBar(_Validated):
     """Rigid end spreader bar (Eqs. 9a, 10a)."""
 
-    _section = "spreader_bar"
+    _section: ClassVar[str] = "spreader_bar"
     mass: float = _spec("M_s", "kg", "spreader-bar mass", "positive")
     inertia: float = _spec("I_s", "kg m^2", "spreader-bar mass moment of inertia about x", "positive")
 
@@ -173,109 +263,15 @@ class SpreaderBar(_Validated):
 class Sun(_Validated):
     """Solar source: flux at the array and the solar disk seen from it (Eqs. 2-4, 24)."""
 
-    _section = "sun"
+    _section: ClassVar[str] = "sun"
     flux: float = _spec("q_s", "W/m^2", "solar heat flux", "positive")
     radius: float = _spec("R_s", "m", "radius of the sun", "positive")
     distance: float = _spec("S", "m", "distance to the sun", "positive")
-
-    def _check_relations(self) -> None:
-        if self.radius >= self.distance:
-            raise InputError(
-                f"sun.radius = {self.radius:.6g} m: must be < sun.distance = {self.distance:.6g} m"
-            )
 
     @property
     def half_angle(self) -> float:
         """Angular radius of the solar disk, asin(R_s / S) [rad] (Eq. 3c)."""
         return math.asin(self.radius / self.distance)
-
-
-@dataclass(frozen=True)
-class SolarArray:
-    """A split-blanket solar array: the full input of every analysis."""
-
-    truss: Truss
-    longeron: LongeronThermal
-    blanket: Blanket
-    spreader_bar: SpreaderBar
-    sun: Sun
-    name: str = "custom"
-    description: str = ""
-    provenance: str = ""
-
-    def __post_init__(self) -> None:
-        for section, kind in (
-            ("truss", Truss),
-            ("longeron", LongeronThermal),
-            ("blanket", Blanket),
-            ("spreader_bar", SpreaderBar),
-            ("sun", Sun),
-        ):
-            if not isinstance(getattr(self, section), kind):
-                raise InputError(f"{section}: must be a {kind.__name__}, got {type(getattr(self, section)).__name__}")
-        stiffness = self.static_tip_stiffness
-        if not stiffness > 0:
-            raise InputError(
-                f"truss.axial_load = {self.truss.axial_load:.6g} N: the truss buckles statically against the "
-                f"blankets' pull 2 b F_x = {self.blanket.total_tension:.6g} N (static tip stiffness "
-                f"{stiffness:.4g} N/m, must be > 0); in equilibrium P = 2 b F_x (Eq. 9a)"
-            )
-
-    @property
-    def static_tip_stiffness(self) -> float:
-        """Static lateral stiffness of the array at the spreader bar [N/m].
-
-        The truss as a cantilever under the compression P (clamped base, moment-free tip,
-        Eq. 11a), k_b = EI lambda^3 cos(lambda L) / (sin(lambda L) - lambda L cos(lambda L)) with
-        lambda^2 = P / EI (3 EI / L^3 at P = 0), plus the blankets as a string, 2 b F_x / L.
-        The array is statically stable only while this is positive (and P is below the Euler load
-        of Eq. 14, which keeps the tip-held truss stable). With P = 2 b F_x, as Eq. (9a) requires
-        in equilibrium, it vanishes exactly at the Euler load; with P > 2 b F_x it vanishes sooner,
-        down to the cantilever's pi^2 EI / (4 L^2). The batch engine (sweep.batch) mirrors it.
-        """
-        truss = self.truss
-        length, stiffness = truss.length, truss.flexural_stiffness
-        argument = length * math.sqrt(truss.axial_load / stiffness)  # lambda L
-        if argument < 1e-3:  # series of x^3 cos x / (3 (sin x - x cos x)) = 1 - x^2/10 + ...
-            beam = 3.0 * stiffness / length**3 * (1.0 - argument**2 / 10.0)
-        else:
-            beam = (stiffness * argument**3 / length**3 * math.cos(argument)
-                    / (math.sin(argument) - argument * math.cos(argument)))
-        return beam + self.blanket.total_tension / length
-
-    @property
-    def longeron_heat_capacity(self) -> float:
-        """rho c d [J/(m^2 K)]: a longeron's heat capacity per unit area of its sunlit face (Eqs. 24, 26, 36a)."""
-        return self.longeron.density * self.longeron.specific_heat * self.truss.longeron_width
-
-    def replace(self, **changes: Any) -> "SolarArray":
-        """A copy with fields changed; ``"truss.length": 40.0`` style keys reach into sections."""
-        top: dict[str, Any] = {}
-        nested: dict[str, dict[str, Any]] = {}
-        for key, value in changes.items():
-            if "." in key:
-                section, name = key.split(".", 1)
-                nested.setdefault(section, {})[name] = value
-            else:
-                top[key] = value
-        for section, values in nested.items():
-            if section not in SECTIONS:
-                raise InputError(f"{section}: unknown section; allowed: {', '.join(SECTIONS)}")
-            current = getattr(self, section)
-            allowed = {f.name for f in fields(current)}
-            for name in values:
-                if name not in allowed:
-                    raise InputError(f"{section}.{name}: unknown field; allowed: {', '.join(sorted(allowed))}")
-            top[section] = replace(current, **values)
-        return replace(self, **top)
-
-    def to_dict(self) -> dict[str, Any]:
-        """The case as nested plain data in SI units (angles in radians)."""
-        out: dict[str, Any] = {"name": self.name, "description": self.description, "provenance": self.provenance}
-        for section in SECTIONS:
-            obj = getattr(self, section)
-            out[section] = {f.name: getattr(obj, f.name) for f in fields(obj)}
-        return out
 
 
 SECTIONS: dict[str, type] = {
@@ -286,6 +282,142 @@ SECTIONS: dict[str, type] = {
     "sun": Sun,
 }
 """Case sections in file order, and the dataclass each holds."""
+
+
+def case_fields() -> dict[str, dict[str, str]]:
+    """Metadata of every case field by dotted name, in case-file order."""
+    out: dict[str, dict[str, str]] = {}
+    for kind in SECTIONS.values():
+        out.update(section_fields(kind))
+    return out
+
+
+def case_checks(derived: tuple[str, ...] = ()) -> list[Check]:
+    """Every check of a case in the order a :class:`SolarArray` makes them.
+
+    Section by section, each section's fields then its relations; fields in ``derived`` (set from
+    others, e.g. ``truss.axial_load`` = 2 b F_x) and the relations reading them come last, so a
+    design's reason names the input that was given.
+    """
+    first: list[Check] = []
+    last: list[Check] = []
+    metadata = case_fields()
+    for section in [*SECTIONS, "array"]:
+        for name, meta in metadata.items():
+            if name.split(".")[0] == section:
+                (last if name in derived else first).append(Check(name, meta["check"], meta["unit"]))
+        for relation_name in SECTION_RELATIONS[section]:
+            relation = RELATIONS[relation_name]
+            check = Check(relation.field, relation=relation)
+            (last if set(relation.inputs) & set(derived) else first).append(check)
+    return first + last
+
+
+@dataclass(frozen=True)
+class SolarArray:
+    """A split-blanket solar array: the full input of every analysis.
+
+    Attributes
+    ----------
+    truss, longeron, blanket, spreader_bar, sun
+        The sections.
+    name, description, provenance : str
+        Where the case came from.
+    preload : {"stated", "equilibrium"}
+        ``"equilibrium"`` sets P = 2 b F_x (the spreader bar's force balance, Eq. 9a) whenever the
+        array is built or varied; ``"stated"`` keeps ``truss.axial_load`` as given.
+    """
+
+    truss: Truss
+    longeron: LongeronThermal
+    blanket: Blanket
+    spreader_bar: SpreaderBar
+    sun: Sun
+    name: str = "custom"
+    description: str = ""
+    provenance: str = ""
+    preload: str = "stated"
+
+    def __post_init__(self) -> None:
+        for section, kind in SECTIONS.items():
+            if not isinstance(getattr(self, section), kind):
+                raise InputError(f"{section}: must be a {kind.__name__}, got {type(getattr(self, section)).__name__}",
+                                 field=section)
+        if self.preload not in PRELOADS:
+            raise InputError(f"preload = {self.preload!r}: must be one of {', '.join(PRELOADS)}", field="preload")
+        if self.preload == "equilibrium" and self.truss.axial_load != self.blanket.total_tension:
+            object.__setattr__(self, "truss", replace(self.truss, axial_load=self.blanket.total_tension))
+        relation = RELATIONS["static_stability"]
+        validation.first_violation([Check(relation.field, relation=relation)], self.values())
+
+    @property
+    def static_tip_stiffness(self) -> float:
+        """Static lateral stiffness of the array at the spreader bar [N/m] (see :func:`static_tip_stiffness`)."""
+        truss = self.truss
+        return float(static_tip_stiffness(truss.length, truss.flexural_stiffness, truss.axial_load,
+                                          self.blanket.total_tension))
+
+    @property
+    def longeron_heat_capacity(self) -> float:
+        """rho c d [J/(m^2 K)]: a longeron's heat capacity per unit area of its sunlit face (Eqs. 24, 26, 36a)."""
+        return self.longeron.density * self.longeron.specific_heat * self.truss.longeron_width
+
+    def values(self) -> dict[str, float]:
+        """Every case field by dotted name [SI units, angles in radians]."""
+        out: dict[str, float] = {}
+        for section in SECTIONS:
+            obj = getattr(self, section)
+            for spec in fields(obj):
+                out[f"{section}.{spec.name}"] = getattr(obj, spec.name)
+        return out
+
+    def replace(self, **changes: Any) -> SolarArray:
+        """A copy with fields changed; ``"truss.length": 40.0`` style keys reach into sections.
+
+        With ``preload = "equilibrium"`` the axial load follows the blankets (P = 2 b F_x);
+        setting ``truss.axial_load`` explicitly then switches the copy to ``"stated"``.
+        """
+        top: dict[str, Any] = {}
+        nested: dict[str, dict[str, Any]] = {}
+        for key, value in changes.items():
+            if "." in key:
+                section, name = key.split(".", 1)
+                nested.setdefault(section, {})[name] = value
+            else:
+                top[key] = value
+        if "axial_load" in nested.get("truss", {}) and "preload" not in top:
+            top["preload"] = "stated"
+        for section, values in nested.items():
+            if section not in SECTIONS:
+                raise InputError(f"{section}: unknown section; allowed: {', '.join(SECTIONS)}", field=section)
+            current = getattr(self, section)
+            allowed = {f.name for f in fields(current)}
+            for name in values:
+                if name not in allowed:
+                    raise InputError(f"{section}.{name}: unknown field; allowed: {', '.join(sorted(allowed))}",
+                                     field=f"{section}.{name}")
+            top[section] = replace(current, **values)
+        return replace(self, **top)
+
+    def to_dict(self) -> dict[str, Any]:
+        """The case as nested plain data: SI units, angles in degrees under ``<name>_deg`` keys."""
+        out: dict[str, Any] = {"name": self.name, "description": self.description, "provenance": self.provenance,
+                               "preload": self.preload}
+        for section in SECTIONS:
+            obj = getattr(self, section)
+            out[section] = {}
+            for spec in fields(obj):
+                value = getattr(obj, spec.name)
+                if spec.metadata["unit"] == "rad":
+                    out[section][f"{spec.name}_deg"] = math.degrees(value)
+                else:
+                    out[section][spec.name] = value
+        return out
+
+    def same_structure(self, other: SolarArray) -> bool:
+        """Whether ``other`` has the same truss (but for the cant angle), blanket and spreader bar."""
+        return (replace(self.truss, cant_angle=0.0) == replace(other.truss, cant_angle=0.0)
+                and self.blanket == other.blanket and self.spreader_bar == other.spreader_bar)
 
 
 def field_table(array: SolarArray) -> list[dict[str, Any]]:

@@ -32,7 +32,7 @@ def batch_of(arrays, **analysis) -> DesignBatch:
 
 def scalar_or_failure(function, array, count):
     try:
-        return [mode.omega for mode in function(array, count=count)]
+        return [mode.omega_rad_s for mode in function(array, count=count)]
     except ConvergenceError:
         return None
 

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from hypothesis import given, settings, strategies as st
 
-from thermovib.geometry.cross_shadow import shadow_tracking
+from thermovib.cross_member.tracking import shadow_tracking
 from thermovib.structure.forced import first_torsional_frequency, torsional_response
 
 DEG = math.pi / 180

@@ -4,9 +4,9 @@ import math
 import pytest
 from hypothesis import assume, given, settings, strategies as st
 
-from thermovib.coupled.reduction import sdof_reduction
-from thermovib.coupled.stability import characteristic_roots, flutter_point
-from thermovib.thermal.parallel_member import radiation_temperature, sunlit_equilibrium_temperature
+from thermovib.parallel_member.reduction import sdof_reduction
+from thermovib.parallel_member.stability import characteristic_roots, flutter_point
+from thermovib.parallel_member.thermal import radiation_temperature, sunlit_equilibrium_temperature
 
 DEG = math.pi / 180
 angles = st.floats(min_value=-89.0, max_value=89.0).map(lambda degrees: degrees * DEG)

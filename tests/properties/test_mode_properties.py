@@ -78,7 +78,7 @@ def _printed_eq16_terms(mode):
         array.truss.flexural_stiffness * float(mode.truss_shape(length, 3)),
         array.truss.axial_load * float(mode.truss_shape(length, 1)),
         -array.blanket.total_tension * float(mode.blanket_shape(length, 1)),
-        array.spreader_bar.mass * mode.omega**2 * float(mode.truss_shape(length, 0)),
+        array.spreader_bar.mass * mode.omega_rad_s**2 * float(mode.truss_shape(length, 0)),
     ])
 
 
@@ -88,7 +88,7 @@ def _printed_eq18_terms(mode):
     return np.array([
         array.truss.torsional_stiffness * float(mode.truss_shape(length, 1)),
         array.blanket.torsional_tension * float(mode.blanket_shape(length, 1)),
-        -array.spreader_bar.inertia * float(mode.truss_shape(length, 0)) * mode.omega**2,
+        -array.spreader_bar.inertia * float(mode.truss_shape(length, 0)) * mode.omega_rad_s**2,
     ])
 
 
@@ -103,9 +103,9 @@ def _assert_printed_residual_small(mode, printed):
     assert np.all(np.isfinite(terms))
     scale = np.max(np.abs(terms))
     # Secant step for the slope: smaller than the distance to the nearest pole, not across it.
-    phase = _blanket_phase(mode.array, mode.omega)
+    phase = _blanket_phase(mode.array, mode.omega_rad_s)
     step = min(1e-7, 0.1 * abs(phase - math.pi * round(phase / math.pi)) / phase)
-    shifted = [printed(type(mode)(mode.array, mode.omega * (1 + sign * step), mode.index)).sum() for sign in (-1, 1)]
+    shifted = [printed(type(mode)(mode.array, mode.omega_rad_s * (1 + sign * step), mode.index)).sum() for sign in (-1, 1)]
     condition = abs(shifted[1] - shifted[0]) / (2 * step) / scale
     assert abs(terms.sum()) <= (RESIDUAL + 1e-12 * condition) * scale
 
@@ -118,7 +118,7 @@ def test_every_root_is_a_zero_of_its_frequency_equation_and_not_a_pole(array, fa
     assert len(modes) == MODES
     printed = _printed_eq16_terms if family == "flexural" else _printed_eq18_terms
     for mode in modes:
-        omega = mode.omega
+        omega = mode.omega_rad_s
         # Cleared equation: a sign change brackets the root within 1e-9 relative.
         below, above = (float(cleared_fn(array, omega * (1 + s * 1e-9))) for s in (-1, 1))
         assert below * above <= 0.0
@@ -142,7 +142,7 @@ def test_eq16_as_printed_with_p_holds_when_the_array_is_in_equilibrium(array):
             mode.array.truss.flexural_stiffness * float(mode.truss_shape(length, 3)),
             load * float(mode.truss_shape(length, 1)),
             -load * float(mode.blanket_shape(length, 1)),
-            mode.array.spreader_bar.mass * mode.omega**2 * float(mode.truss_shape(length, 0)),
+            mode.array.spreader_bar.mass * mode.omega_rad_s**2 * float(mode.truss_shape(length, 0)),
         ])
 
     for mode in flexural_modes(array, count=MODES):
@@ -164,8 +164,8 @@ def test_flexural_shapes_satisfy_eq5_eq8_and_boundary_conditions(array):
     length = truss.length
     for mode in flexural_modes(array, count=MODES):
         # Eq. (15d): delta^2 and -epsilon^2 are the roots of EI r^2 - P r - m_x omega^2 = 0 in r = kappa^2.
-        delta, epsilon = (float(v) for v in beam_wavenumbers(truss, mode.omega))
-        inertia = truss.mass_per_length * mode.omega**2
+        delta, epsilon = (float(v) for v in beam_wavenumbers(truss, mode.omega_rad_s))
+        inertia = truss.mass_per_length * mode.omega_rad_s**2
         for value in (delta**2, -epsilon**2):
             terms = [truss.flexural_stiffness * value**2, -truss.axial_load * value, -inertia]
             assert abs(sum(terms)) <= 1e-12 * max(abs(t) for t in terms)
@@ -201,7 +201,7 @@ def test_flexural_shapes_satisfy_eq5_eq8_and_boundary_conditions(array):
             numeric = _finite_difference(lambda at: mode.truss_shape(at, order), interior, step)
             assert np.max(np.abs(numeric - shape[order + 1][1:-1])) <= 1e-6 * scales[order + 1]
         # Eq. (8) for y-independent motion: psi'' = -k^2 psi.
-        k = array.blanket.wave_slowness * mode.omega
+        k = array.blanket.wave_slowness * mode.omega_rad_s
         blanket = mode.blanket_shape(x, 0)
         assert np.max(np.abs(mode.blanket_shape(x, 2) + k * k * blanket)) <= 1e-10 * k * k * np.max(np.abs(blanket))
 
@@ -212,8 +212,8 @@ def test_torsional_shapes_satisfy_eq7_eq8_and_boundary_conditions(array):
     truss, length = array.truss, array.truss.length
     for mode in torsional_modes(array, count=MODES):
         x = np.linspace(0.0, length, 41)
-        beta = math.sqrt(truss.torsional_inertia_per_length / truss.torsional_stiffness) * mode.omega
-        k = array.blanket.wave_slowness * mode.omega
+        beta = math.sqrt(truss.torsional_inertia_per_length / truss.torsional_stiffness) * mode.omega_rad_s
+        k = array.blanket.wave_slowness * mode.omega_rad_s
         twist, blanket = mode.truss_shape(x, 0), mode.blanket_shape(x, 0)
         # Eq. (11c)/(12): Gamma(0) = 0, Lambda(0) = 0, Lambda(L) = Gamma(L) = theta_s.
         assert float(mode.truss_shape(0.0, 0)) == 0.0
@@ -246,7 +246,7 @@ def _fe_pair(array, family, omega_max, scale=2):
 @given(solar_arrays(), st.sampled_from(sorted(FAMILIES)), st.lists(st.floats(1e-6, 1.0), min_size=3, max_size=3))
 def test_counts_and_frequencies_agree_with_finite_elements(array, family, fractions):
     modes_fn, count_fn, _, _, _ = FAMILIES[family]
-    exact = np.array([mode.omega for mode in modes_fn(array, count=MODES)])
+    exact = np.array([mode.omega_rad_s for mode in modes_fn(array, count=MODES)])
     coarse, fine, floor, fine_model = _fe_pair(array, family, 1.2 * exact[-1])
     head = slice(0, MODES)
     # Rayleigh-Ritz: upper bounds, monotone under nested refinement.
@@ -276,7 +276,7 @@ def test_counts_and_frequencies_agree_with_finite_elements(array, family, fracti
 def test_mode_shapes_agree_with_finite_element_eigenvectors(array, family):
     modes_fn = FAMILIES[family][0]
     modes = modes_fn(array, count=3)
-    exact = np.array([mode.omega for mode in modes])
+    exact = np.array([mode.omega_rad_s for mode in modes])
     _, _, _, model_fn, mesh_fn = FAMILIES[family]
     mesh = mesh_fn(array, 1.2 * exact[-1], 4)
     omegas, vectors = model_fn(array, *mesh).modes()
@@ -285,7 +285,7 @@ def test_mode_shapes_agree_with_finite_element_eigenvectors(array, family):
     # [theta0', theta1, theta1', ...] (only theta(0) fixed).
     first_value, stride = (0, 2) if family == "flexural" else (1, 2)
     for position, mode in enumerate(modes):
-        gaps = np.abs(np.delete(exact, position) - mode.omega) / mode.omega
+        gaps = np.abs(np.delete(exact, position) - mode.omega_rad_s) / mode.omega_rad_s
         if gaps.size and gaps.min() < 1e-2:
             continue  # near-degenerate pairs mix in the FE eigenvectors
         fe_values = vectors[first_value: first_value + 2 * mesh[0]: stride, position]
@@ -301,17 +301,17 @@ def test_mode_shapes_agree_with_finite_element_eigenvectors(array, family):
 @given(solar_arrays(), st.sampled_from(sorted(FAMILIES)), st.lists(st.floats(1e-3, 1.0), min_size=2, max_size=6))
 def test_count_is_monotone_and_equals_the_number_of_modes_below(array, family, fractions):
     modes_fn, count_fn, _, _, _ = FAMILIES[family]
-    top = modes_fn(array, count=MODES)[-1].omega * 1.1
+    top = modes_fn(array, count=MODES)[-1].omega_rad_s * 1.1
     omegas = np.sort(np.array(fractions) * top)
     counts = [count_fn(array, omega) for omega in omegas]
     assert all(low <= high for low, high in zip(counts, counts[1:]))
     for omega, count in zip(omegas, counts):
         below = modes_fn(array, below_hz=omega / (2 * math.pi))
         assert sum(mode.multiplicity for mode in below) == len(below) == count
-        assert all(mode.omega < omega for mode in below)
+        assert all(mode.omega_rad_s < omega for mode in below)
     # "first N" and "all below f" select the same modes.
     first = modes_fn(array, count=MODES)
-    between = 0.5 * (first[-1].omega + modes_fn(array, count=MODES + 1)[-1].omega)
+    between = 0.5 * (first[-1].omega_rad_s + modes_fn(array, count=MODES + 1)[-1].omega_rad_s)
     same = modes_fn(array, below_hz=between / (2 * math.pi))
     np.testing.assert_allclose(same.frequencies_hz, first.frequencies_hz, rtol=1e-12)
 
@@ -381,14 +381,14 @@ def test_nearly_coincident_roots_straddling_a_pole_are_both_found(array, family)
         tuned, pole = _straddling_pair(SSF, family)
     modes_fn, count_fn, cleared_fn, _, _ = FAMILIES[family]
     window = 1e-4
-    near = [m for m in modes_fn(tuned, below_hz=pole * (1 + window) / (2 * math.pi)) if m.omega > pole * (1 - window)]
+    near = [m for m in modes_fn(tuned, below_hz=pole * (1 + window) / (2 * math.pi)) if m.omega_rad_s > pole * (1 - window)]
     assert len(near) == 2
-    low, high = sorted(m.omega for m in near)
+    low, high = sorted(m.omega_rad_s for m in near)
     assert low < pole < high  # neither is the pole, one on each side
     assert (high - low) / pole < 3e-6  # the case is as adversarial as intended (~1e-6 apart)
     for mode in near:
         # Locally g ~ (omega - low)(omega - high): probe at a tenth of the gap, not at rounding level.
-        below, above = (float(cleared_fn(tuned, mode.omega + s * 0.1 * (high - low))) for s in (-1, 1))
+        below, above = (float(cleared_fn(tuned, mode.omega_rad_s + s * 0.1 * (high - low))) for s in (-1, 1))
         assert below * above <= 0.0
     probes = [pole * (1 - window), pole, pole * (1 + window)]
     library = [count_fn(tuned, omega) for omega in probes]
@@ -406,11 +406,11 @@ def test_roots_next_to_poles_are_found_and_are_not_the_poles(ssf, family, weaken
     modes = modes_fn(array, below_hz=1.1 * poles[-1] / (2 * math.pi))
     printed = _printed_eq16_terms if family == "flexural" else _printed_eq18_terms
     for pole in poles:
-        near = [m for m in modes if abs(m.omega / pole - 1) < 1e-5]
+        near = [m for m in modes if abs(m.omega_rad_s / pole - 1) < 1e-5]
         assert len(near) == 1
         mode = near[0]
-        assert abs(mode.omega - pole) > 100 * np.finfo(float).eps * pole
-        below, above = (float(cleared_fn(array, mode.omega * (1 + s * 1e-13))) for s in (-1, 1))
+        assert abs(mode.omega_rad_s - pole) > 100 * np.finfo(float).eps * pole
+        below, above = (float(cleared_fn(array, mode.omega_rad_s * (1 + s * 1e-13))) for s in (-1, 1))
         assert below * above <= 0.0
         _assert_printed_residual_small(mode, printed)
     probes = sorted([p * (1 - 1e-5) for p in poles] + [p * (1 + 1e-5) for p in poles])
@@ -427,9 +427,9 @@ def test_torsional_eigenvalues_exactly_at_the_poles_when_wave_speeds_match(ssf):
     poles = [_string_pole(array, order) for order in (1, 2, 3)]
     modes = torsional_modes(array, below_hz=1.1 * poles[-1] / (2 * math.pi))
     for pole in poles:
-        near = [m for m in modes if abs(m.omega / pole - 1) < 1e-6]
+        near = [m for m in modes if abs(m.omega_rad_s / pole - 1) < 1e-6]
         assert len(near) == 1 and near[0].multiplicity == 1
-        assert abs(near[0].omega / pole - 1) < 1e-12
+        assert abs(near[0].omega_rad_s / pole - 1) < 1e-12
     probes = sorted([p * (1 - 1e-6) for p in poles] + [p * (1 + 1e-6) for p in poles])
     assert [torsional_eigenvalue_count(array, w) for w in probes] == _fe_counts(array, "torsional", probes)
 
@@ -444,9 +444,9 @@ def test_flexural_eigenvalue_exactly_at_a_pole_when_the_clamped_pinned_beam_matc
     array = array.replace(**{"blanket.mass_per_area":
                              array.blanket.tension_x * (math.pi / (truss.length * clamped_pinned)) ** 2})
     modes = flexural_modes(array, below_hz=1.5 * clamped_pinned / (2 * math.pi))
-    near = [m for m in modes if abs(m.omega / clamped_pinned - 1) < 1e-6]
+    near = [m for m in modes if abs(m.omega_rad_s / clamped_pinned - 1) < 1e-6]
     assert len(near) == 1
-    assert abs(near[0].omega / clamped_pinned - 1) < 1e-9
+    assert abs(near[0].omega_rad_s / clamped_pinned - 1) < 1e-9
     probes = [clamped_pinned * (1 - 1e-5), clamped_pinned * (1 + 1e-5), 1.5 * clamped_pinned]
     assert [flexural_eigenvalue_count(array, w) for w in probes] == _fe_counts(array, "flexural", probes)
 
@@ -461,7 +461,7 @@ def test_finite_element_model_converges_from_above_at_the_hermite_rate(ssf, fami
     the slower of the rates involved.
     """
     modes_fn, _, _, model_fn, _ = FAMILIES[family]
-    exact = np.array([mode.omega for mode in modes_fn(ssf, count=3)])
+    exact = np.array([mode.omega_rad_s for mode in modes_fn(ssf, count=3)])
     elements = np.array([6, 12, 24])
     errors = np.array([(model_fn(ssf, n, n).omegas()[:3] - exact) / exact for n in elements])
     assert np.all(errors > 0)

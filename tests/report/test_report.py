@@ -50,10 +50,10 @@ def test_results_equal_library_values(results, ssf):
 def test_later_analyses_equal_library_values(results, ssf):
     import math
 
-    from thermovib.coupled.stability import stability_map
-    from thermovib.geometry.cross_shadow import cross_member_shadow_history
+    from thermovib.parallel_member.stability import stability_map
+    from thermovib.cross_member.tracking import cross_member_shadow_history
     from thermovib.structure.forced import frequency_response
-    from thermovib.thermal.shadowed_segment import shadowed_segment_temperature
+    from thermovib.cross_member.segment import shadowed_segment_temperature
 
     angles = [math.radians(a) for a in (5, 10, 20, 30, 40, 50, 60, 70, 80)]
     fig12 = stability_map(ssf, solar_angles=angles, damping_ratios=[0.02, 0.002, 0.0002], cant_angle=0.0)

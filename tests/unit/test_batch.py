@@ -164,7 +164,7 @@ def test_reduction_integrals_against_adaptive_quadrature(ssf):
         assert_allclose(reduction.mass[index], mass, rtol=1e-10)
         assert_allclose(reduction.slope_curvature_integral[index],
                         integral(lambda x: beam(1)(x) * beam(2)(x)), rtol=1e-10)
-        assert_allclose(reduction.first_flexural_omega[index], mode.omega, rtol=RTOL)
+        assert_allclose(reduction.first_flexural_omega_rad_s[index], mode.omega_rad_s, rtol=RTOL)
 
 
 def test_reduction_quadrature_is_converged(ssf):
@@ -195,7 +195,7 @@ def test_flutter_quantities_follow_eqs_36_37(ssf):
                    * 4 * batch["truss.longeron_width"] ** 2 * np.cos(batch["truss.cant_angle"]) / 4
                    * batch["longeron.absorptivity"] * (1 - flutter.shadow_factor) * batch["sun.flux"]
                    / (batch["longeron.density"] * batch["longeron.specific_heat"] * batch["truss.longeron_width"]))
-    left = 2 * batch["damping_ratio"] * reduction.omega0**3
+    left = 2 * batch["damping_ratio"] * reduction.omega0_rad_s**3
     right = coefficient * np.sin(batch["solar_angle"]) * reduction.slope_curvature_integral / reduction.mass
     assert_allclose(flutter.eta_critical / flutter.eta, left / right, rtol=1e-12)
     assert_allclose(flutter.margin, flutter.eta_critical / flutter.eta, rtol=1e-15)
@@ -211,9 +211,9 @@ def test_margin_is_infinite_for_non_positive_sun_angle(ssf):
 
 def test_against_the_scalar_flutter_path_when_present(ssf):
     """The coupled helper's scalar path (thermovib.coupled) must agree to 1e-10."""
-    reduction_module = pytest.importorskip("thermovib.coupled.reduction")
-    stability = pytest.importorskip("thermovib.coupled.stability")
-    thermal = pytest.importorskip("thermovib.thermal.parallel_member")
+    reduction_module = pytest.importorskip("thermovib.parallel_member.reduction")
+    stability = pytest.importorskip("thermovib.parallel_member.stability")
+    thermal = pytest.importorskip("thermovib.parallel_member.thermal")
     batch = random_designs(ssf, 8, seed=11)
     flutter = bm.flutter_points(batch)
     for index in range(batch.size):
@@ -223,7 +223,7 @@ def test_against_the_scalar_flutter_path_when_present(ssf):
         reduction = reduction_module.sdof_reduction(array)
         assert_allclose(flutter.reduction.stiffness[index], reduction.stiffness, rtol=RTOL)
         assert_allclose(flutter.reduction.mass[index], reduction.mass, rtol=RTOL)
-        assert_allclose(flutter.reduction.omega0[index], reduction.omega0, rtol=RTOL)
+        assert_allclose(flutter.reduction.omega0_rad_s[index], reduction.omega0_rad_s, rtol=RTOL)
         point = stability.flutter_point(array, solar_angle=float(batch["solar_angle"][index]),
                                         damping_ratio=float(batch["damping_ratio"][index]))
         assert_allclose([flutter.kappa[index], flutter.eta[index], flutter.eta_critical[index], flutter.margin[index]],
@@ -350,5 +350,5 @@ def test_slender_truss_high_modes_match_scalar_path(ssf):
         "spreader_bar.mass": 1.0, "spreader_bar.inertia": 1.0,
     })
     batch_omegas = flexural_frequencies(DesignBatch.from_case(array, {}), count=8)[0]
-    scalar_omegas = np.array([mode.omega for mode in flexural_modes(array, count=8)])
+    scalar_omegas = np.array([mode.omega_rad_s for mode in flexural_modes(array, count=8)])
     np.testing.assert_allclose(batch_omegas, scalar_omegas, rtol=1e-10)

@@ -6,7 +6,7 @@ import pytest
 from numpy.testing import assert_allclose
 
 from thermovib import InputError
-from thermovib.geometry.cross_shadow import cross_member_shadow_history, shadow_tracking
+from thermovib.cross_member.tracking import cross_member_shadow_history, shadow_tracking
 
 DEG = math.pi / 180
 

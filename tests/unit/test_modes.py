@@ -95,7 +95,7 @@ def test_flexural_count_exactly_at_a_blanket_pole_is_not_corrupted_by_the_cot_te
     assert flexural_eigenvalue_count(array, pole) == 5
     assert flexural_eigenvalue_count(array, pole * (1 - 1e-12)) == 5
     modes = flexural_modes(array, count=4)
-    np.testing.assert_allclose([m.omega for m in modes], [0.468935, 1.296609, 2.003949, 2.683921], rtol=1e-6)
+    np.testing.assert_allclose([m.omega_rad_s for m in modes], [0.468935, 1.296609, 2.003949, 2.683921], rtol=1e-6)
 
 
 @pytest.mark.parametrize("order", range(1, 9))
@@ -135,14 +135,14 @@ def test_preload_beyond_the_blanket_pull_can_buckle_below_euler_and_is_refused(s
 
 def test_cleared_flexural_equation_vanishes_at_the_ssf_roots(ssf):
     for mode in flexural_modes(ssf, count=3):
-        scale = abs(float(flexural_frequency_function(ssf, mode.omega * 1.01)))
-        assert abs(float(flexural_frequency_function(ssf, mode.omega))) <= 1e-10 * scale
+        scale = abs(float(flexural_frequency_function(ssf, mode.omega_rad_s * 1.01)))
+        assert abs(float(flexural_frequency_function(ssf, mode.omega_rad_s))) <= 1e-10 * scale
 
 
 def test_free_vibration_defaults_to_three_modes_per_family(ssf):
     result = free_vibration(ssf)
     assert (len(result.flexural), len(result.torsional), len(result.blanket)) == (3, 3, 3)
-    assert [mode.omega for mode in result.sorted_modes()] == sorted(mode.omega for mode in result.sorted_modes())
+    assert [mode.omega_rad_s for mode in result.sorted_modes()] == sorted(mode.omega_rad_s for mode in result.sorted_modes())
 
 
 # A long, flexible truss (found by a hypothesis campaign): at its 8th flexural mode
@@ -166,9 +166,9 @@ def test_cleared_flexural_equation_is_accurate_for_a_slender_truss(ssf):
     """
     array = ssf.replace(**SLENDER_CASE)
     modes = flexural_modes(array, count=8)
-    assert modes[-1].omega == pytest.approx(3.23602665, rel=3e-9)
-    assert flexural_eigenvalue_count(array, modes[-1].omega * (1 - 1e-10)) == 7
-    assert flexural_eigenvalue_count(array, modes[-1].omega * (1 + 1e-10)) == 8
+    assert modes[-1].omega_rad_s == pytest.approx(3.23602665, rel=3e-9)
+    assert flexural_eigenvalue_count(array, modes[-1].omega_rad_s * (1 - 1e-10)) == 7
+    assert flexural_eigenvalue_count(array, modes[-1].omega_rad_s * (1 + 1e-10)) == 8
     # The shape is accurate too: M_y(L) = -EI phi''(L) = 0 to rounding of O(1) terms.
     mode = modes[-1]
     curvature = np.abs(mode.truss_shape(np.linspace(0, array.truss.length, 101), 2)).max()

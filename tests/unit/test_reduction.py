@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 from scipy.integrate import quad
 
-from thermovib.coupled.reduction import DEFAULT_QUADRATURE_ORDER, sdof_reduction
+from thermovib.parallel_member.reduction import DEFAULT_QUADRATURE_ORDER, sdof_reduction
 from thermovib.errors import InputError
 from thermovib.structure.modes import flexural_modes
 
@@ -43,7 +43,7 @@ def test_integrals_against_adaptive_quadrature(ssf, reduction):
             + ssf.spreader_bar.mass)  # Eq. (31c), N_b(L) = 1
     assert reduction.stiffness == pytest.approx(stiffness, rel=1e-12)
     assert reduction.mass == pytest.approx(mass, rel=1e-12)
-    assert reduction.omega0 == pytest.approx(math.sqrt(stiffness / mass), rel=1e-12)
+    assert reduction.omega0_rad_s == pytest.approx(math.sqrt(stiffness / mass), rel=1e-12)
 
 
 def test_exact_slope_integrals(reduction):
@@ -56,14 +56,14 @@ def test_exact_slope_integrals(reduction):
 def test_omega0_is_exact_when_preload_balances_blankets(balanced):
     # Rayleigh quotient of the exact mode: omega_0 = omega_1 to rounding when P = 2 b F_x.
     reduction = sdof_reduction(balanced)
-    assert reduction.omega0 == pytest.approx(reduction.first_flexural_omega, rel=1e-12)
+    assert reduction.omega0_rad_s == pytest.approx(reduction.first_flexural_omega_rad_s, rel=1e-12)
 
 
 def test_table1_preload_shifts_omega0_by_the_rounding_of_p(ssf, reduction):
     # Only the blanket term P int N_sb'^2 of Eq. (31b) sees P - 2 b F_x (NOTES.md).
     excess = ssf.truss.axial_load - ssf.blanket.total_tension
     blanket_term = reduction.stiffness_terms[2] / ssf.truss.axial_load
-    expected = math.sqrt(1 + excess * blanket_term / (reduction.first_flexural_omega**2 * reduction.mass)) - 1
+    expected = math.sqrt(1 + excess * blanket_term / (reduction.first_flexural_omega_rad_s**2 * reduction.mass)) - 1
     assert reduction.frequency_error == pytest.approx(expected, rel=1e-6)
 
 
@@ -92,7 +92,7 @@ def test_user_shapes_closed_form_and_rayleigh_bound(ssf, balanced):
     assert user.shape_name == "user"
     # Rayleigh quotient of an admissible shape bounds omega_1 from above (P = 2 b F_x).
     bound = sdof_reduction(balanced, _polynomial_shapes(length))
-    assert bound.omega0 > bound.first_flexural_omega
+    assert bound.omega0_rad_s > bound.first_flexural_omega_rad_s
 
 
 def test_mode_object_as_shape_matches_default(ssf, reduction):

@@ -5,11 +5,11 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from thermovib.coupled.reduction import sdof_reduction
-from thermovib.coupled.response import envelope_rate, thermal_response
-from thermovib.coupled.stability import flutter_point, thermal_coupling_coefficient
+from thermovib.parallel_member.reduction import sdof_reduction
+from thermovib.parallel_member.response import envelope_rate, thermal_response
+from thermovib.parallel_member.stability import flutter_point, thermal_coupling_coefficient
 from thermovib.errors import ConvergenceError, InputError
-from thermovib.thermal.parallel_member import temperature_difference_without_radiation
+from thermovib.parallel_member.thermal import temperature_difference_without_radiation
 
 DEG = math.pi / 180
 STABLE = dict(solar_angle=80 * DEG, damping_ratio=2e-4, cant_angle=0.0)
@@ -44,14 +44,14 @@ def test_stable_ssf_linear_rate_matches_the_cubic(ssf, stable_linear):
     assert response.predicted_rate < 0 and response.flutter.stable
     assert response.fitted_rate == pytest.approx(response.predicted_rate, rel=1e-2)
     # Finer still: the fit resolves the thermal shift eta / (2 tau) of the rate (0.2 % of it).
-    damping_only = -STABLE["damping_ratio"] * response.flutter.omega0
+    damping_only = -STABLE["damping_ratio"] * response.flutter.omega0_rad_s
     assert abs(response.fitted_rate - response.predicted_rate) < 0.1 * abs(response.predicted_rate - damping_only)
 
 
 def test_stable_ssf_nonlinear_rate_matches_the_cubic(ssf, reduction):
     response = thermal_response(ssf, duration=3000.0, model="nonlinear", reduction=reduction, **STABLE)
     assert response.fitted_rate == pytest.approx(response.predicted_rate, rel=1e-2)
-    damping_only = -STABLE["damping_ratio"] * response.flutter.omega0
+    damping_only = -STABLE["damping_ratio"] * response.flutter.omega0_rad_s
     assert abs(response.fitted_rate - response.predicted_rate) < 0.1 * abs(response.predicted_rate - damping_only)
 
 

@@ -6,10 +6,10 @@ import pytest
 from numpy.testing import assert_allclose
 
 from thermovib import STEFAN_BOLTZMANN, ConvergenceError, InputError
-from thermovib.geometry.cross_shadow import cross_member_shadow_history
+from thermovib.cross_member.tracking import cross_member_shadow_history
 from thermovib.geometry.shadow import member_shadow_factor
-from thermovib.thermal import shadowed_segment
-from thermovib.thermal.shadowed_segment import (
+from thermovib.cross_member import segment as shadowed_segment
+from thermovib.cross_member.segment import (
     parallel_member_temperature_difference,
     segment_temperature,
     shadowed_segment_temperature,

@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 from thermovib.config import STEFAN_BOLTZMANN
-from thermovib.coupled.reduction import sdof_reduction
-from thermovib.coupled.stability import (
+from thermovib.parallel_member.reduction import sdof_reduction
+from thermovib.parallel_member.stability import (
     characteristic_coefficients,
     characteristic_roots,
     flutter_point,
@@ -19,7 +19,7 @@ from thermovib.coupled.stability import (
 from thermovib.errors import InputError
 from thermovib.geometry.shadow import member_shadow_factor
 from thermovib.results import to_json
-from thermovib.thermal.parallel_member import (
+from thermovib.parallel_member.thermal import (
     end_of_eclipse_temperature,
     heating_rate_difference,
     longeron_temperatures,
@@ -136,8 +136,8 @@ def test_constant_term_is_eta_omega0_squared_over_tau(ssf, reduction, theta_deg,
         ssf, solar_angle=theta, damping_ratio=0.01, cant_angle=gamma, reduction=reduction)
     eta = stability_parameter(ssf, solar_angle=theta, cant_angle=gamma, reduction=reduction)
     tau = thermal_time_constant(ssf)
-    assert constant == pytest.approx(eta * reduction.omega0**2 / tau, rel=1e-13)
-    assert damping == pytest.approx(0.02 * reduction.omega0, rel=1e-15)
+    assert constant == pytest.approx(eta * reduction.omega0_rad_s**2 / tau, rel=1e-13)
+    assert damping == pytest.approx(0.02 * reduction.omega0_rad_s, rel=1e-15)
     assert stiffness_term == pytest.approx(reduction.stiffness / reduction.mass, rel=1e-14)
     # C of Eq. (32c) = EI alpha_T cos(gamma) T_R / (D tau).
     expected = (ssf.truss.flexural_stiffness * ssf.longeron.thermal_expansion * math.cos(gamma)
@@ -169,7 +169,7 @@ def test_roots_satisfy_the_cubic(ssf, reduction):
     # First order in the small groups: thermal root -eta / tau, pair -zeta omega_0 + eta / (2 tau).
     assert point.thermal_root == pytest.approx(-point.eta / point.thermal_time_constant, rel=1e-3)
     assert point.growth_rate == pytest.approx(
-        -2e-4 * point.omega0 + point.eta / (2 * point.thermal_time_constant), rel=1e-6)
+        -2e-4 * point.omega0_rad_s + point.eta / (2 * point.thermal_time_constant), rel=1e-6)
 
 
 def test_three_real_roots_are_ordered():
@@ -220,7 +220,7 @@ def test_reduction_of_another_structure_is_refused(ssf, reduction):
 
 
 def test_kappa(ssf, reduction):
-    assert time_constant_ratio(ssf) == pytest.approx(1 / (reduction.omega0 * thermal_time_constant(ssf)), rel=1e-15)
+    assert time_constant_ratio(ssf) == pytest.approx(1 / (reduction.omega0_rad_s * thermal_time_constant(ssf)), rel=1e-15)
 
 
 def test_stability_map_structure_and_plot(ssf, reduction):

@@ -18,10 +18,10 @@ near x = L; the total reading gives 6/20 and puts it at 0.43 L.
 import numpy as np
 import pytest
 
-from thermovib.geometry.cross_shadow import cross_member_shadow_history
+from thermovib.cross_member.tracking import cross_member_shadow_history
 from thermovib.structure.forced import frequency_response
 from thermovib.structure.modes import torsional_modes
-from thermovib.thermal.shadowed_segment import (
+from thermovib.cross_member.segment import (
     DEFAULT_SIGNIFICANCE,
     parallel_member_temperature_difference,
     segment_temperature,

@@ -9,9 +9,9 @@ import math
 
 import pytest
 
-from thermovib.coupled.reduction import sdof_reduction
-from thermovib.coupled.stability import flutter_point, stability_map
-from thermovib.thermal.parallel_member import radiation_temperature
+from thermovib.parallel_member.reduction import sdof_reduction
+from thermovib.parallel_member.stability import flutter_point, stability_map
+from thermovib.parallel_member.thermal import radiation_temperature
 
 DEG = math.pi / 180
 FIG12_SOLAR_ANGLES = [5, 10, 20, 30, 40, 50, 60, 70, 80]  # "theta_s = 5 through 80 deg"
@@ -55,8 +55,8 @@ def test_notes_omega0_differs_from_exact_f1_in_the_fifth_digit(ssf):
     reduction = sdof_reduction(ssf)
     assert 1e-6 < reduction.frequency_error < 1e-4
     digits = lambda value, count: math.floor(value * 10**count)  # omega ~ 0.72: leading digit at 1e-1
-    assert digits(reduction.omega0, 4) == digits(reduction.first_flexural_omega, 4)
-    assert digits(reduction.omega0, 5) != digits(reduction.first_flexural_omega, 5)
+    assert digits(reduction.omega0_rad_s, 4) == digits(reduction.first_flexural_omega_rad_s, 4)
+    assert digits(reduction.omega0_rad_s, 5) != digits(reduction.first_flexural_omega_rad_s, 5)
     balanced = sdof_reduction(ssf.replace(**{"truss.axial_load": ssf.blanket.total_tension}))
     assert abs(balanced.frequency_error) < 1e-12
 
@@ -106,4 +106,4 @@ def test_fig12_kappa_is_the_same_for_every_design_point(fig12):
     # Fig. 12 draws the SSF squares on one vertical line: kappa = 1 / (omega_0 tau) depends on
     # neither theta_s nor zeta.
     assert len({point.kappa for point in fig12.points}) == 1
-    assert fig12.kappa == pytest.approx(1 / (fig12.reduction.omega0 * fig12.thermal_time_constant), rel=1e-15)
+    assert fig12.kappa == pytest.approx(1 / (fig12.reduction.omega0_rad_s * fig12.thermal_time_constant), rel=1e-15)

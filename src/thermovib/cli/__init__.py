@@ -3,55 +3,50 @@
 Each command is a module of this package with ``register(subparsers)``; it parses its options,
 calls the library and prints a table, or the result's ``to_dict()`` as JSON with ``--json``.
 Bad input (including a path that cannot be written) prints one line ``thermovib: error: ...`` and
-exits with code 2; a numerical failure exits with code 1. Neither prints a traceback or writes a
-file.
+exits with code 2; a numerical method that cannot certify its answer exits with code 1; an
+unexpected error prints one line naming the command and exits with code 1 (``--debug`` shows the
+traceback). Nothing is written when a command fails.
 """
+
 from __future__ import annotations
 
 import argparse
-import importlib
 import sys
+import traceback
 
+from thermovib.cli import case, cross_shadow, flutter, frf, modes, orbit, report, respond, shadow, sweep
+from thermovib.cli._common import translate
 from thermovib.errors import ConvergenceError, InputError
+from thermovib.results import thermovib_version
 
-COMMANDS = [
-    "case",
-    "shadow",
-    "modes",
-    "frf",
-    "cross_shadow",
-    "flutter",
-    "respond",
-    "orbit",
-    "report",
-    "sweep",
-]
-"""Command modules, in the order ``thermovib --help`` lists them (missing ones are skipped)."""
+COMMANDS = [case, shadow, modes, frf, cross_shadow, flutter, respond, orbit, report, sweep]
+"""Command modules, in the order ``thermovib --help`` lists them."""
+
+DESCRIPTION = ("Thermally induced vibrations and thermal flutter of split-blanket solar arrays "
+               "(Thornton, Chini & Gulik, J. Spacecraft and Rockets 32(2), 1995). Every command takes "
+               "--case NAME_OR_FILE (default: the ssf preset).")
 
 
 class _Parser(argparse.ArgumentParser):
     """An ArgumentParser whose usage errors are one line and exit code 2."""
 
-    def error(self, message: str):  # noqa: D401 - argparse API
+    def error(self, message: str):  # type: ignore[override]
         self.exit(2, f"thermovib: error: {self.prog}: {message}\n")
 
 
 def build_parser() -> argparse.ArgumentParser:
-    from thermovib import __version__
-
-    parser = _Parser(prog="thermovib", description=__doc__.splitlines()[0])
-    parser.add_argument("--version", action="version", version=f"thermovib {__version__}")
+    parser = _Parser(prog="thermovib", description=DESCRIPTION)
+    parser.add_argument("--version", action="version", version=f"thermovib {thermovib_version()}")
+    parser.add_argument("--debug", action="store_true", help="show the traceback of an unexpected error")
     subparsers = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     subparsers.required = True
-    for name in COMMANDS:
-        try:
-            module = importlib.import_module(f"thermovib.cli.{name}")
-        except ModuleNotFoundError as error:
-            if error.name == f"thermovib.cli.{name}":
-                continue
-            raise
+    for module in COMMANDS:
         module.register(subparsers)
     return parser
+
+
+def _strip(message: str) -> str:
+    return message.removeprefix("thermovib: error: ").removeprefix("thermovib: ")
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -61,7 +56,7 @@ def main(argv: list[str] | None = None) -> int:
     try:
         return int(arguments.handler(arguments) or 0)
     except InputError as error:
-        print(f"thermovib: error: {error}", file=sys.stderr)
+        print(f"thermovib: error: {_strip(translate(error, getattr(arguments, 'options', {})))}", file=sys.stderr)
         return 2
     except ConvergenceError as error:
         print(f"thermovib: numerical failure: {error}", file=sys.stderr)
@@ -75,6 +70,13 @@ def main(argv: list[str] | None = None) -> int:
         where = f"{error.filename}: " if error.filename else ""
         print(f"thermovib: error: {where}{error.strerror or error}", file=sys.stderr)
         return 2
+    except Exception as error:  # noqa: BLE001 - the last line of defence: one line, exit 1
+        if arguments.debug:
+            traceback.print_exc()
+        summary = str(error).splitlines()[0] if str(error) else ""
+        print(f"thermovib: internal error in '{arguments.command}': {type(error).__name__}: {summary} "
+              "(run with --debug for the traceback)", file=sys.stderr)
+        return 1
 
 
 def run() -> None:

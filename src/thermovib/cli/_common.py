@@ -1,12 +1,63 @@
-"""Options and output helpers shared by the commands."""
+"""Options and output helpers shared by the commands.
+
+The commands do not check ranges themselves: the library does, and its
+:class:`~thermovib.errors.InputError` names the field. Each command maps the library's field
+names to its own options (:class:`Option`), so that an error names what the user typed, in the
+user's unit.
+"""
+
 from __future__ import annotations
 
 import argparse
 import math
 import sys
-from typing import Any, Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any
 
+from thermovib.cases import load_case
+from thermovib.config import SolarArray
 from thermovib.errors import InputError
+from thermovib.plotting import FIGURE_FORMATS
+from thermovib.results import Table, to_json, write_atomic
+
+
+@dataclass(frozen=True)
+class Option:
+    """How a library field appears on the command line.
+
+    Attributes
+    ----------
+    flag : str
+        The option (``"--theta-s-deg"``).
+    unit : str
+        Shown after the value in messages ("" where the flag names the unit).
+    scale : float
+        Library value [SI] times ``scale`` is the value in the option's unit.
+    """
+
+    flag: str
+    unit: str = ""
+    scale: float = 1.0
+
+
+DEGREES = 180.0 / math.pi
+
+
+def translate(error: InputError, options: Mapping[str, Option]) -> str:
+    """The message of ``error`` in the command's terms: its option, and the value in the option's unit."""
+    message = str(error)
+    if error.field not in options:
+        return message
+    option = options[error.field]
+    allowed = error.allowed if error.allowed is not None else message.split(": ", 1)[-1]
+    for field, other in options.items():
+        allowed = allowed.replace(field, other.flag)
+    value = error.value
+    if isinstance(value, (int, float)) and not isinstance(value, bool):
+        shown = f"{value * option.scale:g}" if math.isfinite(value) else f"{value}"
+        return f"{option.flag} = {shown}{' ' + option.unit if option.unit else ''}: {allowed}"
+    return f"{option.flag} = {value!r}: {allowed}"
 
 
 def add_case_option(parser: argparse.ArgumentParser) -> None:
@@ -17,12 +68,18 @@ def add_case_option(parser: argparse.ArgumentParser) -> None:
 
 
 def add_json_option(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--json", action="store_true", help="print the result as JSON")
+    parser.add_argument("--json", action="store_true", help="print the result as JSON (the result's to_dict())")
 
 
-def load(arguments: argparse.Namespace):
-    from thermovib.cases import load_case
+def add_csv_option(parser: argparse.ArgumentParser, what: str) -> None:
+    parser.add_argument("--csv", metavar="FILE", help=f"also write {what} to FILE (CSV, SI units)")
 
+
+def add_plot_option(parser: argparse.ArgumentParser, what: str) -> None:
+    parser.add_argument("--plot", metavar="FILE", help=f"also save {what} to FILE (png, pdf, svg)")
+
+
+def load(arguments: argparse.Namespace) -> SolarArray:
     return load_case(arguments.case)
 
 
@@ -54,35 +111,19 @@ def finite_float(option: str) -> Callable[[str], float]:
     return parse
 
 
-def require(condition: bool, message: str) -> None:
-    """Raise InputError(message) unless condition holds."""
-    if not condition:
-        raise InputError(message)
-
-
-def check_angles_deg(values, option: str) -> None:
-    """Refuse any angle [deg] outside (-90, 90), naming ``option``."""
-    for value in values:
-        require(abs(value) < 90, f"{option} = {value:g}: must be in (-90, 90) deg")
-
-
-def check_dampings(values, option: str = "--damping") -> None:
-    """Refuse any damping ratio outside (0, 1), naming ``option``."""
-    for value in values:
-        require(0 < value < 1, f"{option} = {value:g}: must be in (0, 1)")
-
-
 def check_plot_file(path: str | None, option: str = "--plot") -> None:
-    """Refuse a figure file name that does not end in .png, .pdf or .svg (``None``: no figure)."""
-    if path is not None:
-        require(path.rsplit(".", 1)[-1].lower() in ("png", "pdf", "svg"),
-                f"{option} = {path!r}: must end in .png, .pdf or .svg")
+    """Refuse a figure file name whose suffix is not a figure format, before anything is computed."""
+    if path is not None and path.rsplit(".", 1)[-1].lower() not in FIGURE_FORMATS:
+        raise InputError(f"{option} = {path!r}: must end in {', '.join('.' + f for f in FIGURE_FORMATS)}")
+
+
+def write_table(path: str, table: Table) -> None:
+    """``table`` as CSV at ``path`` (column names carry their units), atomically."""
+    write_atomic(path, table.to_csv())
 
 
 def emit(data: dict[str, Any], as_json: bool, render: Callable[[dict[str, Any]], str]) -> None:
     """Print ``data`` as JSON, or the text ``render(data)``."""
-    from thermovib.results import to_json
-
     sys.stdout.write((to_json(data) if as_json else render(data)) + "\n")
 
 

@@ -1,7 +1,10 @@
 """``thermovib case show NAME_OR_FILE`` and ``thermovib case list``."""
+
 from __future__ import annotations
 
 import sys
+
+from thermovib.cases import case_to_toml, load_case, preset_names
 
 
 def register(subparsers) -> None:
@@ -16,15 +19,11 @@ def register(subparsers) -> None:
 
 
 def _show(arguments) -> int:
-    from thermovib.cases import case_to_toml, load_case
-
     sys.stdout.write(case_to_toml(load_case(arguments.name)))
     return 0
 
 
 def _list(arguments) -> int:
-    from thermovib.cases import load_case, preset_names
-
     for name in preset_names():
         print(f"{name}: {load_case(name).description}")
     return 0

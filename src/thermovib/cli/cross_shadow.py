@@ -1,9 +1,17 @@
 """``thermovib cross-shadow``: cross-member shadowing during a forced torsional oscillation (Eqs. 21-24, Fig. 11)."""
+
 from __future__ import annotations
 
 import math
 
-from thermovib.cli._common import add_case_option, add_json_option, check_dampings, emit, finite_float, load, require, table
+from thermovib.cli._common import DEGREES, Option, add_case_option, add_json_option, emit, finite_float, load, table
+from thermovib.cross_member.segment import shadowed_segment_temperature
+from thermovib.cross_member.tracking import cross_member_shadow_history
+from thermovib.report.prose import cross_member_conclusion
+from thermovib.structure.forced import ROTATIONS
+
+OPTIONS = {"amplitude": Option("--theta0-deg", scale=DEGREES), "frequency_ratio": Option("--frequency-ratio"),
+           "damping_ratio": Option("--damping"), "tolerance_angle": Option("--tolerance-deg", scale=DEGREES)}
 
 
 def register(subparsers) -> None:
@@ -19,31 +27,23 @@ def register(subparsers) -> None:
                         help="modal damping ratio in (0, 1) (default 0.001)")
     parser.add_argument("--tolerance-deg", type=finite_float("--tolerance-deg"), default=0.5,
                         help="shadow band half-width epsilon around the cant angle [deg] (default 0.5)")
-    parser.add_argument("--rotation", choices=("total", "elastic"), default="total",
+    parser.add_argument("--rotation", choices=ROTATIONS, default="total",
                         help="rotation that decides shadowing: in inertial space (default) or relative to the base")
-    parser.set_defaults(handler=_run)
+    parser.set_defaults(handler=_run, options=OPTIONS)
 
 
 def _run(arguments) -> int:
-    from thermovib.geometry.cross_shadow import cross_member_shadow_history
-    from thermovib.thermal.shadowed_segment import shadowed_segment_temperature
-
-    require(arguments.theta0_deg > 0, f"--theta0-deg = {arguments.theta0_deg:g}: must be > 0")
-    require(arguments.frequency_ratio > 0, f"--frequency-ratio = {arguments.frequency_ratio:g}: must be > 0")
-    check_dampings([arguments.damping])
-    array = load(arguments)
-    cant = math.degrees(abs(array.truss.cant_angle))
-    require(0 < arguments.tolerance_deg < cant,
-            f"--tolerance-deg = {arguments.tolerance_deg:g}: must be > 0 and < the cant angle {cant:g} deg")
     history = cross_member_shadow_history(
-        array, amplitude=math.radians(arguments.theta0_deg), frequency_ratio=arguments.frequency_ratio,
+        load(arguments), amplitude=math.radians(arguments.theta0_deg), frequency_ratio=arguments.frequency_ratio,
         damping_ratio=arguments.damping, tolerance_angle=math.radians(arguments.tolerance_deg),
         rotation=arguments.rotation)
     thermal = shadowed_segment_temperature(history)
-    data = {**history.to_dict(), **thermal.to_dict()}
+    data = {**history.to_dict(), **thermal.to_dict(), "conclusion": cross_member_conclusion(thermal)}
 
     def render(values):
-        fraction = lambda v: "-" if v is None else f"{v:.4f}"
+        def fraction(value):
+            return "-" if value is None else f"{value:.4f}"
+
         lines = [
             f"excitation {values['excitation_frequency_hz']:.5f} Hz (T_q = {values['period_s']:.4f} s), "
             f"tip elastic amplification {values['tip_elastic_amplification']:.4f} ({values['modes_used']} modes), "

@@ -1,18 +1,32 @@
 """``thermovib flutter``: thermal-flutter stability under parallel-member shadowing (Eqs. 34-37, Fig. 12)."""
+
 from __future__ import annotations
 
 import math
 
 from thermovib.cli._common import (
-    add_case_option, add_json_option, check_angles_deg, check_dampings, check_plot_file, emit, finite_float, float_list,
-    load, table,
+    DEGREES,
+    Option,
+    add_case_option,
+    add_json_option,
+    add_plot_option,
+    check_plot_file,
+    emit,
+    finite_float,
+    float_list,
+    load,
+    table,
 )
+from thermovib.parallel_member.stability import stability_map
 
 FIG12_SOLAR_ANGLES_DEG = (5.0, 10.0, 20.0, 30.0, 40.0, 50.0, 60.0, 70.0, 80.0)
 """theta_s of the SSF design points of Fig. 12 ("theta_s = 5 through 80 deg")."""
 
 FIG12_DAMPING_RATIOS = (0.02, 0.002, 0.0002)
 """Damping ratios of the stability boundaries of Fig. 12."""
+
+OPTIONS = {"solar_angle": Option("--theta-s-deg", scale=DEGREES), "damping_ratio": Option("--damping"),
+           "cant_angle": Option("--cant-deg", scale=DEGREES)}
 
 
 def register(subparsers) -> None:
@@ -28,16 +42,11 @@ def register(subparsers) -> None:
                         help="truss cant angle gamma in Eq. (28) [deg] (default 0 as in Fig. 12)")
     parser.add_argument("--damping", type=float_list("--damping"), default=list(FIG12_DAMPING_RATIOS),
                         metavar="LIST", help="damping ratios zeta, comma-separated (default 0.02,0.002,0.0002)")
-    parser.add_argument("--plot", metavar="FILE", help="also save the stability map (Fig. 12) to FILE (png, pdf, svg)")
-    parser.set_defaults(handler=_run)
+    add_plot_option(parser, "the stability map (Fig. 12)")
+    parser.set_defaults(handler=_run, options=OPTIONS)
 
 
 def _run(arguments) -> int:
-    from thermovib.coupled.stability import stability_map
-
-    check_angles_deg(arguments.theta_s_deg, "--theta-s-deg")
-    check_angles_deg([arguments.cant_deg], "--cant-deg")
-    check_dampings(arguments.damping)
     check_plot_file(arguments.plot)
     result = stability_map(
         load(arguments),
@@ -46,9 +55,7 @@ def _run(arguments) -> int:
         cant_angle=math.radians(arguments.cant_deg),
     )
     if arguments.plot is not None:
-        from thermovib.plotting.flutter import save_figure
-
-        save_figure(result.plot().figure, arguments.plot)
+        result.plot().save(arguments.plot)
 
     def render(data):
         rows = []

@@ -1,9 +1,12 @@
 """``thermovib frf``: elastic amplification against excitation frequency (Eqs. 21-23, Fig. 10)."""
+
 from __future__ import annotations
 
-import math
+from thermovib.cli._common import Option, add_case_option, add_json_option, emit, finite_float, load, table
+from thermovib.structure.forced import frequency_response
 
-from thermovib.cli._common import add_case_option, add_json_option, check_dampings, emit, finite_float, load, require, table
+OPTIONS = {"damping_ratio": Option("--damping"), "frequency_min_hz": Option("--from", "Hz"),
+           "frequency_max_hz": Option("--to", "Hz"), "points": Option("--points")}
 
 
 def register(subparsers) -> None:
@@ -17,23 +20,13 @@ def register(subparsers) -> None:
     parser.add_argument("--to", dest="frequency_max", type=finite_float("--to"), metavar="HZ",
                         help="highest excitation frequency [Hz] (default 3 f_1)")
     parser.add_argument("--points", type=int, default=401, help="uniform grid points, refined at each peak (default 401)")
-    parser.set_defaults(handler=_run)
+    parser.set_defaults(handler=_run, options=OPTIONS)
 
 
 def _run(arguments) -> int:
-    from thermovib.structure.forced import frequency_response
-
-    check_dampings([arguments.damping])
-    for option, value in (("--from", arguments.frequency_min), ("--to", arguments.frequency_max)):
-        require(value is None or value > 0, f"{option} = {value} Hz: must be > 0")
-    if arguments.frequency_min is not None and arguments.frequency_max is not None:
-        require(arguments.frequency_max > arguments.frequency_min,
-                f"--to = {arguments.frequency_max:g} Hz: must be > --from = {arguments.frequency_min:g} Hz")
-    require(2 <= arguments.points <= 100000, f"--points = {arguments.points}: must be in [2, 100000]")
-    to_omega = lambda hz: None if hz is None else 2.0 * math.pi * hz
     result = frequency_response(load(arguments), damping_ratio=arguments.damping,
-                                frequency_min=to_omega(arguments.frequency_min),
-                                frequency_max=to_omega(arguments.frequency_max), points=arguments.points)
+                                frequency_min_hz=arguments.frequency_min, frequency_max_hz=arguments.frequency_max,
+                                points=arguments.points)
 
     def render(data):
         rows = [(peak["mode_index"], f"{peak['natural_frequency_hz']:.6f}", f"{peak['frequency_hz']:.6f}",

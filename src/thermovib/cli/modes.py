@@ -1,7 +1,11 @@
 """``thermovib modes``: flexural, torsional and blanket modes (Eqs. 14-20, Figs. 7-9)."""
+
 from __future__ import annotations
 
-from thermovib.cli._common import add_case_option, add_json_option, emit, finite_float, load, require, table
+from thermovib.cli._common import Option, add_case_option, add_json_option, emit, finite_float, load, table
+from thermovib.structure.modes import free_vibration
+
+OPTIONS = {"count": Option("--count"), "below_hz": Option("--below", "Hz")}
 
 
 def register(subparsers) -> None:
@@ -12,16 +16,10 @@ def register(subparsers) -> None:
     selection.add_argument("--count", type=int, help="the first N modes of each family (default 3)")
     selection.add_argument("--below", type=finite_float("--below"), metavar="HZ",
                            help="every mode of every family below HZ")
-    parser.set_defaults(handler=_run)
+    parser.set_defaults(handler=_run, options=OPTIONS)
 
 
 def _run(arguments) -> int:
-    from thermovib.structure.modes import free_vibration
-
-    if arguments.count is not None:
-        require(arguments.count >= 1, f"--count = {arguments.count}: must be >= 1")
-    if arguments.below is not None:
-        require(arguments.below > 0, f"--below = {arguments.below} Hz: must be > 0")
     count = arguments.count if arguments.count is not None or arguments.below is not None else 3
     result = free_vibration(load(arguments), count=count, below_hz=arguments.below)
 

@@ -1,12 +1,30 @@
 """``thermovib respond``: tip response to a night-to-day transition with parallel-member shadowing."""
+
 from __future__ import annotations
 
 import math
 
 from thermovib.cli._common import (
-    add_case_option, add_json_option, check_angles_deg, check_dampings, check_plot_file, emit, finite_float, load,
-    require, table,
+    DEGREES,
+    Option,
+    add_case_option,
+    add_csv_option,
+    add_json_option,
+    add_plot_option,
+    check_plot_file,
+    emit,
+    finite_float,
+    load,
+    table,
+    write_table,
 )
+from thermovib.errors import InputError
+from thermovib.parallel_member.response import MODELS, thermal_response
+
+OPTIONS = {"solar_angle": Option("--theta-s-deg", scale=DEGREES), "cant_angle": Option("--cant-deg", scale=DEGREES),
+           "damping_ratio": Option("--damping"), "duration": Option("--duration", "s"),
+           "initial_temperature": Option("--initial-temperature-k"), "rtol": Option("--rtol"),
+           "model": Option("--model")}
 
 
 def register(subparsers) -> None:
@@ -22,32 +40,22 @@ def register(subparsers) -> None:
                         help="damping ratio zeta (default 0.002)")
     parser.add_argument("--duration", type=finite_float("--duration"), default=1800.0, metavar="S",
                         help="simulated time after sunrise [s] (default 1800)")
-    parser.add_argument("--model", choices=("linear", "nonlinear", "radiation"), default="linear",
+    parser.add_argument("--model", choices=MODELS, default="linear",
                         help="linear Eq. (33); nonlinear keeps cos(theta_s - w'); radiation adds Eq. (26) (default linear)")
     parser.add_argument("--initial-temperature-k", type=finite_float("--initial-temperature-k"), metavar="K",
                         help="longeron temperature at sunrise [K], radiation model only (default: after a 36-min "
                              "eclipse cooling from sunlit equilibrium)")
     parser.add_argument("--rtol", type=finite_float("--rtol"), default=1e-10,
                         help="integrator relative tolerance, nonlinear and radiation models (default 1e-10)")
-    parser.add_argument("--csv", metavar="FILE", help="write the time history to FILE (CSV, SI units)")
-    parser.add_argument("--plot", metavar="FILE", help="also save the response plot to FILE (png, pdf, svg)")
-    parser.set_defaults(handler=_run)
+    add_csv_option(parser, "the time history")
+    add_plot_option(parser, "the response plot")
+    parser.set_defaults(handler=_run, options=OPTIONS)
 
 
 def _run(arguments) -> int:
-    from thermovib.coupled.response import thermal_response
-    from thermovib.results import write_atomic
-
-    check_angles_deg([arguments.theta_s_deg], "--theta-s-deg")
-    check_angles_deg([arguments.cant_deg], "--cant-deg")
-    check_dampings([arguments.damping])
-    require(arguments.duration > 0, f"--duration = {arguments.duration:g} s: must be > 0")
-    require(1e-13 <= arguments.rtol <= 1e-4, f"--rtol = {arguments.rtol:g}: must be in [1e-13, 1e-4]")
-    if arguments.initial_temperature_k is not None:
-        require(arguments.model == "radiation", "--initial-temperature-k: only used with --model radiation")
-        require(arguments.initial_temperature_k > 0,
-                f"--initial-temperature-k = {arguments.initial_temperature_k:g}: must be > 0")
     check_plot_file(arguments.plot)
+    if arguments.initial_temperature_k is not None and arguments.model != "radiation":
+        raise InputError("--initial-temperature-k: only used with --model radiation")
     response = thermal_response(
         load(arguments),
         solar_angle=math.radians(arguments.theta_s_deg),
@@ -59,14 +67,14 @@ def _run(arguments) -> int:
         rtol=arguments.rtol,
     )
     if arguments.csv is not None:
-        write_atomic(arguments.csv, response.to_csv())
+        write_table(arguments.csv, response.to_table())
     if arguments.plot is not None:
-        from thermovib.plotting.flutter import save_figure
-
-        save_figure(response.plot(), arguments.plot)
+        response.plot().save(arguments.plot)
 
     def render(data):
-        number = lambda value, fmt=".5g": "n/a" if value is None else format(value, fmt)
+        def number(value, fmt=".5g"):
+            return "n/a" if value is None else format(value, fmt)
+
         rows = [
             ("model", data["model"]),
             ("theta_s / gamma [deg]", f"{data['solar_angle_deg']:g} / {data['cant_angle_deg']:g}"),

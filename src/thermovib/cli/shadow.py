@@ -1,9 +1,13 @@
 """``thermovib shadow``: SHAD across the shadowed longeron (Eqs. 2-4, Fig. 3)."""
+
 from __future__ import annotations
 
 import math
 
-from thermovib.cli._common import add_case_option, add_json_option, emit, finite_float, load, require, table
+from thermovib.cli._common import DEGREES, Option, add_case_option, add_json_option, emit, finite_float, load, table
+from thermovib.geometry.shadow import shadow_profile
+
+OPTIONS = {"cant_angle": Option("--angle-deg", scale=DEGREES), "points": Option("--points")}
 
 
 def register(subparsers) -> None:
@@ -13,14 +17,10 @@ def register(subparsers) -> None:
     parser.add_argument("--angle-deg", type=finite_float("--angle-deg"), default=0.0,
                         help="angle between the sun line and the plane of the two longerons [deg] (default 0)")
     parser.add_argument("--points", type=int, default=21, help="positions across the member (default 21)")
-    parser.set_defaults(handler=_run)
+    parser.set_defaults(handler=_run, options=OPTIONS)
 
 
 def _run(arguments) -> int:
-    from thermovib.geometry.shadow import shadow_profile
-
-    require(abs(arguments.angle_deg) < 90, f"--angle-deg = {arguments.angle_deg}: must be in (-90, 90) deg")
-    require(2 <= arguments.points <= 100000, f"--points = {arguments.points}: must be in [2, 100000]")
     profile = shadow_profile(load(arguments), cant_angle=math.radians(arguments.angle_deg), points=arguments.points)
 
     def render(data):

@@ -1,9 +1,15 @@
 """``thermovib sweep``: design-space sweeps (grids and Monte Carlo) at scale, resumable, on Dask."""
+
 from __future__ import annotations
 
 import argparse
+from dataclasses import replace
+from pathlib import Path
 
-from thermovib.cli._common import add_json_option, emit, require, table
+from thermovib.cli._common import add_json_option, emit, table
+from thermovib.errors import InputError
+from thermovib.sweep.runner import run_sweep
+from thermovib.sweep.spec import load_spec
 
 
 def _positive_int(option: str):
@@ -41,19 +47,13 @@ def register(subparsers) -> None:
 
 
 def _run(arguments) -> int:
-    from dataclasses import replace
-    from pathlib import Path
-
-    from thermovib.sweep.runner import run_sweep
-    from thermovib.sweep.spec import load_spec
-
     spec = load_spec(arguments.spec, case=arguments.case)
     if arguments.format is not None:
         spec = replace(spec, format=arguments.format)
     output = Path(arguments.out) if arguments.out else Path(Path(arguments.spec).stem + "." + spec.format)
     suffix = output.suffix.lower().lstrip(".")
-    require(suffix in ("parquet", "csv", "pq") and (suffix == "csv") == (spec.format == "csv"),
-            f"--out = {str(output)!r}: must end in .{spec.format} for format {spec.format}")
+    if not (suffix in ("parquet", "csv", "pq") and (suffix == "csv") == (spec.format == "csv")):
+        raise InputError(f"--out = {str(output)!r}: must end in .{spec.format} for format {spec.format}")
     summary = run_sweep(spec, output, workers=arguments.workers, scheduler=arguments.scheduler,
                         progress=not arguments.no_progress, overwrite=arguments.overwrite)
 

@@ -1,6 +1,6 @@
 """Orbital heating of a longeron (Eq. 1): sun with eclipse, Earth infrared and albedo.
 
-Beyond the paper. Johnston & Thornton start the coupled analysis at the night-to-day transition
+Beyond the paper. Thornton, Chini & Gulik start the coupled analysis at the night-to-day transition
 and neglect Earth heating (Eq. 1 has q_e and q_a, but the analyses use the solar term only).
 This module supplies what that transition starts from: the longeron temperature history over a
 circular orbit, and so the end-of-eclipse temperature used as the initial temperature of the
@@ -31,8 +31,12 @@ from typing import Any
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from thermovib.config import STEFAN_BOLTZMANN, SolarArray, _Validated, _spec
+from thermovib import validation
+from thermovib.config import STEFAN_BOLTZMANN, SolarArray
 from thermovib.errors import ConvergenceError, InputError
+from thermovib.parallel_member.thermal import heat_capacity
+from thermovib.plotting import environment as environment_plots
+from thermovib.results import Result, Table
 
 EARTH_RADIUS = 6.371e6
 """Mean Earth radius [m] (IUGG)."""
@@ -42,22 +46,33 @@ EARTH_GRAVITATIONAL_PARAMETER = 3.986004418e14
 
 
 @dataclass(frozen=True)
-class CircularOrbit(_Validated):
+class CircularOrbit:
     """A circular Earth orbit and the Earth's radiation environment.
+
+    Attributes
+    ----------
+    altitude : float
+        h [m], > 0.
+    beta_angle : float
+        Angle between the sun line and the orbit plane [rad], |beta| < 90 deg.
+    earth_infrared_flux : float
+        Earth outgoing longwave radiation q_IR [W/m^2], >= 0.
+    albedo : float
+        Earth albedo A [-], in [0, 1].
 
     Defaults: a 400 km orbit at beta = 0 (longest eclipse), the global-mean outgoing longwave
     radiation 237 W/m^2 and Bond albedo 0.30 (e.g. Gilmore, Table 2.2 orbit-average values).
     """
 
-    _section = "orbit"
-    altitude: float = _spec("h", "m", "orbit altitude", "positive")
-    beta_angle: float = _spec("beta", "rad", "angle between sun line and orbit plane", "angle")
-    earth_infrared_flux: float = _spec("q_IR", "W/m^2", "Earth outgoing longwave radiation", "nonnegative")
-    albedo: float = _spec("A", "", "Earth albedo", "nonnegative")
+    altitude: float
+    beta_angle: float
+    earth_infrared_flux: float
+    albedo: float
 
-    def _check_relations(self) -> None:
-        if self.albedo > 1:
-            raise InputError(f"orbit.albedo = {self.albedo:.6g}: must be in [0, 1]")
+    def __post_init__(self) -> None:
+        for name, rule, unit in (("altitude", "positive", "m"), ("beta_angle", "angle", "rad"),
+                                 ("earth_infrared_flux", "nonnegative", "W/m^2"), ("albedo", "shadow_factor", "")):
+            object.__setattr__(self, name, validation.checked(getattr(self, name), f"orbit.{name}", rule, unit))
 
     @property
     def radius(self) -> float:
@@ -89,11 +104,12 @@ def default_orbit() -> CircularOrbit:
 
 
 @dataclass(frozen=True)
-class OrbitTemperature:
+class OrbitTemperature(Result):
     """Periodic longeron temperature over one orbit.
 
     Attributes
     ----------
+    array : SolarArray
     time : numpy.ndarray
         Time from orbit noon [s], one period.
     temperature : numpy.ndarray
@@ -101,11 +117,22 @@ class OrbitTemperature:
     sunlit : numpy.ndarray of bool
         Whether the orbit point is in daylight.
     end_of_eclipse_temperature : float
-        Temperature at the night-to-day transition [K]: where the paper's analyses start.
+        Temperature at the night-to-day transition [K]: where the paper's analyses start (nan
+        when the orbit has no eclipse).
+    maximum_temperature, minimum_temperature : float
+        Extremes over the period [K].
+    eclipse_fraction : float
+        Fraction of the orbit in eclipse [-].
+    period : float
+        Orbital period [s].
+    shadow_factor : float
+        SHAD on the member in daylight [-].
     orbits_to_periodic : int
         Orbits integrated before the cycle repeated within the tolerance.
+    orbit : CircularOrbit
     """
 
+    array: SolarArray = field(repr=False)
     time: np.ndarray
     temperature: np.ndarray
     sunlit: np.ndarray
@@ -117,11 +144,8 @@ class OrbitTemperature:
     shadow_factor: float
     orbits_to_periodic: int
     orbit: CircularOrbit
-    case: dict[str, Any] = field(repr=False, default_factory=dict)
 
-    def to_dict(self) -> dict[str, Any]:
-        from thermovib.results import provenance
-
+    def summary(self) -> dict[str, Any]:
         return {
             "altitude_m": self.orbit.altitude,
             "beta_angle_deg": math.degrees(self.orbit.beta_angle),
@@ -132,15 +156,19 @@ class OrbitTemperature:
             "maximum_temperature_k": self.maximum_temperature,
             "minimum_temperature_k": self.minimum_temperature,
             "orbits_to_periodic": self.orbits_to_periodic,
-            "history": [{"time_s": float(t), "temperature_k": float(T), "sunlit": bool(s)}
-                        for t, T, s in zip(self.time[::10], self.temperature[::10], self.sunlit[::10])],
-            **provenance(self.case),
         }
 
-    def plot(self, ax=None):
-        from thermovib.plotting.environment import plot_orbit_temperature
+    def details(self) -> dict[str, Any]:
+        return {"history": [{"time_s": float(t), "temperature_k": float(T), "sunlit": bool(s)}
+                            for t, T, s in zip(self.time[::10], self.temperature[::10], self.sunlit[::10])]}
 
-        return plot_orbit_temperature(self, ax=ax)
+    def to_table(self) -> Table:
+        return Table.of([("time_s", "s", "time from orbit noon"), ("temperature_k", "K", "longeron temperature"),
+                         ("sunlit", "", "in daylight")], [self.time, self.temperature, self.sunlit])
+
+    def plot(self, ax: Any = None) -> Any:
+        """Temperature over one orbit, eclipse shaded."""
+        return environment_plots.plot_orbit_temperature(self, ax=ax)
 
 
 def orbit_temperature(array: SolarArray, orbit: CircularOrbit | None = None, *, shadow_factor: float = 1.0,
@@ -169,10 +197,9 @@ def orbit_temperature(array: SolarArray, orbit: CircularOrbit | None = None, *, 
     OrbitTemperature
     """
     orbit = default_orbit() if orbit is None else orbit
-    if not 0.0 <= shadow_factor <= 1.0:
-        raise InputError(f"shadow_factor = {shadow_factor}: must be in [0, 1]")
+    shadow_factor = validation.checked(shadow_factor, "shadow_factor", "shadow_factor")
     longeron, sun = array.longeron, array.sun
-    capacity = array.longeron_heat_capacity
+    capacity = heat_capacity(array)
     period, half_eclipse = orbit.period, math.pi * orbit.eclipse_fraction
     earth = orbit.view_factor * (longeron.emissivity * orbit.earth_infrared_flux)
     albedo = orbit.view_factor * longeron.absorptivity * orbit.albedo * sun.flux * math.cos(orbit.beta_angle)
@@ -215,9 +242,9 @@ def orbit_temperature(array: SolarArray, orbit: CircularOrbit | None = None, *, 
     lit = sunlit(2.0 * math.pi * grid / period)
     end_of_eclipse = float(times[1][2](exit_)[0]) if half_eclipse > 0 else float("nan")
     return OrbitTemperature(
-        time=grid, temperature=history, sunlit=lit, end_of_eclipse_temperature=end_of_eclipse,
+        array=array, time=grid, temperature=history, sunlit=lit, end_of_eclipse_temperature=end_of_eclipse,
         maximum_temperature=float(history.max()),
         minimum_temperature=float(np.nanmin([history.min(), end_of_eclipse])),
         eclipse_fraction=orbit.eclipse_fraction, period=period, shadow_factor=shadow_factor,
-        orbits_to_periodic=orbits, orbit=orbit, case=array.to_dict(),
+        orbits_to_periodic=orbits, orbit=orbit,
     )

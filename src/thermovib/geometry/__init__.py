@@ -1,0 +1,1 @@
+"""Shadowing geometry: the solar-disk shadowing factor SHAD (Eqs. 2-4)."""

@@ -1,8 +1,8 @@
 """Solar-disk shadowing factor SHAD of one longeron by another (Eqs. 2-4, Fig. 3).
 
 SHAD is the fraction of the solar disk visible from a point of the shadowed member: one minus
-the part of the disk covered by the projection of the shadower (Eq. 4). The formulas follow the
-paper with the corrections of ``shared/paper/NOTES.md``:
+the part of the disk covered by the projection of the shadower (Eq. 4). Two readings of the
+printed text are applied (``docs/paper-readings.md``):
 
 * Eq. (4) reads SHAD = 1 - [F(b) - F(a)] / pi with
   F(h) = (h - R_s) sqrt(2 h R_s - h^2) / R_s^2 + asin((h - R_s) / R_s).
@@ -11,8 +11,9 @@ paper with the corrections of ``shared/paper/NOTES.md``:
   member, contradicting Fig. 3.
 
 Everything is expressed in units of the solar radius, which keeps the arithmetic well scaled
-(heights on the disk are ~1e9 m).
+(heights on the disk are ~1e9 m). Every function works elementwise on arrays of designs.
 """
+
 from __future__ import annotations
 
 import math
@@ -21,8 +22,12 @@ from typing import Any
 
 import numpy as np
 
+from thermovib import validation
 from thermovib.config import SolarArray, Sun
+from thermovib.designs import DesignBatch
 from thermovib.errors import InputError
+from thermovib.plotting import shadow as shadow_plots
+from thermovib.results import Result, Table
 
 _GAUSS_NODES, _GAUSS_WEIGHTS = np.polynomial.legendre.leggauss(24)
 
@@ -41,9 +46,78 @@ def _edge_heights(position_ratio, spacing_ratio, cant_angle, half_angle, project
     return upper, upper - projection_ratio
 
 
-def _projection_ratio(spacing_ratio, sun: Sun):
-    """Shadower projection width on the disk, s / R_s = (S d / D) / R_s (Eq. 2)."""
-    return (sun.distance / sun.radius) / spacing_ratio
+def local_shadow_factor(position_ratio, spacing_ratio, cant_angle, half_angle, projection_ratio) -> np.ndarray:
+    """SHAD at y_p / d (Eqs. 2-4), elementwise over broadcast arrays [-].
+
+    Parameters
+    ----------
+    position_ratio : array_like
+        y_p / d across the shadowed member (0 and 1 are its edges) [-].
+    spacing_ratio : array_like
+        D / d [-].
+    cant_angle : array_like
+        gamma, the angle between the sun line and the plane of the members [rad] (Eq. 3d).
+    half_angle : array_like
+        alpha = asin(R_s / S), the solar disk's angular radius [rad] (Eq. 3c).
+    projection_ratio : array_like
+        s / R_s = (S d / D) / R_s, the shadower's projection on the disk (Eq. 2) [-].
+    """
+    upper, lower = _edge_heights(position_ratio, spacing_ratio, cant_angle, half_angle, projection_ratio)
+    covered = (_covered_area_function(upper) - _covered_area_function(lower)) / math.pi
+    return np.clip(1.0 - covered, 0.0, 1.0)
+
+
+def _breakpoints(spacing_ratio, cant_angle, half_angle, projection_ratio):
+    """Positions y_p/d where an edge of the projection meets the rim of the disk (SHAD kinks)."""
+    # b/R_s = c  <=>  atan(y_p/D) = gamma - alpha (1 - c); edges meet the rim at c = 0 or 2.
+    levels = np.stack([0.0 * projection_ratio, 0.0 * projection_ratio + 2.0,
+                       projection_ratio, 2.0 + projection_ratio])
+    angle = cant_angle - half_angle * (1.0 - levels)
+    angle = np.clip(angle, -0.5 * math.pi + 1e-12, 0.5 * math.pi - 1e-12)
+    return np.clip(spacing_ratio * np.tan(angle), 0.0, 1.0)
+
+
+def width_average(spacing_ratio, cant_angle, half_angle, projection_ratio) -> np.ndarray:
+    """(1/d) integral_0^d SHAD dy_p over broadcast arrays of designs [-].
+
+    Parameters as in :func:`local_shadow_factor` (without the position).
+
+    Notes
+    -----
+    SHAD is smooth between the positions where an edge of the shadower's projection crosses the
+    rim of the disk, and behaves like (y - y_0)^(3/2) there. The integral is split at those
+    breakpoints and each piece is mapped by the smoothstep u -> 3u^2 - 2u^3, which makes the
+    integrand smooth, then integrated by 24-point Gauss-Legendre: the result is exact to about
+    1e-14 (verified against adaptive quadrature in the tests).
+    """
+    spacing_ratio, cant_angle, half_angle, projection_ratio = np.broadcast_arrays(
+        *(np.asarray(value, dtype=float) for value in (spacing_ratio, cant_angle, half_angle, projection_ratio)))
+    cuts = np.sort(np.concatenate([np.zeros((1,) + spacing_ratio.shape),
+                                   _breakpoints(spacing_ratio, cant_angle, half_angle, projection_ratio),
+                                   np.ones((1,) + spacing_ratio.shape)]), axis=0)
+    unit = 0.5 * (_GAUSS_NODES + 1.0)
+    mapped = unit * unit * (3.0 - 2.0 * unit)
+    jacobian = 6.0 * unit * (1.0 - unit) * 0.5 * _GAUSS_WEIGHTS
+    total = np.zeros(spacing_ratio.shape)
+    for start, stop in zip(cuts[:-1], cuts[1:]):
+        span = stop - start
+        positions = start[..., None] + span[..., None] * mapped
+        values = local_shadow_factor(positions, spacing_ratio[..., None], cant_angle[..., None],
+                                     half_angle[..., None], projection_ratio[..., None])
+        total += span * np.sum(values * jacobian, axis=-1)
+    return total
+
+
+def _sun_terms(radius, distance, spacing_ratio):
+    """alpha = asin(R_s / S) (Eq. 3c) and s / R_s = (S / R_s) / (D / d) (Eq. 2)."""
+    return np.arcsin(radius / distance), (distance / radius) / spacing_ratio
+
+
+def _check_spacing(spacing_ratio) -> np.ndarray:
+    spacing_ratio = np.asarray(spacing_ratio, dtype=float)
+    if np.any(~(spacing_ratio > 0)):
+        raise InputError(f"spacing ratio D/d = {np.min(spacing_ratio)}: must be > 0", field="spacing_ratio")
+    return spacing_ratio
 
 
 def shadow_factor(position_ratio, spacing_ratio, cant_angle=0.0, *, sun: Sun) -> np.ndarray:
@@ -65,41 +139,20 @@ def shadow_factor(position_ratio, spacing_ratio, cant_angle=0.0, *, sun: Sun) ->
     numpy.ndarray
         SHAD in [0, 1], broadcast over the three array inputs: 1 is full sun, 0 full shadow.
 
-    Notes
-    -----
-    Eqs. (2)-(4) of Johnston & Thornton with the NOTES.md reading: a = b - s from the unclamped
-    b, then both clamped to [0, 2 R_s]. The disk height is taken linear in angle, as in Eq. (3b).
-
     Examples
     --------
     >>> from thermovib import load_case
     >>> float(shadow_factor(0.5, 60.0, sun=load_case("ssf").sun))
     0.0
     """
-    position_ratio = np.asarray(position_ratio, dtype=float)
-    spacing_ratio = np.asarray(spacing_ratio, dtype=float)
-    if np.any(~(spacing_ratio > 0)):
-        raise InputError(f"spacing ratio D/d = {np.min(spacing_ratio)}: must be > 0")
-    upper, lower = _edge_heights(
-        position_ratio, spacing_ratio, np.asarray(cant_angle, dtype=float), sun.half_angle,
-        _projection_ratio(spacing_ratio, sun),
-    )
-    covered = (_covered_area_function(upper) - _covered_area_function(lower)) / math.pi
-    return np.clip(1.0 - covered, 0.0, 1.0)
-
-
-def _breakpoints(spacing_ratio, cant_angle, half_angle, projection_ratio):
-    """Positions y_p/d where an edge of the projection meets the rim of the disk (SHAD kinks)."""
-    # b/R_s = c  <=>  atan(y_p/D) = gamma - alpha (1 - c); edges meet the rim at c = 0 or 2.
-    levels = np.stack([0.0 * projection_ratio, 0.0 * projection_ratio + 2.0,
-                       projection_ratio, 2.0 + projection_ratio])
-    angle = cant_angle - half_angle * (1.0 - levels)
-    angle = np.clip(angle, -0.5 * math.pi + 1e-12, 0.5 * math.pi - 1e-12)
-    return np.clip(spacing_ratio * np.tan(angle), 0.0, 1.0)
+    spacing_ratio = _check_spacing(spacing_ratio)
+    half_angle, projection = _sun_terms(sun.radius, sun.distance, spacing_ratio)
+    return local_shadow_factor(np.asarray(position_ratio, dtype=float), spacing_ratio,
+                               np.asarray(cant_angle, dtype=float), half_angle, projection)
 
 
 def width_averaged_shadow_factor(spacing_ratio, cant_angle=0.0, *, sun: Sun) -> np.ndarray:
-    """SHAD averaged over the width of the shadowed member, (1/d) integral_0^d SHAD dy_p.
+    """SHAD averaged over the width of the shadowed member, (1/d) integral_0^d SHAD dy_p [-].
 
     Parameters
     ----------
@@ -114,57 +167,55 @@ def width_averaged_shadow_factor(spacing_ratio, cant_angle=0.0, *, sun: Sun) -> 
     -------
     numpy.ndarray
         The width average in [0, 1] (about 0.12 for the SSF truss at gamma = 0, see Fig. 3).
+    """
+    spacing_ratio = _check_spacing(spacing_ratio)
+    half_angle, projection = _sun_terms(sun.radius, sun.distance, spacing_ratio)
+    return width_average(spacing_ratio, cant_angle, half_angle, projection)
+
+
+def member_shadow_factors(batch: DesignBatch, cant_angle=0.0) -> np.ndarray:
+    """Width-averaged SHAD of the shadowed (rear) longeron of every design [-].
+
+    Parameters
+    ----------
+    batch : DesignBatch
+    cant_angle : array_like, optional
+        Angle between the sun line and the plane of the two longerons [rad]; 0 (the default) is
+        the aligned case used by the thermal models (Eqs. 24, 26, 36d).
 
     Notes
     -----
-    SHAD is smooth between the positions where an edge of the shadower's projection crosses the
-    rim of the disk, and behaves like (y - y_0)^(3/2) there. The integral is split at those
-    breakpoints and each piece is mapped by the smoothstep u -> 3u^2 - 2u^3, which makes the
-    integrand smooth, then integrated by 24-point Gauss-Legendre: the result is exact to about
-    1e-14 (verified against adaptive quadrature in the tests).
+    Designs with the same (D/d, R_s, S, gamma) are evaluated once.
     """
-    spacing_ratio, cant_angle = np.broadcast_arrays(
-        np.asarray(spacing_ratio, dtype=float), np.asarray(cant_angle, dtype=float)
-    )
-    if np.any(~(spacing_ratio > 0)):
-        raise InputError(f"spacing ratio D/d = {np.min(spacing_ratio)}: must be > 0")
-    return _width_average(spacing_ratio, cant_angle, sun.half_angle, _projection_ratio(spacing_ratio, sun))
+    spacing_ratio = batch["truss.longeron_spacing"] / batch["truss.longeron_width"]
+    half_angle, projection = _sun_terms(batch["sun.radius"], batch["sun.distance"], spacing_ratio)
+    cant = np.broadcast_to(np.asarray(cant_angle, dtype=float), spacing_ratio.shape)
+    keys = np.stack([spacing_ratio, cant, half_angle, projection], axis=1)
+    if keys.shape[0] == 0:
+        return np.empty(0)
+    if np.all(keys == keys[0]):
+        return np.full(keys.shape[0], width_average(*keys[:1].T)[0])
+    unique, inverse = np.unique(keys, axis=0, return_inverse=True)
+    return width_average(*unique.T)[inverse.reshape(-1)]
 
 
-def _width_average(spacing_ratio, cant_angle, half_angle, projection_ratio) -> np.ndarray:
-    """The width average of SHAD (see :func:`width_averaged_shadow_factor`) on broadcast arrays.
+def member_shadow_factor(array: SolarArray, *, cant_angle: float = 0.0) -> float:
+    """Width-averaged SHAD of the shadowed (rear) longeron of ``array`` [-].
 
-    ``half_angle`` (alpha [rad]) and ``projection_ratio`` (s / R_s, Eq. 2) may be per design, as
-    in :func:`thermovib.sweep.batch.width_averaged_shadow`.
+    The value used by the thermal models (Eqs. 24, 26, 36d) for a member fully behind another.
     """
-    cuts = np.sort(
-        np.concatenate(
-            [np.zeros((1,) + spacing_ratio.shape), _breakpoints(spacing_ratio, cant_angle, half_angle, projection_ratio),
-             np.ones((1,) + spacing_ratio.shape)]
-        ),
-        axis=0,
-    )
-    unit = 0.5 * (_GAUSS_NODES + 1.0)
-    mapped = unit * unit * (3.0 - 2.0 * unit)
-    jacobian = 6.0 * unit * (1.0 - unit) * 0.5 * _GAUSS_WEIGHTS
-    column = lambda v: np.asarray(v)[..., None]
-    total = np.zeros(spacing_ratio.shape)
-    for start, stop in zip(cuts[:-1], cuts[1:]):
-        span = stop - start
-        positions = column(start) + column(span) * mapped
-        upper, lower = _edge_heights(positions, column(spacing_ratio), column(cant_angle),
-                                     column(half_angle), column(projection_ratio))
-        covered = (_covered_area_function(upper) - _covered_area_function(lower)) / math.pi
-        total += span * np.sum(np.clip(1.0 - covered, 0.0, 1.0) * jacobian, axis=-1)
-    return total
+    cant_angle = validation.checked(cant_angle, "cant_angle", "angle", "rad")
+    return float(member_shadow_factors(DesignBatch.from_array(array), cant_angle)[0])
 
 
 @dataclass(frozen=True)
-class ShadowProfile:
+class ShadowProfile(Result):
     """SHAD across the shadowed longeron of an array (Fig. 3 for one D/d).
 
     Attributes
     ----------
+    array : SolarArray
+        The case the profile came from.
     position_ratio : numpy.ndarray
         y_p / d at which SHAD is given [-].
     shadow_factor : numpy.ndarray
@@ -175,37 +226,31 @@ class ShadowProfile:
         D / d [-].
     cant_angle : float
         Relative angle gamma used in Eq. (3d) [rad].
-    case : dict
-        The full case the profile came from.
     """
 
+    array: SolarArray = field(repr=False)
     position_ratio: np.ndarray
     shadow_factor: np.ndarray
     width_averaged: float
     spacing_ratio: float
     cant_angle: float
-    case: dict[str, Any] = field(repr=False, default_factory=dict)
 
-    def to_dict(self) -> dict[str, Any]:
-        """Plain-data form, as printed by ``thermovib shadow --json``."""
-        from thermovib.results import provenance
+    def summary(self) -> dict[str, Any]:
+        return {"width_averaged_shad": float(self.width_averaged), "spacing_ratio": float(self.spacing_ratio),
+                "cant_angle_deg": math.degrees(self.cant_angle)}
 
-        return {
-            "width_averaged_shad": float(self.width_averaged),
-            "spacing_ratio": float(self.spacing_ratio),
-            "cant_angle_deg": math.degrees(self.cant_angle),
-            "profile": [
-                {"y_over_d": float(y), "shad": float(value)}
-                for y, value in zip(self.position_ratio, self.shadow_factor)
-            ],
-            **provenance(self.case),
-        }
+    def details(self) -> dict[str, Any]:
+        return {"profile": [{"y_over_d": float(y), "shad": float(value)}
+                            for y, value in zip(self.position_ratio, self.shadow_factor)]}
 
-    def plot(self, ax=None):
-        """Plot SHAD against y_p / d; returns the matplotlib Axes."""
-        from thermovib.plotting.shadow import plot_shadow_profiles
+    def to_table(self) -> Table:
+        return Table.of([("y_over_d", "", "position across the shadowed member y_p/d"),
+                         ("shad", "", "SHAD at that position (Eq. 4)")],
+                        [self.position_ratio, self.shadow_factor])
 
-        return plot_shadow_profiles([self], ax=ax)
+    def plot(self, ax: Any = None) -> Any:
+        """SHAD against y_p / d (Fig. 3)."""
+        return shadow_plots.plot_shadow_profiles([self], ax=ax)
 
 
 def shadow_profile(array: SolarArray, *, cant_angle: float = 0.0, points: int = 101) -> ShadowProfile:
@@ -226,35 +271,27 @@ def shadow_profile(array: SolarArray, *, cant_angle: float = 0.0, points: int = 
     -------
     ShadowProfile
     """
-    if points < 2:
-        raise InputError(f"points = {points}: must be >= 2")
+    points = validation.integer(points, "points", 2, 100_000)
+    cant_angle = validation.checked(cant_angle, "cant_angle", "angle", "rad")
     spacing_ratio = array.truss.longeron_spacing / array.truss.longeron_width
     positions = np.linspace(0.0, 1.0, points)
     return ShadowProfile(
+        array=array,
         position_ratio=positions,
         shadow_factor=shadow_factor(positions, spacing_ratio, cant_angle, sun=array.sun),
-        width_averaged=float(width_averaged_shadow_factor(spacing_ratio, cant_angle, sun=array.sun)),
+        width_averaged=member_shadow_factor(array, cant_angle=cant_angle),
         spacing_ratio=spacing_ratio,
         cant_angle=cant_angle,
-        case=array.to_dict(),
     )
 
 
-def member_shadow_factor(array: SolarArray, *, cant_angle: float = 0.0) -> float:
-    """Width-averaged SHAD of the shadowed (rear) longeron of ``array`` [-].
-
-    The value used by the thermal models (Eqs. 24, 26, 36d) for a member fully behind another.
-    """
-    spacing_ratio = array.truss.longeron_spacing / array.truss.longeron_width
-    return float(width_averaged_shadow_factor(spacing_ratio, cant_angle, sun=array.sun))
-
-
-def shadow_family(array: SolarArray, spacing_ratios, *, cant_angle: float = 0.0, points: int = 101) -> list[ShadowProfile]:
+def shadow_family(array: SolarArray, spacing_ratios, *, cant_angle: float = 0.0,
+                  points: int = 101) -> list[ShadowProfile]:
     """Fig. 3: SHAD profiles for several D / d with the array's longeron width and sun."""
     profiles = []
     for ratio in np.atleast_1d(np.asarray(spacing_ratios, dtype=float)):
         if not ratio > 1:
-            raise InputError(f"spacing ratio D/d = {ratio}: must be > 1")
-        variant = array.replace(**{"truss.longeron_spacing": ratio * array.truss.longeron_width})
+            raise InputError(f"spacing ratio D/d = {ratio}: must be > 1", field="spacing_ratio")
+        variant = array.replace(**{"truss.longeron_spacing": float(ratio) * array.truss.longeron_width})
         profiles.append(shadow_profile(variant, cant_angle=cant_angle, points=points))
     return profiles

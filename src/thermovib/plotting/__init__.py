@@ -1,23 +1,79 @@
-"""Figures. The only package that imports matplotlib; physics modules call into it lazily.
+"""Figures: the only package that imports matplotlib.
 
-Each ``plot_*`` function draws a result object onto new or given axes and returns the
-matplotlib Figure or Axes, without showing it.
+Each ``plot_*`` function draws a result object onto new or given axes and returns a
+:class:`Plot`, without showing it. matplotlib is imported when a figure is first drawn (by
+:func:`pyplot`), so that ``import thermovib`` and the analyses do not pay for it.
 """
+
 from __future__ import annotations
 
+import os
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
 
-def pyplot():
-    """matplotlib.pyplot with the non-interactive Agg backend unless one was chosen already."""
+import numpy as np
+
+from thermovib.results import atomic_target
+
+FIGURE_FORMATS = ("png", "pdf", "svg")
+"""File formats :meth:`Plot.save` writes (by the file name's suffix)."""
+
+
+def pyplot() -> Any:
+    """matplotlib.pyplot with the non-interactive Agg backend unless one was chosen (MPLBACKEND)."""
     import matplotlib
 
-    if matplotlib.get_backend().lower() not in ("agg", "svg", "pdf", "ps", "cairo") and not _interactive_requested():
+    if not os.environ.get("MPLBACKEND") and matplotlib.get_backend().lower() not in ("agg", "svg", "pdf", "ps",
+                                                                                       "cairo"):
         matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     return plt
 
 
-def _interactive_requested() -> bool:
-    import os
+@dataclass
+class Plot:
+    """What every ``plot()`` returns: the matplotlib Figure and the Axes drawn on.
 
-    return bool(os.environ.get("MPLBACKEND"))
+    Attributes
+    ----------
+    figure : matplotlib.figure.Figure
+    axes : tuple of matplotlib.axes.Axes
+        The axes drawn on, in reading order (``axes[0]`` for a single panel).
+    """
+
+    figure: Any
+    axes: tuple[Any, ...]
+
+    @property
+    def ax(self) -> Any:
+        """The first (often the only) Axes."""
+        return self.axes[0]
+
+    def save(self, path: str | Path, *, dpi: int | None = None) -> Path:
+        """Write the figure to ``path`` (.png, .pdf or .svg) atomically, then close it."""
+        path = Path(path)
+        kind = path.suffix.lstrip(".").lower()
+        if kind not in FIGURE_FORMATS:
+            raise ValueError(f"{path}: must end in .png, .pdf or .svg")
+        try:
+            with atomic_target(path, suffix=path.suffix) as temporary:
+                self.figure.savefig(temporary, format=kind, dpi=dpi)
+        finally:
+            self.close()
+        return path
+
+    def close(self) -> None:
+        """Release the figure."""
+        pyplot().close(self.figure)
+
+
+def new_axes(ax: Any = None, *, figsize: tuple[float, float] = (6.0, 4.0), rows: int = 1, columns: int = 1,
+             **options: Any) -> Plot:
+    """A Plot on the given Axes (or sequence of Axes), or on a new figure of ``rows`` x ``columns`` panels."""
+    if ax is not None:
+        axes = tuple(np.atleast_1d(np.asarray(ax, dtype=object)).ravel())
+        return Plot(axes[0].figure, axes)
+    figure, grid = pyplot().subplots(rows, columns, figsize=figsize, layout="constrained", squeeze=False, **options)
+    return Plot(figure, tuple(grid.ravel()))

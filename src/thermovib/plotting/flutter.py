@@ -1,57 +1,53 @@
 """Fig. 12 (thermal-flutter stability map) and the time-domain response after sunrise."""
+
 from __future__ import annotations
 
 import math
-from pathlib import Path
+from typing import Any
 
 import numpy as np
 
-from thermovib.plotting import pyplot
+from thermovib.plotting import Plot, new_axes
 
 
-def plot_stability_map(stability_map, ax=None):
+def plot_stability_map(stability_map: Any, ax: Any = None) -> Plot:
     """eta against kappa on log-log axes: boundaries eta_cr = 2 zeta / kappa and the design points.
 
     Points with eta <= 0 (theta_s <= 0, unconditionally stable) cannot be drawn on log axes and
-    are listed in the legend instead. Returns the Axes.
+    are listed in the legend instead.
     """
-    plt = pyplot()
-    if ax is None:
-        _, ax = plt.subplots(figsize=(6, 4.5), layout="constrained")
+    plot = new_axes(ax, figsize=(6, 4.5))
+    axes = plot.ax
     for zeta, row in zip(stability_map.damping_ratios, stability_map.boundary_eta):
-        ax.loglog(stability_map.boundary_kappa, row, label=f"boundary, $\\zeta$ = {zeta:g}")
+        axes.loglog(stability_map.boundary_kappa, row, label=f"boundary, $\\zeta$ = {zeta:g}")
     # eta does not depend on zeta: one square per theta_s.
-    seen = {}
+    seen: dict[float, Any] = {}
     for point in stability_map.points:
         seen.setdefault(point.solar_angle, point)
     drawable = [point for point in seen.values() if point.eta > 0]
     hidden = [point for point in seen.values() if point.eta <= 0]
     if drawable:
-        ax.loglog([point.kappa for point in drawable], [point.eta for point in drawable], "s",
-                  color="black", markerfacecolor="none",
-                  label=f"design points, $\\gamma$ = {math.degrees(stability_map.cant_angle):g} deg")
+        axes.loglog([point.kappa for point in drawable], [point.eta for point in drawable], "s",
+                    color="black", markerfacecolor="none",
+                    label=f"design points, $\\gamma$ = {math.degrees(stability_map.cant_angle):g} deg")
         for point in drawable:
-            ax.annotate(f"{math.degrees(point.solar_angle):g}$^\\circ$", (point.kappa, point.eta),
-                        textcoords="offset points", xytext=(6, -3), fontsize="x-small")
+            axes.annotate(f"{math.degrees(point.solar_angle):g}$^\\circ$", (point.kappa, point.eta),
+                          textcoords="offset points", xytext=(6, -3), fontsize="x-small")
     if hidden:
         angles = ", ".join(f"{math.degrees(point.solar_angle):g}" for point in hidden)
-        ax.plot([], [], " ", label=f"$\\theta_s$ = {angles} deg: $\\eta \\leq 0$, unconditionally stable")
-    ax.set_xlabel("$\\kappa = 1/(\\omega_0 \\tau)$")
-    ax.set_ylabel("$\\eta$")
-    ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize="x-small", loc="lower left")
-    ax.set_title("Thermal-flutter stability (Eq. 37, Fig. 12): unstable above a boundary", fontsize="small")
-    return ax
+        axes.plot([], [], " ", label=f"$\\theta_s$ = {angles} deg: $\\eta \\leq 0$, unconditionally stable")
+    axes.set_xlabel("$\\kappa = 1/(\\omega_0 \\tau)$")
+    axes.set_ylabel("$\\eta$")
+    axes.grid(True, which="both", alpha=0.3)
+    axes.legend(fontsize="x-small", loc="lower left")
+    axes.set_title("Thermal-flutter stability (Eq. 37, Fig. 12): unstable above a boundary", fontsize="small")
+    return plot
 
 
-def plot_response(response, axes=None):
+def plot_response(response: Any, axes: Any = None) -> Plot:
     """Two panels: U(t) with U_qs(t); the vibratory part with the fitted and predicted envelopes."""
-    plt = pyplot()
-    if axes is None:
-        figure, axes = plt.subplots(2, 1, figsize=(7, 5.5), layout="constrained", sharex=True)
-    else:
-        figure = np.atleast_1d(axes)[0].figure
-    top, bottom = np.atleast_1d(axes)[:2]
+    plot = new_axes(axes, rows=2, figsize=(7, 5.5), sharex=True)
+    top, bottom = plot.axes[:2]
     time = response.time
     top.plot(time, response.tip_displacement, label="U(t)")
     top.plot(time, response.quasi_static, "--", label="quasi-static $U_{qs}(t)$")
@@ -71,17 +67,4 @@ def plot_response(response, axes=None):
     bottom.set_xlabel("time after sunrise [s]")
     bottom.set_ylabel("vibratory part [m]")
     bottom.legend(fontsize="x-small", loc="upper right")
-    return figure
-
-
-def save_figure(figure, path) -> Path:
-    """Save ``figure`` to ``path`` atomically (temporary file in the same folder, then rename)."""
-    from thermovib.results import atomic_target
-
-    path = Path(path)
-    try:
-        with atomic_target(path, suffix=path.suffix) as temporary:
-            figure.savefig(temporary, format=path.suffix.lstrip(".").lower())
-    finally:
-        pyplot().close(figure)
-    return path
+    return plot

@@ -7,8 +7,6 @@ temporary folders left by a SIGKILL are removed by the next run.
 """
 from __future__ import annotations
 
-import csv
-import io
 import os
 import re
 import shutil
@@ -16,48 +14,16 @@ import signal
 import sys
 import tempfile
 import time
-from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any
 
 from thermovib.config import SolarArray
 from thermovib.errors import ConvergenceError, InputError
+from thermovib.plotting import pyplot
+from thermovib.report.html import render_page
+from thermovib.report.model import Figure, ReportError, Section, Step
+from thermovib.report.steps import STEPS
 from thermovib.results import provenance, to_json
-
-
-@dataclass
-class Figure:
-    """One figure of the report: a matplotlib Figure plus the data behind it."""
-
-    name: str
-    title: str
-    caption: str
-    figure: Any
-    columns: list[str]
-    rows: list[list[float]]
-
-
-@dataclass
-class Section:
-    """What one analysis step contributes: results, figures and HTML body."""
-
-    key: str
-    title: str
-    results: dict[str, Any]
-    figures: list[Figure] = field(default_factory=list)
-    html: str = ""
-
-
-class ReportError(RuntimeError):
-    """An analysis step of the report failed; names the step."""
-
-    def __init__(self, step: str, error: BaseException):
-        super().__init__(f"report step '{step}' failed: {type(error).__name__}: {error}")
-        self.step = step
-        self.error = error
-
-
-Step = tuple[str, str, Callable[[SolarArray, dict[str, Any]], Section]]
 
 
 def _temporary_prefix(target: Path) -> str:
@@ -84,15 +50,14 @@ def _remove_stale(target: Path) -> None:
 
 
 def _write_figure(folder: Path, item: Figure) -> dict[str, str]:
-    from thermovib.plotting import pyplot
-
     png, svg, data = folder / f"{item.name}.png", folder / f"{item.name}.svg", folder / f"{item.name}.csv"
-    item.figure.savefig(png, dpi=110)
+    figure = item.plot.figure
+    figure.savefig(png, dpi=110)
     # Keep the layout the PNG computed: a second constrained-layout pass would double the cost.
-    item.figure.set_layout_engine("none")
-    item.figure.savefig(svg)
-    pyplot().close(item.figure)
-    data.write_text(csv_text(item.columns, item.rows), encoding="utf-8", newline="")
+    figure.set_layout_engine("none")
+    figure.savefig(svg)
+    pyplot().close(figure)
+    data.write_text(item.table.to_csv(), encoding="utf-8", newline="")
     return {"png": f"figures/{png.name}", "svg": f"figures/{svg.name}", "csv": f"figures/{data.name}"}
 
 
@@ -139,9 +104,6 @@ def build_report(array: SolarArray, out_dir: str | Path = "thermovib-report", *,
     ReportError
         If an analysis failed; the previous report (if any) is left untouched.
     """
-    from thermovib.report.html import render_page
-    from thermovib.report.steps import STEPS
-
     steps = STEPS if steps is None else steps
     target = Path(out_dir).resolve()
     if target.exists() and not target.is_dir():
@@ -179,7 +141,7 @@ def build_report(array: SolarArray, out_dir: str | Path = "thermovib-report", *,
         results = {
             "report": {"figures": files},
             **{section.key: section.results for section in sections},
-            **provenance(array.to_dict()),
+            **provenance(array),
         }
         (workspace / "results.json").write_text(to_json(results) + "\n", encoding="utf-8")
         (workspace / "index.html").write_text(render_page(array, sections, files, figures_folder), encoding="utf-8")
@@ -204,12 +166,3 @@ def _move_into_place(workspace: Path, target: Path) -> None:
         shutil.rmtree(retired, ignore_errors=True)
     else:
         os.replace(workspace, target)
-
-
-def csv_text(columns: list[str], rows: list[list[float]]) -> str:
-    """CSV of a table, as written beside each figure."""
-    buffer = io.StringIO()
-    writer = csv.writer(buffer)
-    writer.writerow(columns)
-    writer.writerows(rows)
-    return buffer.getvalue()

@@ -1,9 +1,10 @@
 """The analysis steps of the report, in the order of the paper.
 
 Each step takes the array and the results of the earlier steps and returns a
-:class:`~thermovib.report.build.Section`: the numbers (which go to results.json under the step's
+:class:`~thermovib.report.model.Section`: the numbers (which go to results.json under the step's
 key), the figures with the data behind them, and the HTML body.
 """
+
 from __future__ import annotations
 
 import math
@@ -11,9 +12,23 @@ from typing import Any
 
 import numpy as np
 
+from thermovib.cases import load_case
 from thermovib.config import SolarArray
-from thermovib.report.build import Figure, Section
+from thermovib.cross_member.segment import shadowed_segment_temperature
+from thermovib.cross_member.tracking import cross_member_shadow_history, shadow_tracking
+from thermovib.environment.orbit import default_orbit, orbit_temperature
+from thermovib.geometry.shadow import member_shadow_factor, shadow_factor, shadow_family, shadow_profile
+from thermovib.parallel_member.response import thermal_response
+from thermovib.parallel_member.stability import stability_map
+from thermovib.plotting import new_axes
+from thermovib.plotting.shadow import plot_shadow_profiles
+from thermovib.report.comparison import compare_with_paper
 from thermovib.report.html import escape, inputs_html, number, table
+from thermovib.report.model import Figure, Section, Step
+from thermovib.report.prose import cross_member_conclusion
+from thermovib.results import Table
+from thermovib.structure.forced import frequency_response
+from thermovib.structure.modes import blanket_frequency_hz, blanket_modes, free_vibration
 
 
 def inputs_step(array: SolarArray, context: dict[str, Any]) -> Section:
@@ -21,16 +36,12 @@ def inputs_step(array: SolarArray, context: dict[str, Any]) -> Section:
 
 
 def shadow_step(array: SolarArray, context: dict[str, Any]) -> Section:
-    from thermovib.geometry.shadow import member_shadow_factor, shadow_factor, shadow_family, shadow_profile
-
     profile = shadow_profile(array, points=201)
     ratio = profile.spacing_ratio
     family = shadow_family(array, sorted({10.0, 20.0, 40.0, 100.0, round(ratio, 6)}), points=201)
-    from thermovib.plotting.shadow import plot_shadow_profiles
-
-    axes = plot_shadow_profiles(family)
-    columns = ["y_over_d"] + [f"shad_D_over_d_{p.spacing_ratio:g}" for p in family]
-    rows = np.column_stack([family[0].position_ratio] + [p.shadow_factor for p in family]).tolist()
+    data = Table.of([("y_over_d", "", "position across the shadowed member y_p/d")]
+                    + [(f"shad_D_over_d_{p.spacing_ratio:g}", "", f"SHAD for D/d = {p.spacing_ratio:g}") for p in family],
+                    [family[0].position_ratio] + [p.shadow_factor for p in family])
     centre = float(shadow_factor(0.5, ratio, 0.0, sun=array.sun))
     canted = member_shadow_factor(array, cant_angle=array.truss.cant_angle)
     results = {
@@ -41,29 +52,17 @@ def shadow_step(array: SolarArray, context: dict[str, Any]) -> Section:
         "flux_reduction_percent": 100.0 * (1.0 - profile.width_averaged),
         "family_width_averaged_shad": {f"{p.spacing_ratio:g}": p.width_averaged for p in family},
     }
-    body = (f"<p>Rear longeron behind a front one with the sun in their plane (Eqs. 2-4, with the NOTES.md "
-            f"reading of Eqs. 3-4). D/d = {number(ratio, 4)}: SHAD at the member centre = {number(centre, 4)}, "
+    body = (f"<p>Rear longeron behind a front one with the sun in their plane (Eqs. 2-4, with the project's "
+            f"reading of Eqs. 3-4, docs/paper-readings.md). D/d = {number(ratio, 4)}: SHAD at the member centre = {number(centre, 4)}, "
             f"width-averaged SHAD = {number(profile.width_averaged, 4)}, i.e. a "
             f"{number(results['flux_reduction_percent'], 3)} % reduction of the solar flux on the rear longeron.</p>")
     figure = Figure("fig03_shad", "Fig. 3: SHAD across a shadowed longeron",
                     "Eq. 4 against y_p/d for several D/d at zero relative angle; the case's own D/d is included.",
-                    axes.figure, columns, rows)
+                    plot_shadow_profiles(family), data)
     return Section("shadow", "Self-shadowing factor SHAD (Eqs. 2-4, Fig. 3)", results, [figure], body)
 
 
-def _shape_rows(mode_set, points: int = 201):
-    first = mode_set[0].array.truss.length
-    x = np.linspace(0.0, first, points)
-    columns, data = ["x_over_l"], [x / first]
-    for mode in mode_set:
-        columns += [f"mode{mode.index}_truss", f"mode{mode.index}_blanket"]
-        data += [mode.truss_shape(x), mode.blanket_shape(x)]
-    return columns, np.column_stack(data).tolist()
-
-
 def modes_step(array: SolarArray, context: dict[str, Any]) -> Section:
-    from thermovib.structure.modes import blanket_frequency, blanket_modes, free_vibration
-
     result = free_vibration(array, count=3)
     below = free_vibration(array, below_hz=0.3)
     data = result.to_dict()
@@ -82,7 +81,7 @@ def modes_step(array: SolarArray, context: dict[str, Any]) -> Section:
             "blanket_with_multiplicity": int(sum(m.multiplicity for m in below.blanket)),
         },
         "blanket_modes_below_0_2_hz": [m.to_dict() for m in blanket_modes(array, below_hz=0.2)],
-        "blanket_by_mn": {f"m1n{n}": float(blanket_frequency(array, 1, n)) / (2 * math.pi) for n in range(4)},
+        "blanket_by_mn": {f"m1n{n}": float(blanket_frequency_hz(array, 1, n)) for n in range(4)},
     }
     # The nine modes of Figs. 7-9: three flexural, three torsional and the blanket modes nearest
     # Figs. 9a-c, (1, 0), (1, 2), (1, 3); "0.1 to 0.3 Hz" stated to one decimal is [0.05, 0.35).
@@ -105,16 +104,14 @@ def modes_step(array: SolarArray, context: dict[str, Any]) -> Section:
               "root is missed.</p>")
     figures = []
     for family, number_, label in (("flexural", 7, result.flexural), ("torsional", 8, result.torsional)):
-        columns, data_rows = _shape_rows(label)
         figures.append(Figure(f"fig{number_:02d}_{family}_modes", f"Fig. {number_}: {family} modes",
                               f"First three {family} modes (Eqs. {15 if family == 'flexural' else 17}), truss and "
                               "blanket shapes along the array, each scaled to unit maximum.",
-                              label.plot(), columns, data_rows))
+                              label.plot(), label.shape_table()))
     blanket = result.blanket
-    blanket_rows = [[m.index, m.axial_order, m.transverse_order, m.frequency_hz, m.multiplicity] for m in blanket]
     figures.append(Figure("fig09_blanket_modes", "Fig. 9: solar-blanket modes",
                           "Lowest three membrane modes of Eq. 20 (y > 0 blanket; truss and spreader bar at rest).",
-                          blanket.plot(), ["index", "m", "n", "frequency_hz", "multiplicity"], blanket_rows))
+                          blanket.plot(), blanket.to_table()))
     return Section("modes", "Vibration modes and buckling (Eqs. 14-20, Figs. 7-9)", results, figures, body)
 
 
@@ -123,8 +120,6 @@ FIG10_DAMPING_RATIO = 0.001
 
 
 def frf_step(array: SolarArray, context: dict[str, Any]) -> Section:
-    from thermovib.structure.forced import frequency_response
-
     response = frequency_response(array, damping_ratio=FIG10_DAMPING_RATIO)
     data = response.to_dict()
     results = {"damping_ratio": data["damping_ratio"], "modes_used": data["modes_used"],
@@ -132,16 +127,14 @@ def frf_step(array: SolarArray, context: dict[str, Any]) -> Section:
     rows = [[str(peak["mode_index"]), number(peak["natural_frequency_hz"], 6), number(peak["frequency_hz"], 6),
              number(peak["amplification"], 5), number(peak["max_amplification"], 5)] for peak in data["peaks"]]
     body = (f"<p>Steady-state response to the base rotation &theta;<sub>0</sub> sin &Omega;t (Eqs. 21-23) with the "
-            f"quadrant-correct phase of Eq. 23c (NOTES.md), &zeta; = {number(FIG10_DAMPING_RATIO, 3)}, "
+            f"quadrant-correct phase of Eq. 23c, &zeta; = {number(FIG10_DAMPING_RATIO, 3)}, "
             f"{data['modes_used']} torsional modes (series converged to {number(data['series_change'], 2)} &theta;<sub>0</sub>). "
             "Each resonance peak is located by refinement, not read off the grid.</p>"
             + table(["mode", "natural frequency [Hz]", "peak frequency [Hz]", "tip theta_E/theta_0", "max over x"],
                     rows, numeric={0, 1, 2, 3, 4}))
-    point_rows = [[p["frequency_hz"], p["tip_amplification"], p.get("max_amplification", p["tip_amplification"])]
-                  for p in data["points"]]
     figure = Figure("fig10_frequency_response", "Fig. 10: frequency response to torsional base excitation",
                     "Elastic amplification theta_E/theta_0 at the tip and its maximum over x, zeta = 0.1 %.",
-                    response.plot().figure, ["frequency_hz", "tip_amplification", "max_amplification"], point_rows)
+                    response.plot(), response.to_table())
     return Section("frf", "Forced torsional response (Eqs. 21-23, Fig. 10)", results, [figure], body)
 
 
@@ -155,10 +148,6 @@ _CROSS_KEYS = ("excitation_frequency_hz", "period_s", "tip_elastic_amplification
 
 
 def cross_shadow_step(array: SolarArray, context: dict[str, Any]) -> Section:
-    from thermovib.geometry.cross_shadow import cross_member_shadow_history, shadow_tracking
-    from thermovib.plotting import pyplot
-    from thermovib.thermal.shadowed_segment import shadowed_segment_temperature
-
     settings = dict(amplitude=math.radians(FIG11_SETTINGS["amplitude_deg"]),
                     frequency_ratio=FIG11_SETTINGS["frequency_ratio"],
                     damping_ratio=FIG11_SETTINGS["damping_ratio"],
@@ -166,8 +155,8 @@ def cross_shadow_step(array: SolarArray, context: dict[str, Any]) -> Section:
     # One steady-state response (Eq. 23) serves both readings; only the tracking differs.
     first = cross_member_shadow_history(array, rotation="total", **settings)
     readings = {"total": first,
-                "elastic": shadow_tracking(first.response, cant_angle=array.truss.cant_angle,
-                                           tolerance_angle=settings["tolerance_angle"], rotation="elastic", array=array)}
+                "elastic": shadow_tracking(array, first.response, cant_angle=array.truss.cant_angle,
+                                           tolerance_angle=settings["tolerance_angle"], rotation="elastic")}
     thermal = {rotation: shadowed_segment_temperature(history) for rotation, history in readings.items()}
     results: dict[str, Any] = {"settings": dict(FIG11_SETTINGS), "cant_angle_deg": math.degrees(array.truss.cant_angle)}
     for rotation, history in readings.items():
@@ -176,6 +165,7 @@ def cross_shadow_step(array: SolarArray, context: dict[str, Any]) -> Section:
         results[rotation]["frames"] = data["frames"]
         results[rotation]["thermal"] = {key: value for key, value in heat.items()
                                         if key not in ("case", "thermovib_version", "drop_profile")}
+        results[rotation]["thermal"]["conclusion"] = cross_member_conclusion(thermal[rotation])
     total, elastic = results["total"], results["elastic"]
     rows = []
     for label, key, scale, digits in (
@@ -201,29 +191,23 @@ def cross_shadow_step(array: SolarArray, context: dict[str, Any]) -> Section:
             "default) or <i>elastic</i> (relative to the base). Crossing times are exact (closed form per section), "
             "not sampled.</p>"
             + table(["quantity", "total rotation", "elastic rotation"], rows, numeric={1, 2})
-            + f'<p class="conclusion">{escape(thermal["total"].to_dict()["conclusion"])}.</p>')
-    plt = pyplot()
-    figure, axes = plt.subplots(1, 2, figsize=(11, 4.2), layout="constrained", sharey=True)
-    for ax, (rotation, history) in zip(axes, readings.items()):
+            + f'<p class="conclusion">{escape(results["total"]["thermal"]["conclusion"])}.</p>')
+    plot = new_axes(None, columns=2, figsize=(11, 4.2), sharey=True)
+    for ax, (rotation, history) in zip(plot.axes, readings.items()):
         history.plot(ax=ax)
         ax.set_title(f"{rotation} rotation", fontsize="small")
-    length = array.truss.length
-    shadow_rows = []
-    for rotation, history in readings.items():
-        for fraction in np.linspace(0.0, 1.0, 201):
-            for start, stop in history.section_shadow_intervals(fraction * length):
-                shadow_rows.append([rotation, fraction, start / history.period, stop / history.period])
+    tables = {rotation: history.shadow_table() for rotation, history in readings.items()}
+    shadow_data = Table.of(
+        [("rotation", "", "rotation reading"), *((c.name, c.unit, c.description) for c in tables["total"].columns)],
+        [[rotation for rotation, data in tables.items() for _ in range(len(data))],
+         *([value for data in tables.values() for value in data.data[index]] for index in range(3))])
     fig11 = Figure("fig11_cross_shadow", "Fig. 11: cross-member shadowing during torsional oscillation",
                    "Shadowed region of the rear longeron in the (t/T_q, x/L) plane over one period, for the total and "
-                   "the elastic rotation reading.", figure,
-                   ["rotation", "x_over_l", "shadow_start_over_period", "shadow_end_over_period"], shadow_rows)
+                   "the elastic rotation reading.", plot, shadow_data)
     segment = thermal["total"]
-    segment_figure = segment.plot().figure
-    temperature_rows = [[float(x), float(drop)] for x, drop in zip(segment.profile_x, segment.profile_drop)]
     fig24 = Figure("eq24_segment_temperature", "Eq. 24: temperature of the longest-shadowed segment",
                    "Isothermal shadowed segment from the unshadowed equilibrium T_0 over one period (total reading); "
-                   "CSV: temperature drop along the shadowed sections.", segment_figure,
-                   ["x_over_l", "temperature_drop_k"], temperature_rows)
+                   "CSV: temperature drop along the shadowed sections.", segment.plot(), segment.to_table())
     return Section("cross_shadow", "Cross-member shadowing (Eqs. 21-24, Fig. 11)", results, [fig11, fig24], body)
 
 
@@ -235,8 +219,6 @@ FIG12_DAMPING_RATIOS = (0.02, 0.002, 0.0002)
 
 
 def flutter_step(array: SolarArray, context: dict[str, Any]) -> Section:
-    from thermovib.coupled.stability import stability_map
-
     angles = [math.radians(value) for value in FIG12_SOLAR_ANGLES_DEG]
     fig12 = stability_map(array, solar_angles=angles, damping_ratios=FIG12_DAMPING_RATIOS, cant_angle=0.0)
     operating = stability_map(array, solar_angles=angles, damping_ratios=FIG12_DAMPING_RATIOS,
@@ -258,25 +240,18 @@ def flutter_step(array: SolarArray, context: dict[str, Any]) -> Section:
     reduction = fig12.reduction
     body = (f"<p>Single-degree-of-freedom reduction with the first flexural mode (Eqs. 30-31): "
             f"K = {number(reduction.stiffness, 6)} N/m, M = {number(reduction.mass, 6)} kg, "
-            f"&omega;<sub>0</sub> = {number(reduction.omega0, 7)} rad/s "
+            f"&omega;<sub>0</sub> = {number(reduction.omega0_rad_s, 7)} rad/s "
             f"({number(reduction.frequency_hz, 6)} Hz; exact first flexural frequency {number(reduction.first_flexural_hz, 6)} Hz). "
             f"T<sub>R</sub> = {number(fig12.radiation_temperature, 5)} K, &tau; = {number(fig12.thermal_time_constant, 5)} s, "
             f"&kappa; = {number(fig12.kappa, 5)} (Eq. 36). Criterion &eta; &lt; &eta;<sub>cr</sub> = 2&zeta;/&kappa; (Eq. 37).</p>"
             + table(["theta_s [deg]", "zeta", "eta", "eta_cr", "margin eta_cr/eta", "verdict"], rows, numeric={0, 1, 2, 3, 4}))
     figure = Figure("fig12_stability", "Fig. 12: stability boundaries",
                     "eta_cr = 2 zeta/kappa for each damping ratio and the case's points for gamma = 0, theta_s = 5-80 deg.",
-                    fig12.plot().figure,
-                    ["solar_angle_deg", "damping_ratio", "kappa", "eta", "eta_critical", "margin", "stable"],
-                    [[math.degrees(p.solar_angle), p.damping_ratio, p.kappa, p.eta, p.eta_critical, p.margin, int(p.stable)]
-                     for p in fig12.points])
+                    fig12.plot(), fig12.to_table())
     return Section("flutter", "Parallel-member shadowing: thermal flutter (Eqs. 25-37, Fig. 12)", results, [figure], body)
 
 
 def environment_step(array: SolarArray, context: dict[str, Any]) -> Section:
-    from thermovib.environment.orbit import default_orbit, orbit_temperature
-    from thermovib.geometry.shadow import member_shadow_factor
-    from thermovib.plotting import pyplot
-
     orbit = default_orbit()
     front = orbit_temperature(array, orbit)
     rear = orbit_temperature(array, orbit, shadow_factor=member_shadow_factor(array))
@@ -287,9 +262,8 @@ def environment_step(array: SolarArray, context: dict[str, Any]) -> Section:
         "front_temperature_range_k": [front.minimum_temperature, front.maximum_temperature],
         "rear_shadowed_temperature_range_k": [rear.minimum_temperature, rear.maximum_temperature],
     }
-    plt = pyplot()
-    figure, ax = plt.subplots(figsize=(6, 3.5), layout="constrained")
-    front.plot(ax=ax)
+    plot = front.plot()
+    ax = plot.ax
     ax.plot(rear.time / 60.0, rear.temperature, color="C0", label="rear longeron, shadowed all day")
     ax.set_ylim(min(rear.minimum_temperature, front.minimum_temperature) - 5, front.maximum_temperature + 5)
     ax.legend(fontsize="small")
@@ -301,8 +275,9 @@ def environment_step(array: SolarArray, context: dict[str, Any]) -> Section:
             "Model and assumptions: thermovib.environment.orbit.</p>")
     fig = Figure("orbit_temperature", "Orbit temperature of the longerons",
                  "Periodic temperature over one orbit of a sunlit and of a permanently shadowed longeron; eclipse shaded.",
-                 figure, ["time_s", "front_temperature_k", "rear_temperature_k", "sunlit"],
-                 [[t, f, r, int(lit)] for t, f, r, lit in zip(front.time, front.temperature, rear.temperature, front.sunlit)])
+                 plot, Table.of([("time_s", "s", "time from orbit noon"), ("front_temperature_k", "K", "sunlit longeron"),
+                                 ("rear_temperature_k", "K", "permanently shadowed longeron"), ("sunlit", "", "in daylight")],
+                                [front.time, front.temperature, rear.temperature, front.sunlit]))
     return Section("environment", "Orbital environment (beyond the paper, Eq. 1)", results, [fig], body)
 
 
@@ -312,8 +287,6 @@ RESPONSE_DURATION_S = 1800.0
 
 
 def response_step(array: SolarArray, context: dict[str, Any]) -> Section:
-    from thermovib.coupled.response import thermal_response
-
     start = context.get("environment", {}).get("front_end_of_eclipse_temperature_k")
     settings = dict(solar_angle=math.radians(RESPONSE_SOLAR_ANGLE_DEG), damping_ratio=RESPONSE_DAMPING_RATIO,
                     duration=RESPONSE_DURATION_S, cant_angle=0.0)
@@ -329,27 +302,24 @@ def response_step(array: SolarArray, context: dict[str, Any]) -> Section:
             f"{number(1e3 * linear.tip_displacement[-1], 4)} mm (linear) / {number(1e3 * radiating.tip_displacement[-1], 4)} mm "
             f"(radiation). The vibratory part decays at {number(radiating.fitted_rate, 5)} 1/s fitted from the history, "
             f"against Re(s) = {number(radiating.predicted_rate, 5)} 1/s from the roots of Eq. 34.</p>")
-    rows = [[t, u, q, v, ul] for t, u, q, v, ul in zip(radiating.time, radiating.tip_displacement, radiating.quasi_static,
-                                                      radiating.vibratory, np.interp(radiating.time, linear.time, linear.tip_displacement))]
+    history = radiating.to_table()
+    data = Table.of([*((c.name, c.unit, c.description) for c in history.columns[:4]),
+                     ("linear_model_tip_displacement_m", "m", "U(t) of the linear model (Eq. 33)")],
+                    [*history.data[:4], np.interp(radiating.time, linear.time, linear.tip_displacement)])
     figure = Figure("response_night_to_day", "Time-domain response after sunrise",
                     "Tip displacement U(t) (radiation model) with its quasi-static part, and the vibratory part with "
-                    "the fitted envelope.", radiating.plot(),
-                    ["time_s", "tip_displacement_m", "quasi_static_m", "vibratory_m", "linear_model_tip_displacement_m"], rows)
+                    "the fitted envelope.", radiating.plot(), data)
     return Section("response", "Time-domain coupled response (Eqs. 29-33, beyond the paper with Eq. 26)", results,
                    [figure], body)
 
 
 def _is_ssf(array: SolarArray) -> bool:
-    from thermovib.cases import load_case
-
     preset = load_case("ssf")
     return all(getattr(array, section) == getattr(preset, section)
                for section in ("truss", "longeron", "blanket", "spreader_bar", "sun"))
 
 
 def comparison_step(array: SolarArray, context: dict[str, Any]) -> Section:
-    from thermovib.report.comparison import compare_with_paper
-
     if not _is_ssf(array):
         body = ("<p>The paper's published values are for the SSF array of Table 1; this case differs from it, so "
                 "there is no value-by-value comparison. Run the report on the <code>ssf</code> preset for it.</p>")
@@ -410,7 +380,7 @@ def conclusions_step(array: SolarArray, context: dict[str, Any]) -> Section:
     return Section("conclusions", "Conclusions (computed for this case)", statements, html=body)
 
 
-STEPS = [
+STEPS: list[Step] = [
     ("inputs", "case inputs", inputs_step),
     ("shadow", "shadowing factor (Fig. 3)", shadow_step),
     ("modes", "vibration modes (Figs. 7-9)", modes_step),

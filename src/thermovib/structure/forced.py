@@ -10,7 +10,7 @@ modes of Eq. (17) with the mass weighting of Eq. (22) and the participation fact
 with chi_n = atan2(2 zeta omega_n Omega, omega_n^2 - Omega^2) in [0, pi]. Eq. (23a) writes the
 same term as cos(Omega t - phi_n) with phi_n = chi_n + pi/2; the principal-value arctan of
 Eq. (23c) gives phi_n - pi below resonance, which flips the sign of the elastic term
-(NOTES.md). Here the response is held as a complex phasor Theta(x),
+(``docs/paper-readings.md``). Here the response is held as a complex phasor Theta(x),
 theta(x, t) = Im[Theta(x) exp(i Omega t)], so every section moves as A(x) sin(Omega t + psi(x))
 with A = |Theta| and psi = arg Theta, the form the shadow tracking of
 :mod:`thermovib.geometry.cross_shadow` needs for exact crossing times.
@@ -28,9 +28,19 @@ from typing import Any, Literal
 import numpy as np
 from scipy.optimize import minimize_scalar
 
+from thermovib import validation
 from thermovib.config import SolarArray
-from thermovib import checks
+from thermovib.designs import check_parameter
 from thermovib.errors import ConvergenceError, InputError
+from thermovib.plotting import forced as forced_plots
+from thermovib.results import Result, Table
+from thermovib.structure.equations import (
+    TorsionalParameters,
+    sincos,
+    sine_integral,
+    sine_squared_means,
+    torsional_blanket_amplitude,
+)
 from thermovib.structure.modes import torsional_modes
 
 Rotation = Literal["total", "elastic"]
@@ -41,44 +51,21 @@ _MAX_DOUBLINGS = 12
 _CHECK_SECTIONS = 65
 
 
-# --------------------------------------------------------------------------------------------
-# Validation
-# --------------------------------------------------------------------------------------------
-
-def _check_positive(name: str, value: float, unit: str = "") -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float, np.floating)) or not math.isfinite(value):
-        raise InputError(f"{name} = {value!r}: must be a finite number")
-    if value <= 0:
-        raise InputError(f"{name} = {value:.6g}{unit}: must be > 0")
-    return float(value)
+def _positive(name: str, value: Any, unit: str = "") -> float:
+    return validation.checked(value, name, "positive", unit)
 
 
 def check_rotation(rotation: str) -> str:
     """Return ``rotation`` if it is "total" or "elastic"."""
     if rotation not in ROTATIONS:
-        raise InputError(f"rotation = {rotation!r}: must be one of {', '.join(ROTATIONS)}")
+        raise InputError(f"rotation = {rotation!r}: must be one of {', '.join(ROTATIONS)}", field="rotation",
+                         value=rotation)
     return rotation
 
 
 # --------------------------------------------------------------------------------------------
 # Modal quantities of Eqs. (22)-(23b)
 # --------------------------------------------------------------------------------------------
-
-def _integral_sin(wavenumber: np.ndarray, length: float) -> np.ndarray:
-    """Integral of sin(k x) over [0, L], 2 sin^2(kL/2) / k, without cancellation [m]."""
-    return 2.0 * np.sin(0.5 * wavenumber * length) ** 2 / wavenumber
-
-
-def _integral_sin_squared(wavenumber: np.ndarray, length: float) -> np.ndarray:
-    """Integral of sin^2(k x) over [0, L], (2kL - sin 2kL) / (4k), series for small kL [m]."""
-    argument = 2.0 * wavenumber * length
-    small = np.abs(argument) < 1e-3
-    safe = np.where(small, 1.0, argument)
-    exact = (safe - np.sin(safe)) / (4.0 * np.where(small, 1.0, wavenumber))
-    # (u - sin u) = u^3/6 - u^5/120 + ...
-    series = length * argument**2 / 24.0 * (1.0 - argument**2 / 20.0)
-    return np.where(small, series, exact)
-
 
 @dataclass(frozen=True)
 class TorsionalModalBasis:
@@ -162,22 +149,23 @@ def torsional_modal_basis(array: SolarArray, *, below_hz: float) -> TorsionalMod
         )
     truss, blanket = array.truss, array.blanket
     length = truss.length
-    omegas = np.array([mode.omega for mode in modes])
+    omegas = np.array([mode.omega_rad_s for mode in modes])
     beta = np.array([mode.truss_wavenumber for mode in modes])
     wavenumber = np.array([mode.blanket_wavenumber for mode in modes])
-    tip = np.sin(beta * length)
-    blanket_scale = tip / np.sin(wavenumber * length)  # Eq. (17b)
+    parameters = TorsionalParameters.of_array(array)
+    tip, _ = sincos(beta * length)
+    blanket_scale = torsional_blanket_amplitude(parameters, omegas)  # Eq. (17b), its limit on a pole
     inertia_truss, inertia_bar = truss.torsional_inertia_per_length, array.spreader_bar.inertia
     inertia_blanket = blanket.rotary_inertia_per_length
-    numerator = (inertia_truss * _integral_sin(beta, length) + inertia_bar * tip
-                 + inertia_blanket * blanket_scale * _integral_sin(wavenumber, length))
-    denominator = (inertia_truss * _integral_sin_squared(beta, length) + inertia_bar * tip**2
-                   + inertia_blanket * blanket_scale**2 * _integral_sin_squared(wavenumber, length))
+    numerator = (inertia_truss * sine_integral(beta, length) + inertia_bar * tip
+                 + inertia_blanket * blanket_scale * sine_integral(wavenumber, length))
+    denominator = (inertia_truss * length * sine_squared_means(beta * length)[0] + inertia_bar * tip**2
+                   + inertia_blanket * blanket_scale**2 * length * sine_squared_means(wavenumber * length)[0])
     return TorsionalModalBasis(omegas, beta, numerator / denominator, length, float(below_hz))
 
 
 def _initial_cutoff_hz(array: SolarArray, frequency_max: float) -> float:
-    first = torsional_modes(array, count=1)[0].omega
+    first = torsional_modes(array, count=1)[0].omega_rad_s
     return 4.0 * max(first, frequency_max) / (2.0 * math.pi)
 
 
@@ -223,16 +211,17 @@ def converged_modal_basis(array: SolarArray, frequencies, damping_ratio: float, 
 # --------------------------------------------------------------------------------------------
 
 @dataclass(frozen=True)
-class TorsionalResponse:
+class TorsionalResponse(Result):
     """Steady-state torsional response to theta(0, t) = theta_0 sin(Omega t) (Eqs. 21-23).
 
     theta(x, t) = Im[Theta(x) exp(i Omega t)], Theta = theta_0 (1 + Theta_E / theta_0).
 
     Attributes
     ----------
+    array : SolarArray
     amplitude : float
         Base rotation amplitude theta_0 [rad].
-    frequency : float
+    frequency_rad_s : float
         Excitation circular frequency Omega [rad/s].
     damping_ratio : float
         Modal damping ratio zeta [-], the same for every mode.
@@ -242,17 +231,15 @@ class TorsionalResponse:
         The modes used (every torsional mode below ``basis.cutoff_hz``).
     series_change : float
         Change of the elastic response (relative to theta_0) on the last cut-off doubling [-].
-    case : dict
-        The full case.
     """
 
+    array: SolarArray = field(repr=False)
     amplitude: float
-    frequency: float
+    frequency_rad_s: float
     damping_ratio: float
     tolerance: float
     basis: TorsionalModalBasis = field(repr=False)
     series_change: float
-    case: dict[str, Any] = field(repr=False, default_factory=dict)
 
     @property
     def length(self) -> float:
@@ -262,12 +249,12 @@ class TorsionalResponse:
     @property
     def frequency_hz(self) -> float:
         """Excitation frequency q = Omega / 2 pi [Hz]."""
-        return self.frequency / (2.0 * math.pi)
+        return self.frequency_rad_s / (2.0 * math.pi)
 
     @property
     def period(self) -> float:
         """Excitation period T_q [s]."""
-        return 2.0 * math.pi / self.frequency
+        return 2.0 * math.pi / self.frequency_rad_s
 
     @property
     def modes_used(self) -> int:
@@ -281,7 +268,7 @@ class TorsionalResponse:
         relative to the base, theta - theta_0 sin(Omega t).
         """
         check_rotation(rotation)
-        elastic = self.amplitude * self.basis.elastic_phasor(x, self.frequency, self.damping_ratio, derivative)
+        elastic = self.amplitude * self.basis.elastic_phasor(x, self.frequency_rad_s, self.damping_ratio, derivative)
         if rotation == "elastic" or derivative > 0:
             return elastic
         return self.amplitude + elastic
@@ -294,23 +281,18 @@ class TorsionalResponse:
     def rotation(self, x, t, *, rotation: Rotation = "total") -> np.ndarray:
         """theta(x, t) [rad] (Eq. 23a), broadcast over x [m] and t [s]."""
         phasor = self.phasor(x, rotation=rotation)
-        return np.imag(phasor * np.exp(1j * self.frequency * np.asarray(t, dtype=float)))
+        return np.imag(phasor * np.exp(1j * self.frequency_rad_s * np.asarray(t, dtype=float)))
 
     def elastic_amplification(self, x) -> np.ndarray:
         """|theta_E(x)| / theta_0 [-], the quantity of Fig. 10."""
-        return np.abs(self.basis.elastic_phasor(x, self.frequency, self.damping_ratio))
+        return np.abs(self.basis.elastic_phasor(x, self.frequency_rad_s, self.damping_ratio))
 
     @property
     def tip_elastic_amplification(self) -> float:
         """|theta_E(L)| / theta_0 [-]."""
         return float(self.elastic_amplification(self.length))
 
-    def to_dict(self) -> dict[str, Any]:
-        from thermovib.results import provenance
-
-        x = np.linspace(0.0, self.length, 21)
-        total, total_phase = self.amplitude_and_phase(x)
-        elastic, elastic_phase = self.amplitude_and_phase(x, rotation="elastic")
+    def summary(self) -> dict[str, Any]:
         return {
             "amplitude_deg": math.degrees(self.amplitude),
             "excitation_frequency_hz": self.frequency_hz,
@@ -321,35 +303,45 @@ class TorsionalResponse:
             "modes_used": self.modes_used,
             "cutoff_hz": self.basis.cutoff_hz,
             "tip_elastic_amplification": self.tip_elastic_amplification,
-            "sections": [
-                {"x_over_l": xi / self.length, "total_amplitude_deg": math.degrees(a), "total_phase_deg": math.degrees(p),
-                 "elastic_amplitude_deg": math.degrees(e), "elastic_phase_deg": math.degrees(q)}
-                for xi, a, p, e, q in zip(x, total, total_phase, elastic, elastic_phase)
-            ],
+        }
+
+    def details(self) -> dict[str, Any]:
+        table = self.to_table()
+        return {
+            "sections": [dict(zip(table.names, row)) for row in table.rows()],
             "modes": [
                 {"frequency_hz": float(omega) / (2.0 * math.pi), "participation": float(a_n)}
                 for omega, a_n in zip(self.basis.omegas, self.basis.participation)
             ],
-            **provenance(self.case),
         }
 
-    def plot(self, ax=None):
-        """Amplitude of the total and elastic rotation along the truss; returns the Axes."""
-        from thermovib.plotting.forced import plot_torsional_response
+    def to_table(self, points: int = 21) -> Table:
+        """Amplitude and phase of the total and elastic rotation along the truss."""
+        x = np.linspace(0.0, self.length, points)
+        total, total_phase = self.amplitude_and_phase(x)
+        elastic, elastic_phase = self.amplitude_and_phase(x, rotation="elastic")
+        return Table.of([("x_over_l", "", "position x/L"), ("total_amplitude_deg", "deg", "amplitude of theta"),
+                         ("total_phase_deg", "deg", "phase of theta"),
+                         ("elastic_amplitude_deg", "deg", "amplitude of theta - theta_0 sin(Omega t)"),
+                         ("elastic_phase_deg", "deg", "its phase")],
+                        [x / self.length, np.degrees(total), np.degrees(total_phase), np.degrees(elastic),
+                         np.degrees(elastic_phase)])
 
-        return plot_torsional_response(self, ax=ax)
+    def plot(self, ax: Any = None) -> Any:
+        """Amplitude of the total and elastic rotation along the truss."""
+        return forced_plots.plot_torsional_response(self, ax=ax)
 
 
-def _check_response_inputs(amplitude, frequency, damping_ratio, tolerance):
+def _check_response_inputs(amplitude, frequency_hz, damping_ratio, tolerance):
     return (
-        _check_positive("amplitude", amplitude, " rad"),
-        _check_positive("frequency", frequency, " rad/s"),
-        checks.damping_ratio(damping_ratio),
-        _check_positive("tolerance", tolerance),
+        _positive("amplitude", amplitude, "rad"),
+        _positive("frequency_hz", frequency_hz, "Hz"),
+        check_parameter("damping_ratio", damping_ratio),
+        _positive("tolerance", tolerance),
     )
 
 
-def torsional_response(array: SolarArray, *, amplitude: float, frequency: float, damping_ratio: float = 0.001,
+def torsional_response(array: SolarArray, *, amplitude: float, frequency_hz: float, damping_ratio: float = 0.001,
                        tolerance: float = 1e-6) -> TorsionalResponse:
     """Steady-state response to the base rotation theta_0 sin(Omega t) (Eqs. 21-23).
 
@@ -358,8 +350,8 @@ def torsional_response(array: SolarArray, *, amplitude: float, frequency: float,
     array : SolarArray
     amplitude : float
         Base rotation amplitude theta_0 [rad], > 0.
-    frequency : float
-        Excitation circular frequency Omega [rad/s], > 0.
+    frequency_hz : float
+        Excitation frequency q = Omega / 2 pi [Hz], > 0.
     damping_ratio : float, optional
         Modal damping ratio zeta [-], in (0, 1); the paper uses 0.001.
     tolerance : float, optional
@@ -379,24 +371,26 @@ def torsional_response(array: SolarArray, *, amplitude: float, frequency: float,
 
     Notes
     -----
-    Eqs. (21)-(23) of Johnston & Thornton with the quadrant-correct phase of NOTES.md.
+    Eqs. (21)-(23) with the quadrant-correct phase of Eq. (23c).
 
     Examples
     --------
     >>> import math
     >>> from thermovib import load_case
-    >>> response = torsional_response(load_case("ssf"), amplitude=math.radians(5), frequency=0.5)
+    >>> response = torsional_response(load_case("ssf"), amplitude=math.radians(5), frequency_hz=0.08)
     >>> response.modes_used > 1
     True
     """
-    amplitude, frequency, damping_ratio, tolerance = _check_response_inputs(amplitude, frequency, damping_ratio, tolerance)
+    amplitude, frequency_hz, damping_ratio, tolerance = _check_response_inputs(amplitude, frequency_hz, damping_ratio,
+                                                                               tolerance)
+    frequency = 2.0 * math.pi * frequency_hz
     basis, change = converged_modal_basis(array, frequency, damping_ratio, tolerance)
-    return TorsionalResponse(amplitude, frequency, damping_ratio, tolerance, basis, change, array.to_dict())
+    return TorsionalResponse(array, amplitude, frequency, damping_ratio, tolerance, basis, change)
 
 
-def first_torsional_frequency(array: SolarArray) -> float:
-    """omega_1 of the first torsional mode [rad/s] (Eq. 18)."""
-    return torsional_modes(array, count=1)[0].omega
+def first_torsional_frequency_hz(array: SolarArray) -> float:
+    """f_1 of the first torsional mode [Hz] (Eq. 18)."""
+    return torsional_modes(array, count=1)[0].frequency_hz
 
 
 # --------------------------------------------------------------------------------------------
@@ -404,14 +398,15 @@ def first_torsional_frequency(array: SolarArray) -> float:
 # --------------------------------------------------------------------------------------------
 
 @dataclass(frozen=True)
-class FrequencyResponse:
+class FrequencyResponse(Result):
     """Elastic amplification theta_E / theta_0 against excitation frequency (Fig. 10).
 
     Attributes
     ----------
+    array : SolarArray
     damping_ratio : float
         Modal damping ratio zeta [-].
-    frequencies : numpy.ndarray
+    frequencies_rad_s : numpy.ndarray
         Excitation circular frequencies Omega [rad/s], increasing (grid plus refined peaks).
     tip_amplification : numpy.ndarray
         |theta_E(L)| / theta_0 [-].
@@ -423,13 +418,15 @@ class FrequencyResponse:
         One per resonance in range: natural frequency, peak frequency and heights.
     modes_used : int
         Number of torsional modes in the series.
+    series_change : float
+        Change of the response on the last cut-off doubling [-].
     length : float
         Truss length L [m].
-    case : dict
     """
 
+    array: SolarArray = field(repr=False)
     damping_ratio: float
-    frequencies: np.ndarray
+    frequencies_rad_s: np.ndarray
     tip_amplification: np.ndarray
     max_amplification: np.ndarray
     max_location: np.ndarray
@@ -437,33 +434,31 @@ class FrequencyResponse:
     modes_used: int
     series_change: float
     length: float
-    case: dict[str, Any] = field(repr=False, default_factory=dict)
 
     @property
     def frequencies_hz(self) -> np.ndarray:
-        return self.frequencies / (2.0 * math.pi)
+        return self.frequencies_rad_s / (2.0 * math.pi)
 
-    def to_dict(self) -> dict[str, Any]:
-        from thermovib.results import provenance
+    def summary(self) -> dict[str, Any]:
+        return {"damping_ratio": self.damping_ratio, "modes_used": self.modes_used,
+                "series_change": self.series_change}
 
-        return {
-            "damping_ratio": self.damping_ratio,
-            "modes_used": self.modes_used,
-            "series_change": self.series_change,
-            "points": [
-                {"frequency_hz": f, "tip_amplification": tip, "max_amplification": peak, "max_x_over_l": where / self.length}
-                for f, tip, peak, where in zip(self.frequencies_hz, self.tip_amplification,
-                                               self.max_amplification, self.max_location)
-            ],
-            "peaks": [dict(peak) for peak in self.peaks],
-            **provenance(self.case),
-        }
+    def details(self) -> dict[str, Any]:
+        table = self.to_table()
+        return {"points": [dict(zip(table.names, row)) for row in table.rows()],
+                "peaks": [dict(peak) for peak in self.peaks]}
 
-    def plot(self, ax=None):
-        """Fig. 10: amplification against frequency with the resolved peaks; returns the Axes."""
-        from thermovib.plotting.forced import plot_frequency_response
+    def to_table(self) -> Table:
+        return Table.of([("frequency_hz", "Hz", "excitation frequency"),
+                         ("tip_amplification", "", "|theta_E(L)|/theta_0"),
+                         ("max_amplification", "", "max over x of |theta_E(x)|/theta_0"),
+                         ("max_x_over_l", "", "where that maximum is, x/L")],
+                        [self.frequencies_hz, self.tip_amplification, self.max_amplification,
+                         self.max_location / self.length])
 
-        return plot_frequency_response(self, ax=ax)
+    def plot(self, ax: Any = None) -> Any:
+        """Fig. 10: amplification against frequency with the resolved peaks."""
+        return forced_plots.plot_frequency_response(self, ax=ax)
 
 
 def _max_over_x(basis: TorsionalModalBasis, frequency: float, damping_ratio: float):
@@ -482,8 +477,8 @@ def _max_over_x(basis: TorsionalModalBasis, frequency: float, damping_ratio: flo
     return float(values[best]), float(x[best])
 
 
-def frequency_response(array: SolarArray, *, damping_ratio: float = 0.001, frequency_min: float | None = None,
-                       frequency_max: float | None = None, points: int = 401,
+def frequency_response(array: SolarArray, *, damping_ratio: float = 0.001, frequency_min_hz: float | None = None,
+                       frequency_max_hz: float | None = None, points: int = 401,
                        tolerance: float = 1e-6) -> FrequencyResponse:
     """Elastic amplification theta_E / theta_0 at the tip and its maximum over x (Fig. 10).
 
@@ -492,8 +487,8 @@ def frequency_response(array: SolarArray, *, damping_ratio: float = 0.001, frequ
     array : SolarArray
     damping_ratio : float, optional
         Modal damping ratio zeta [-] in (0, 1); Fig. 10 uses 0.001.
-    frequency_min, frequency_max : float, optional
-        Excitation range [rad/s]; default 0.5 omega_1 to 3 omega_1 (omega_1: first torsional mode).
+    frequency_min_hz, frequency_max_hz : float, optional
+        Excitation range [Hz]; default 0.5 f_1 to 3 f_1 (f_1: first torsional mode).
     points : int, optional
         Uniform grid points (>= 2); refined points at every resonance are added.
     tolerance : float, optional
@@ -509,29 +504,34 @@ def frequency_response(array: SolarArray, *, damping_ratio: float = 0.001, frequ
     amplification within min(10 zeta omega_n, half the distance to the neighbouring modes) of
     omega_n; a maximum found on the edge of that window is not a peak and is not reported.
     """
-    damping_ratio = checks.damping_ratio(damping_ratio)
-    tolerance = _check_positive("tolerance", tolerance)
-    checks.integer(points, "points", 2, 100000)
-    first = first_torsional_frequency(array)
-    frequency_min = 0.5 * first if frequency_min is None else _check_positive("frequency_min", frequency_min, " rad/s")
-    frequency_max = 3.0 * first if frequency_max is None else _check_positive("frequency_max", frequency_max, " rad/s")
+    damping_ratio = check_parameter("damping_ratio", damping_ratio)
+    tolerance = _positive("tolerance", tolerance)
+    points = validation.integer(points, "points", 2, 100000)
+    first = 2.0 * math.pi * first_torsional_frequency_hz(array)
+    frequency_min = 0.5 * first if frequency_min_hz is None else 2.0 * math.pi * _positive(
+        "frequency_min_hz", frequency_min_hz, "Hz")
+    frequency_max = 3.0 * first if frequency_max_hz is None else 2.0 * math.pi * _positive(
+        "frequency_max_hz", frequency_max_hz, "Hz")
     if frequency_max <= frequency_min:
-        raise InputError(
-            f"frequency_max = {frequency_max:.6g} rad/s: must be > frequency_min = {frequency_min:.6g} rad/s"
-        )
+        raise InputError(f"frequency_max_hz = {frequency_max / (2 * math.pi):.6g} Hz: must be > frequency_min_hz = "
+                         f"{frequency_min / (2 * math.pi):.6g} Hz", field="frequency_max_hz",
+                         value=frequency_max / (2 * math.pi))
     grid = np.linspace(frequency_min, frequency_max, points)
     # Convergence is checked on the grid and next to every resonance, where the response peaks.
     provisional = torsional_modal_basis(array, below_hz=_initial_cutoff_hz(array, frequency_max))
     near = provisional.omegas[(provisional.omegas >= frequency_min) & (provisional.omegas <= frequency_max)]
     basis, change = converged_modal_basis(array, np.concatenate([grid, near]), damping_ratio, tolerance)
-    tip = lambda frequency: float(np.abs(basis.elastic_phasor(basis.length, frequency, damping_ratio)))
+
+    def tip(frequency: float) -> float:
+        return float(np.abs(basis.elastic_phasor(basis.length, frequency, damping_ratio)))
 
     peaks, extra = [], []
     omegas = basis.omegas
     for index, omega in enumerate(omegas):
         if not frequency_min <= omega <= frequency_max:
             continue
-        gaps = [omega - omegas[index - 1] if index > 0 else omega, omegas[index + 1] - omega if index + 1 < len(omegas) else omega]
+        gaps = [omega - omegas[index - 1] if index > 0 else omega,
+                omegas[index + 1] - omega if index + 1 < len(omegas) else omega]
         half_width = min(10.0 * damping_ratio * omega, 0.5 * min(gaps))
         low, high = max(omega - half_width, frequency_min), min(omega + half_width, frequency_max)
         found = minimize_scalar(lambda frequency: -tip(frequency), bounds=(low, high), method="bounded",
@@ -554,8 +554,9 @@ def frequency_response(array: SolarArray, *, damping_ratio: float = 0.001, frequ
     tips = np.abs(basis.elastic_phasor(basis.length, frequencies, damping_ratio))
     maxima = [_max_over_x(basis, frequency, damping_ratio) for frequency in frequencies]
     return FrequencyResponse(
+        array=array,
         damping_ratio=damping_ratio,
-        frequencies=frequencies,
+        frequencies_rad_s=frequencies,
         tip_amplification=tips,
         max_amplification=np.array([m[0] for m in maxima]),
         max_location=np.array([m[1] for m in maxima]),
@@ -563,5 +564,4 @@ def frequency_response(array: SolarArray, *, damping_ratio: float = 0.001, frequ
         modes_used=len(basis),
         series_change=change,
         length=basis.length,
-        case=array.to_dict(),
     )

@@ -1,6 +1,6 @@
 """Free vibration of the split-blanket array: flexural, torsional and blanket modes (Eqs. 14-20).
 
-Three families (Johnston & Thornton, "Vibration Modes"):
+Three families (Thornton, Chini & Gulik 1995, "Vibration Modes"):
 
 * flexural: truss bending with preload P, both blankets as one string, spreader-bar mass
   (Eqs. 15-16);
@@ -8,284 +8,196 @@ Three families (Johnston & Thornton, "Vibration Modes"):
   (Eqs. 17-18);
 * blanket: membrane modes with truss and spreader bar at rest (Eqs. 19-20).
 
-Roots of Eqs. (16) and (18) are found by :mod:`thermovib.structure.roots`: an exact eigenvalue
-count (Wittrick-Williams) isolates each one, and it is refined on the frequency equation with
-its denominators cleared. The cleared equations used here are
-
-    g_flex(omega) = sin(kL) [EI Phi'''(L) + P Phi'(L) + M_s omega^2 Phi(L)] - 2 b F_x k cos(kL) Phi(L)
-    g_tors(omega) = sin(kL) [GJ beta cos(beta L) - I_s omega^2 sin(beta L)] + F_I k cos(kL) sin(beta L)
-
-with k = sqrt(sigma_sb / F_x) omega (blanket), beta = sqrt(I_x / GJ) omega (truss torsion),
-F_I = (2/3) F_x [(b + a)^3 - a^3], and Phi = D_2 phi the flexural shape of Eq. (15a) multiplied
-by D_2 (which clears the D_1 / D_2 of Eq. 15a). The blanket force on the spreader bar is
-2 b F_x, as in Eq. (9a); Eq. (16) writes it as P, which equals 2 b F_x in equilibrium.
+The frequency equations and eigenvalue counts are those of :mod:`thermovib.structure.equations`,
+solved by the certified engine of :mod:`thermovib.structure.roots`, for one array (a batch of
+one) or for arrays of designs (:func:`flexural_roots`, :func:`torsional_roots`).
 """
+
 from __future__ import annotations
 
 import functools
 import math
 from dataclasses import dataclass, field
-from typing import Any, Literal
+from functools import cached_property
+from typing import Any
 
 import numpy as np
 
-from thermovib import checks
-from thermovib.config import SolarArray, Truss
+from thermovib import validation
+from thermovib.config import SolarArray
+from thermovib.designs import DesignBatch
 from thermovib.errors import InputError
-from thermovib.structure.roots import Eigenvalue, eigenvalues_below, first_eigenvalues
+from thermovib.plotting import modes as mode_plots
+from thermovib.results import Result, Table
+from thermovib.structure import equations
+from thermovib.structure import roots as root_engine
+from thermovib.structure.equations import (
+    BlanketParameters,
+    FlexuralParameters,
+    TorsionalParameters,
+    blanket_frequency,
+    blanket_pair_count,
+    flexural_blanket_amplitude,
+    flexural_count,
+    flexural_equation,
+    flexural_first_bound,
+    flexural_shape,
+    sincos,
+    torsional_blanket_amplitude,
+    torsional_count,
+    torsional_equation,
+    torsional_first_bound,
+)
 
-Family = Literal["flexural", "torsional", "blanket"]
+FLEXURAL = root_engine.EigenProblem("flexural", flexural_count, flexural_equation)
+"""The flexural family of Eqs. (15-16)."""
+TORSIONAL = root_engine.EigenProblem("torsional", torsional_count, torsional_equation)
+"""The torsional family of Eqs. (17-18)."""
 
-# First clamped-clamped beam eigenvalue (lambda L)^2 = 4.730040745^2 (Blevins, Table 8-1).
-_CLAMPED_CLAMPED_LAMBDA_SQUARED = 4.730040744862704**2
+MAX_MODES = 100_000
+"""Most modes of one family a single call returns (a larger request is refused, not attempted)."""
 
 
 # --------------------------------------------------------------------------------------------
-# Flexure: Eq. (15)
+# Arrays of designs
 # --------------------------------------------------------------------------------------------
 
-def beam_wavenumbers(truss: Truss, omega):
-    """delta and epsilon of Eq. (15d) [1/m]: the roots of EI r^4 + P r^2 - m_x omega^2 = 0.
+def flexural_roots(batch: DesignBatch, count: int) -> root_engine.Roots:
+    """The lowest ``count`` flexural frequencies of every design, certified, with a status per design."""
+    parameters = FlexuralParameters.of(batch)
+    return root_engine.lowest_eigenvalues(FLEXURAL, parameters, count, flexural_first_bound(parameters))
 
-    Uses the corrected Eq. (15d) of NOTES.md,
-    delta, epsilon = sqrt{ P/(2 EI) [ sqrt(1 + 4 m_x omega^2 EI / P^2) +- 1 ] },
-    written as delta^2 = (R + P)/(2 EI), epsilon^2 = 2 m_x omega^2 / (R + P) with
-    R = sqrt(P^2 + 4 m_x omega^2 EI), which is free of cancellation and valid for P = 0.
+
+def torsional_roots(batch: DesignBatch, count: int) -> root_engine.Roots:
+    """The lowest ``count`` torsional frequencies of every design, certified, with a status per design."""
+    parameters = TorsionalParameters.of(batch)
+    return root_engine.lowest_eigenvalues(TORSIONAL, parameters, count, torsional_first_bound(parameters))
+
+
+def flexural_frequencies_hz(batch: DesignBatch, count: int = 1) -> np.ndarray:
+    """The first ``count`` flexural natural frequencies of every design [Hz], shape (size, count).
+
+    Raises
+    ------
+    ConvergenceError
+        If a design's roots cannot be certified (:func:`flexural_roots` gives a status per
+        design instead).
+
+    Examples
+    --------
+    >>> from thermovib import load_case
+    >>> batch = DesignBatch.from_case(load_case("ssf"), {"truss.length": [32.92, 40.0]})
+    >>> np.round(flexural_frequencies_hz(batch, 2), 4)
+    array([[0.1152, 0.2215],
+           [0.0918, 0.1723]])
     """
-    omega = np.asarray(omega, dtype=float)
-    load, stiffness, mass = truss.axial_load, truss.flexural_stiffness, truss.mass_per_length
-    discriminant = np.sqrt(load * load + 4.0 * mass * omega * omega * stiffness)
-    delta = np.sqrt((discriminant + load) / (2.0 * stiffness))
-    epsilon = np.sqrt(2.0 * mass * omega * omega / (discriminant + load))
-    return delta, epsilon
+    count = validation.integer(count, "count", 1, MAX_MODES)
+    found = flexural_roots(batch, count)
+    found.raise_failures("flexural")
+    return found.omega_rad_s / (2.0 * math.pi)
 
 
-def _sinhc(epsilon, x):
-    """sinh(epsilon x) / epsilon, equal to x in the limit epsilon -> 0."""
-    product = epsilon * x
-    safe = np.where(np.abs(product) > 1e-8, epsilon, 1.0)
-    return np.where(np.abs(product) > 1e-8, np.sinh(product) / safe, x * (1.0 + product * product / 6.0))
+def torsional_frequencies_hz(batch: DesignBatch, count: int = 1) -> np.ndarray:
+    """The first ``count`` torsional natural frequencies of every design [Hz] (see :func:`flexural_frequencies_hz`)."""
+    count = validation.integer(count, "count", 1, MAX_MODES)
+    found = torsional_roots(batch, count)
+    found.raise_failures("torsional")
+    return found.omega_rad_s / (2.0 * math.pi)
 
 
-def _beam_basis(delta, epsilon, x):
-    """Basis [sin dx, cos dx, sinh(ex)/e, cosh ex] and derivatives 0..3, shape (4 orders, 4 functions, ...)."""
-    delta, epsilon, x = np.broadcast_arrays(delta, epsilon, x)
-    sin, cos = np.sin(delta * x), np.cos(delta * x)
-    sinh_e, cosh = _sinhc(epsilon, x), np.cosh(epsilon * x)
-    e2 = epsilon * epsilon
-    return np.array(
-        [
-            [sin, cos, sinh_e, cosh],
-            [delta * cos, -delta * sin, cosh, e2 * sinh_e],
-            [-delta**2 * sin, -delta**2 * cos, e2 * sinh_e, e2 * cosh],
-            [-delta**3 * cos, delta**3 * sin, e2 * cosh, e2 * e2 * sinh_e],
-        ]
-    )
+# --------------------------------------------------------------------------------------------
+# One array
+# --------------------------------------------------------------------------------------------
+
+def flexural_frequency_function(array: SolarArray, omega) -> np.ndarray:
+    """Eq. (16) with denominators cleared, for one array at circular frequencies ``omega`` [rad/s]."""
+    return flexural_equation(FlexuralParameters.of_array(array), np.asarray(omega, dtype=float))
 
 
-def _flexural_shape(truss: Truss, omega, x):
-    """Phi = D2 * phi (Eq. 15a) and its derivatives 0..3 at x, shape (4 orders, ...).
-
-    D1 sin(dx) - D2 cos(dx) - D1 (d/e) sinh(ex) + D2 cosh(ex) written with the identity
-    sinh(eL) cosh(ex) - cosh(eL) sinh(ex) = sinh(e(L - x)) as
-    D1 sin(dx) - D2 cos(dx) - d^3 cos(dL) sinh(ex)/e + d^2 sin(dL) cosh(ex) + d e^2 sinh(e(L-x))/e:
-    the printed form cancels terms of size cosh(eL) (e^23 for a slender truss's eighth mode),
-    which put the roots of Eq. (16) off by ~1e-7; this form has no such cancellation.
-    """
-    delta, epsilon = beam_wavenumbers(truss, omega)
-    length = truss.length
-    delta, epsilon, x = np.broadcast_arrays(delta, epsilon, np.asarray(x, dtype=float))
-    d1 = delta**2 * np.cos(delta * length) + epsilon**2 * np.cosh(epsilon * length)  # Eq. (15c)
-    d2 = delta**2 * np.sin(delta * length) + delta * epsilon**2 * _sinhc(epsilon, length)
-    sin, cos = np.sin(delta * x), np.cos(delta * x)
-    trig, trig_slope = d1 * sin - d2 * cos, delta * (d1 * cos + d2 * sin)
-    along, cosh = _sinhc(epsilon, x), np.cosh(epsilon * x)
-    back, cosh_back = _sinhc(epsilon, length - x), np.cosh(epsilon * (length - x))
-    near = -delta**3 * np.cos(delta * length)  # coefficient of sinh(ex)/e
-    far = delta**2 * np.sin(delta * length)  # coefficient of cosh(ex)
-    tail = delta * epsilon**2  # coefficient of sinh(e(L-x))/e
-    e2 = epsilon * epsilon
-    return np.array([
-        trig + near * along + far * cosh + tail * back,
-        trig_slope + near * cosh + far * e2 * along - tail * cosh_back,
-        -delta**2 * trig + e2 * (near * along + far * cosh + tail * back),
-        -delta**2 * trig_slope + e2 * (near * cosh + far * e2 * along - tail * cosh_back),
-    ])
-
-
-def flexural_frequency_function(array: SolarArray, omega):
-    """Eq. (16) with denominators cleared: zero exactly at the flexural natural frequencies.
-
-    Parameters
-    ----------
-    array : SolarArray
-    omega : array_like
-        Circular frequency [rad/s], > 0.
-
-    Returns
-    -------
-    numpy.ndarray
-        g_flex(omega) [N m^-2 scale; only its zeros matter]; entire in omega (no poles).
-    """
-    truss, blanket = array.truss, array.blanket
-    omega = np.asarray(omega, dtype=float)
-    shape, slope, _, third = _flexural_shape(truss, omega, truss.length)
-    wavenumber = blanket.wave_slowness * omega
-    kl = wavenumber * truss.length
-    return (
-        np.sin(kl) * (truss.flexural_stiffness * third + truss.axial_load * slope
-                      + array.spreader_bar.mass * omega**2 * shape)
-        - blanket.total_tension * wavenumber * np.cos(kl) * shape
-    )
-
-
-def _beam_element_stiffness(truss: Truss, omega: float, length: float) -> np.ndarray:
-    """Exact dynamic stiffness (4x4) of a beam element with preload P, DOFs [w0, w0', w1, w1'].
-
-    It is the Hessian of (1/2) integral (EI w''^2 - P w'^2 - m_x omega^2 w^2) dx over the exact
-    solutions of Eq. (5) (no thermal moment) with the given end values.
-    """
-    delta, epsilon = beam_wavenumbers(truss, omega)
-    start, end = _beam_basis(delta, epsilon, 0.0), _beam_basis(delta, epsilon, length)
-    stiffness, load = truss.flexural_stiffness, truss.axial_load
-    displacements = np.array([start[0], start[1], end[0], end[1]])
-    forces = np.array(
-        [
-            stiffness * start[3] + load * start[1],
-            -stiffness * start[2],
-            -(stiffness * end[3] + load * end[1]),
-            stiffness * end[2],
-        ]
-    )
-    matrix = np.linalg.solve(displacements.T, forces.T).T
-    return 0.5 * (matrix + matrix.T)
-
-
-def _elements_needed(truss: Truss, omega: float) -> int:
-    """Number of beam elements such that no element has a clamped-clamped mode below omega.
-
-    Uses the rigorous lower bound omega_cc^2(P) >= omega_cc^2(0) (1 - P / P_cc): the fundamental
-    omega^2 of a clamped-clamped element is a minimum of Rayleigh quotients affine in P, hence
-    concave in P, and it vanishes at the clamped-clamped buckling load P_cc = 4 pi^2 EI / l^2.
-    """
-    count = 1
-    while True:
-        length = truss.length / count
-        bound_squared = (_CLAMPED_CLAMPED_LAMBDA_SQUARED / length**2) ** 2 * (
-            truss.flexural_stiffness / truss.mass_per_length
-        ) * (1.0 - truss.axial_load * length**2 / (4.0 * math.pi**2 * truss.flexural_stiffness))
-        if omega * omega < 0.8 * bound_squared:
-            return count
-        count += 1
-
-
-def _string_fixed_count(kl: float) -> int:
-    """Fixed-fixed string natural frequencies below omega: the n >= 1 with n pi < k L."""
-    nearest = round(kl / math.pi)
-    if nearest >= 1 and abs(kl / math.pi - nearest) < 1e-9:
-        # On a pole to rounding: take the side that tan(kL), hence the cot term of s{K}, sees.
-        return nearest if math.tan(kl) > 0.0 else nearest - 1
-    return max(math.ceil(kl / math.pi) - 1, 0)
+def torsional_frequency_function(array: SolarArray, omega) -> np.ndarray:
+    """Eq. (18) with denominators cleared, for one array at circular frequencies ``omega`` [rad/s]."""
+    return torsional_equation(TorsionalParameters.of_array(array), np.asarray(omega, dtype=float))
 
 
 def flexural_eigenvalue_count(array: SolarArray, omega: float) -> int:
-    """Number of flexural natural frequencies strictly below ``omega`` (Wittrick-Williams).
-
-    J = J0 + s{K}: J0 counts the fixed-fixed blanket-string frequencies below omega (the truss
-    elements are short enough to have none), and s{K} is the number of negative eigenvalues of
-    the assembled exact dynamic stiffness of truss elements, blanket string and spreader bar.
-    """
-    if omega <= 0:
+    """Number of flexural natural frequencies strictly below ``omega`` [rad/s] (Wittrick-Williams)."""
+    if not omega > 0:
         return 0
-    truss, blanket = array.truss, array.blanket
-    count = _elements_needed(truss, omega)
-    element = _beam_element_stiffness(truss, omega, truss.length / count)
-    size = 2 * count
-    assembled = np.zeros((size + 2, size + 2))
-    for index in range(count):
-        window = slice(2 * index, 2 * index + 4)
-        assembled[window, window] += element
-    assembled = assembled[2:, 2:]  # clamped base, Eq. (11a)
-    kl = blanket.wave_slowness * omega * truss.length
-    wavenumber = blanket.wave_slowness * omega
-    # Both blankets as one string of tension 2 b F_x (y-independent flexural motion), Eq. (9a).
-    tip_term = blanket.total_tension * wavenumber / math.tan(kl) - array.spreader_bar.mass * omega**2
-    # The cot term is unbounded near the string poles; added to the matrix it would swamp the
-    # other eigenvalues in rounding (eigvalsh is accurate to eps ||K||). Count instead with the
-    # Schur complement on the tip displacement (Sylvester's law of inertia):
-    # s{K} = s{K_r} + [tip stiffness - c^T K_r^-1 c < 0], K_r the truss with its tip held.
-    held = np.delete(np.delete(assembled, -2, axis=0), -2, axis=1)
-    coupling = np.delete(assembled[:, -2], -2)
-    schur = assembled[-2, -2] + tip_term - coupling @ np.linalg.solve(held, coupling)
-    negative = int(np.sum(np.linalg.eigvalsh(held) < 0.0)) + int(schur < 0.0)
-    return _string_fixed_count(kl) + negative
-
-
-# --------------------------------------------------------------------------------------------
-# Torsion: Eqs. (17)-(18)
-# --------------------------------------------------------------------------------------------
-
-def torsional_frequency_function(array: SolarArray, omega):
-    """Eq. (18) with denominators cleared (multiplied by sin kL): zero at the torsional frequencies."""
-    truss, blanket = array.truss, array.blanket
-    omega = np.asarray(omega, dtype=float)
-    beta_l = math.sqrt(truss.torsional_inertia_per_length / truss.torsional_stiffness) * omega * truss.length
-    wavenumber = blanket.wave_slowness * omega
-    kl = wavenumber * truss.length
-    return np.sin(kl) * (
-        truss.torsional_stiffness * beta_l / truss.length * np.cos(beta_l)
-        - array.spreader_bar.inertia * omega**2 * np.sin(beta_l)
-    ) + blanket.torsional_tension * wavenumber * np.cos(kl) * np.sin(beta_l)
+    return int(flexural_count(FlexuralParameters.of_array(array), np.array([float(omega)]))[0])
 
 
 def torsional_eigenvalue_count(array: SolarArray, omega: float) -> int:
-    """Number of torsional natural frequencies strictly below ``omega`` (Wittrick-Williams).
-
-    Members: the truss as a torsion rod and the blanket pair as a rotational string, both fixed
-    at the base and joined at the spreader bar; J0 counts their fixed-fixed frequencies and s{K}
-    the sign of the tip dynamic stiffness GJ beta cot(beta L) + F_I k cot(k L) - I_s omega^2.
-    """
-    if omega <= 0:
+    """Number of torsional natural frequencies strictly below ``omega`` [rad/s] (Wittrick-Williams)."""
+    if not omega > 0:
         return 0
-    truss, blanket = array.truss, array.blanket
-    beta = math.sqrt(truss.torsional_inertia_per_length / truss.torsional_stiffness) * omega
-    wavenumber = blanket.wave_slowness * omega
-    tip = (
-        truss.torsional_stiffness * beta / math.tan(beta * truss.length)
-        + blanket.torsional_tension * wavenumber / math.tan(wavenumber * truss.length)
-        - array.spreader_bar.inertia * omega**2
-    )
-    return _string_fixed_count(beta * truss.length) + _string_fixed_count(wavenumber * truss.length) + int(tip < 0)
+    return int(torsional_count(TorsionalParameters.of_array(array), np.array([float(omega)]))[0])
 
 
-_FAMILY_EQUATIONS = {
-    "flexural": (flexural_eigenvalue_count, flexural_frequency_function),
-    "torsional": (torsional_eigenvalue_count, torsional_frequency_function),
-}
+def beam_wavenumbers(array: SolarArray, omega):
+    """delta and epsilon of Eq. (15d) [1/m] for one array (see :func:`~thermovib.structure.equations.beam_wavenumbers`)."""
+    delta, epsilon2 = equations.beam_wavenumbers(FlexuralParameters.of_array(array), np.asarray(omega, dtype=float))
+    return delta, np.sqrt(epsilon2)
 
 
-# --------------------------------------------------------------------------------------------
-# Mode objects
-# --------------------------------------------------------------------------------------------
+def _check_selection(count: int | None, below_hz: float | None) -> None:
+    if (count is None) == (below_hz is None):
+        raise InputError("give exactly one of count (the first N modes) and below_hz (all modes below f_max)")
+    if count is not None:
+        validation.integer(count, "count", 1, MAX_MODES)
+    if below_hz is not None and not (isinstance(below_hz, (int, float)) and not isinstance(below_hz, bool)
+                                     and math.isfinite(below_hz) and below_hz > 0):
+        raise InputError(f"below_hz = {below_hz!r}: must be a finite frequency > 0 Hz", field="below_hz",
+                         value=below_hz)
+
+
+@functools.lru_cache(maxsize=256)
+def _certified(array: SolarArray, family: str, count: int | None, below_hz: float | None):
+    """(omegas, multiplicities) of a family; cached, since the arrays are immutable and hashable."""
+    batch = DesignBatch.from_array(array)
+    if family == "flexural":
+        problem: root_engine.EigenProblem = FLEXURAL
+        parameters: Any = FlexuralParameters.of(batch)
+        guess = flexural_first_bound(parameters)
+    else:
+        problem, parameters = TORSIONAL, TorsionalParameters.of(batch)
+        guess = torsional_first_bound(parameters)
+    if count is not None:
+        found = root_engine.lowest_eigenvalues(problem, parameters, count, guess)
+    else:
+        found = root_engine.eigenvalues_below(problem, parameters, np.array([2.0 * math.pi * below_hz]))
+        if found.number[0] > MAX_MODES:
+            raise InputError(f"below_hz = {below_hz:.6g} Hz: {int(found.number[0])} {family} modes lie below it, "
+                             f"more than {MAX_MODES}; lower it", field="below_hz", value=below_hz)
+    found.raise_failures(family)
+    number = int(found.number[0])
+    return tuple(found.omega_rad_s[0, :number]), tuple(int(m) for m in found.multiplicity[0, :number])
+
 
 @dataclass(frozen=True)
 class _TrussMode:
     """What flexural and torsional modes share: the array, omega, order and multiplicity."""
 
     array: SolarArray = field(repr=False)
-    omega: float
+    omega_rad_s: float
     index: int
     multiplicity: int = 1
 
     @property
     def frequency_hz(self) -> float:
         """Natural frequency f = omega / 2 pi [Hz]."""
-        return self.omega / (2.0 * math.pi)
+        return self.omega_rad_s / (2.0 * math.pi)
 
     def to_dict(self) -> dict[str, Any]:
-        return {"family": self.family, "index": self.index, "frequency_hz": self.frequency_hz,
-                "period_s": 1.0 / self.frequency_hz, "omega_rad_s": self.omega,
+        return {"family": self.family, "index": self.index, "frequency_hz": self.frequency_hz,  # type: ignore[attr-defined]
+                "period_s": 1.0 / self.frequency_hz, "omega_rad_s": self.omega_rad_s,
                 "multiplicity": self.multiplicity}
+
+
+def _derivative(value: Any, allowed: int) -> int:
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or not 0 <= value <= allowed:
+        raise InputError(f"derivative = {value}: must be {', '.join(str(k) for k in range(allowed))} or {allowed}",
+                         field="derivative", value=value)
+    return int(value)
 
 
 @dataclass(frozen=True)
@@ -294,7 +206,7 @@ class FlexuralMode(_TrussMode):
 
     Attributes
     ----------
-    omega : float
+    omega_rad_s : float
         Natural circular frequency [rad/s].
     index : int
         1-based order within the family.
@@ -304,29 +216,44 @@ class FlexuralMode(_TrussMode):
 
     family: str = "flexural"
 
+    @cached_property
+    def _parameters(self) -> FlexuralParameters:
+        return FlexuralParameters.of_array(self.array)
+
+    @cached_property
+    def _tip(self) -> tuple[float, float, float]:
+        shape, slope, _, third = (float(v[0]) for v in flexural_shape(self._parameters, self.omega_rad_s))
+        return shape, slope / shape, third / shape
+
     def truss_shape(self, x, derivative: int = 0) -> np.ndarray:
         """phi^(derivative)(x) of Eq. (15a), normalised to phi(L) = 1 [m^-derivative]."""
-        if derivative not in (0, 1, 2, 3):
-            raise InputError(f"derivative = {derivative}: must be 0, 1, 2 or 3")
-        truss = self.array.truss
-        tip = float(_flexural_shape(truss, self.omega, truss.length)[0])
-        return _flexural_shape(truss, self.omega, x)[derivative] / tip
+        derivative = _derivative(derivative, 3)
+        values = flexural_shape(self._parameters, self.omega_rad_s, np.asarray(x, dtype=float))[derivative]
+        return np.asarray(values / self._tip[0]).reshape(np.shape(x))
+
+    @cached_property
+    def blanket_amplitude(self) -> float:
+        """c in psi(x) = c sin(kx) (Eq. 15b with phi(L) = 1)."""
+        _, slope, third = self._tip
+        return float(flexural_blanket_amplitude(self._parameters, self.omega_rad_s, 1.0, slope, third)[0])
 
     def blanket_shape(self, x, derivative: int = 0) -> np.ndarray:
         """psi^(derivative)(x) of Eq. (15b) with phi(L) = 1."""
-        if derivative not in (0, 1, 2):
-            raise InputError(f"derivative = {derivative}: must be 0, 1 or 2")
-        wavenumber = self.array.blanket.wave_slowness * self.omega
-        x = np.asarray(x, dtype=float)
-        base = [np.sin(wavenumber * x), wavenumber * np.cos(wavenumber * x), -wavenumber**2 * np.sin(wavenumber * x)]
-        return base[derivative] / math.sin(wavenumber * self.array.truss.length)
+        derivative = _derivative(derivative, 2)
+        wavenumber = self.array.blanket.wave_slowness * self.omega_rad_s
+        return self.blanket_amplitude * _sine_derivative(wavenumber, np.asarray(x, dtype=float), derivative)
+
+
+def _sine_derivative(wavenumber: float, x: np.ndarray, derivative: int) -> np.ndarray:
+    sin, cos = sincos(wavenumber * x)
+    return [sin, wavenumber * cos, -wavenumber**2 * sin, -wavenumber**3 * cos][derivative]
+
 
 @dataclass(frozen=True)
 class TorsionalMode(_TrussMode):
     """A torsional mode (Eq. 17): truss twist Gamma(x) = sin(beta x), blanket Lambda(x).
 
-    Normalisation as printed in Eq. (17): Gamma(x) = sin(sqrt(I_x/GJ) omega x) (with the omega
-    that NOTES.md restores), Lambda(L) = Gamma(L).
+    Normalisation as printed in Eq. (17): Gamma(x) = sin(sqrt(I_x/GJ) omega x), Lambda(L) = Gamma(L).
     """
 
     family: str = "torsional"
@@ -335,28 +262,29 @@ class TorsionalMode(_TrussMode):
     def truss_wavenumber(self) -> float:
         """beta = sqrt(I_x / GJ) omega [1/m]."""
         truss = self.array.truss
-        return math.sqrt(truss.torsional_inertia_per_length / truss.torsional_stiffness) * self.omega
+        return math.sqrt(truss.torsional_inertia_per_length / truss.torsional_stiffness) * self.omega_rad_s
 
     @property
     def blanket_wavenumber(self) -> float:
         """k = sqrt(sigma_sb / F_x) omega [1/m]."""
-        return self.array.blanket.wave_slowness * self.omega
+        return self.array.blanket.wave_slowness * self.omega_rad_s
+
+    @cached_property
+    def blanket_amplitude(self) -> float:
+        """c in Lambda(x) = c sin(kx) (Eq. 17b; its limit where the mode sits on a blanket pole)."""
+        parameters = TorsionalParameters.of_array(self.array)
+        return float(torsional_blanket_amplitude(parameters, self.omega_rad_s)[0])
 
     def truss_shape(self, x, derivative: int = 0) -> np.ndarray:
         """Gamma^(derivative)(x) of Eq. (17a) [rad m^-derivative]."""
-        if derivative not in (0, 1, 2):
-            raise InputError(f"derivative = {derivative}: must be 0, 1 or 2")
-        beta, x = self.truss_wavenumber, np.asarray(x, dtype=float)
-        return [np.sin(beta * x), beta * np.cos(beta * x), -beta**2 * np.sin(beta * x)][derivative]
+        derivative = _derivative(derivative, 2)
+        return _sine_derivative(self.truss_wavenumber, np.asarray(x, dtype=float), derivative)
 
     def blanket_shape(self, x, derivative: int = 0) -> np.ndarray:
         """Lambda^(derivative)(x) of Eq. (17b) [rad m^-derivative]."""
-        if derivative not in (0, 1, 2):
-            raise InputError(f"derivative = {derivative}: must be 0, 1 or 2")
-        k, x = self.blanket_wavenumber, np.asarray(x, dtype=float)
-        length = self.array.truss.length
-        scale = math.sin(self.truss_wavenumber * length) / math.sin(k * length)
-        return scale * [np.sin(k * x), k * np.cos(k * x), -k**2 * np.sin(k * x)][derivative]
+        derivative = _derivative(derivative, 2)
+        return self.blanket_amplitude * _sine_derivative(self.blanket_wavenumber, np.asarray(x, dtype=float),
+                                                         derivative)
 
 
 @dataclass(frozen=True)
@@ -373,7 +301,7 @@ class BlanketMode:
     """
 
     array: SolarArray = field(repr=False)
-    omega: float
+    omega_rad_s: float
     index: int
     axial_order: int
     transverse_order: int
@@ -382,7 +310,7 @@ class BlanketMode:
 
     @property
     def frequency_hz(self) -> float:
-        return self.omega / (2.0 * math.pi)
+        return self.omega_rad_s / (2.0 * math.pi)
 
     def shape(self, x, y) -> np.ndarray:
         """Blanket deflection shape on the y > 0 blanket (Eq. 19), for y in [a, a + b]."""
@@ -396,72 +324,17 @@ class BlanketMode:
 
     def to_dict(self) -> dict[str, Any]:
         return {"family": self.family, "index": self.index, "frequency_hz": self.frequency_hz,
-                "period_s": 1.0 / self.frequency_hz, "omega_rad_s": self.omega,
+                "period_s": 1.0 / self.frequency_hz, "omega_rad_s": self.omega_rad_s,
                 "m": self.axial_order, "n": self.transverse_order, "multiplicity": self.multiplicity}
 
 
-def blanket_frequency(array: SolarArray, axial_order, transverse_order):
-    """omega_mn of Eq. (20) [rad/s]."""
-    blanket, length = array.blanket, array.truss.length
-    m = np.asarray(axial_order, dtype=float)
-    n = np.asarray(transverse_order, dtype=float)
-    return math.pi * np.sqrt(
-        m**2 * blanket.tension_x / (length**2 * blanket.mass_per_area)
-        + n**2 * blanket.tension_y / (blanket.width**2 * blanket.mass_per_area)
-    )
+def _expand(family: str, array: SolarArray, omegas, multiplicities) -> tuple:
+    kind = FlexuralMode if family == "flexural" else TorsionalMode
+    return tuple(kind(array, float(omega), index, int(multiplicity))
+                 for index, (omega, multiplicity) in enumerate(zip(omegas, multiplicities), start=1))
 
 
-def _blanket_multiplicity(transverse_order: int) -> int:
-    return 1 if transverse_order % 2 == 1 else 2
-
-
-# --------------------------------------------------------------------------------------------
-# Public API
-# --------------------------------------------------------------------------------------------
-
-def _check_selection(count: int | None, below_hz: float | None) -> None:
-    if (count is None) == (below_hz is None):
-        raise InputError("give exactly one of count (the first N modes) and below_hz (all modes below f_max)")
-    if count is not None:
-        checks.integer(count, "count", 1)
-    if below_hz is not None and not (isinstance(below_hz, (int, float)) and math.isfinite(below_hz) and below_hz > 0):
-        raise InputError(f"below_hz = {below_hz!r}: must be a finite frequency > 0 Hz")
-
-
-def _guess(array: SolarArray) -> float:
-    """A frequency near the first mode [rad/s] to start the search from."""
-    return math.pi / array.truss.length * min(
-        math.sqrt(array.blanket.tension_x / array.blanket.mass_per_area),
-        math.sqrt(array.truss.torsional_stiffness / array.truss.torsional_inertia_per_length),
-    )
-
-
-@functools.lru_cache(maxsize=256)
-def _certified_cached(array: SolarArray, family: str, count: int | None, below_hz: float | None) -> tuple[Eigenvalue, ...]:
-    count_fn, characteristic = _FAMILY_EQUATIONS[family]
-    count_at = lambda omega: count_fn(array, omega)
-    equation = lambda omega: float(characteristic(array, omega))
-    if count is not None:
-        return tuple(first_eigenvalues(count_at, equation, count, _guess(array)))
-    return tuple(eigenvalues_below(count_at, equation, 2.0 * math.pi * below_hz))
-
-
-def _certified(array, family: str, count, below_hz) -> list[Eigenvalue]:
-    """Certified eigenvalues of a family; cached, since the arrays are immutable and hashable."""
-    return list(_certified_cached(array, family, count, below_hz))
-
-
-def _expand(roots: list[Eigenvalue], limit: int | None):
-    index = 0
-    for root in roots:
-        for _ in range(root.multiplicity):
-            index += 1
-            if limit is not None and index > limit:
-                return
-            yield index, root
-
-
-def flexural_modes(array: SolarArray, *, count: int | None = None, below_hz: float | None = None) -> "ModeSet":
+def flexural_modes(array: SolarArray, *, count: int | None = None, below_hz: float | None = None) -> ModeSet:
     """Flexural modes of the array (Eqs. 15-16): the first ``count``, or all below ``below_hz``.
 
     Parameters
@@ -488,73 +361,100 @@ def flexural_modes(array: SolarArray, *, count: int | None = None, below_hz: flo
     0.115
     """
     _check_selection(count, below_hz)
-    roots = _certified(array, "flexural", count, below_hz)
-    modes = [FlexuralMode(array, root.omega, index, root.multiplicity) for index, root in _expand(roots, count)]
-    return ModeSet("flexural", tuple(modes), array.to_dict())
+    omegas, multiplicities = _certified(array, "flexural", count, below_hz)
+    return ModeSet(array, "flexural", _expand("flexural", array, omegas, multiplicities))
 
 
-def torsional_modes(array: SolarArray, *, count: int | None = None, below_hz: float | None = None) -> "ModeSet":
+def torsional_modes(array: SolarArray, *, count: int | None = None, below_hz: float | None = None) -> ModeSet:
     """Torsional modes of the array (Eqs. 17-18): the first ``count``, or all below ``below_hz``.
 
     See :func:`flexural_modes` for the parameters and guarantees.
     """
     _check_selection(count, below_hz)
-    roots = _certified(array, "torsional", count, below_hz)
-    modes = [TorsionalMode(array, root.omega, index, root.multiplicity) for index, root in _expand(roots, count)]
-    return ModeSet("torsional", tuple(modes), array.to_dict())
+    omegas, multiplicities = _certified(array, "torsional", count, below_hz)
+    return ModeSet(array, "torsional", _expand("torsional", array, omegas, multiplicities))
 
 
-def blanket_modes(array: SolarArray, *, count: int | None = None, below_hz: float | None = None) -> "ModeSet":
+def _blanket_multiplicity(transverse_order: np.ndarray) -> np.ndarray:
+    return np.where(transverse_order % 2 == 1, 1, 2)
+
+
+def _blanket_pairs(parameters: BlanketParameters, omega_max: float, limit: int):
+    """Every (m, n) with omega_mn <= omega_max, at most ``limit`` values of n per m, by (omega, m, n)."""
+    axial, transverse = float(parameters.axial[0]), float(parameters.transverse[0])
+    squared = omega_max * omega_max
+    highest = min(int(math.floor(math.sqrt(squared / axial))), limit)
+    m = np.arange(1, highest + 1)
+    room = np.maximum(squared - m * m * axial, 0.0)
+    per_m = np.minimum(np.floor(np.sqrt(room / transverse)) + 1, limit).astype(np.int64)
+    axial_orders = np.repeat(m, per_m)
+    starts = np.repeat(np.cumsum(per_m) - per_m, per_m)
+    transverse_orders = np.arange(axial_orders.size) - starts
+    omegas = blanket_frequency(parameters, axial_orders, transverse_orders)
+    order = np.lexsort((transverse_orders, axial_orders, omegas))
+    return omegas[order], axial_orders[order], transverse_orders[order]
+
+
+def blanket_modes(array: SolarArray, *, count: int | None = None, below_hz: float | None = None) -> ModeSet:
     """Solar-blanket membrane modes (Eq. 20), each (m, n) once with its multiplicity.
 
     ``count`` selects the lowest ``count`` distinct (m, n) pairs; ``below_hz`` every pair with
-    f_mn < below_hz.
+    f_mn < below_hz (at most :data:`MAX_MODES` of them).
+
+    Notes
+    -----
+    The pairs below a frequency are counted exactly, n < sqrt((omega^2 - m^2 a) / c) for each m
+    (a, c the axial and transverse terms of Eq. 20), so the search for the ``count`` lowest
+    enumerates at most about four times that many pairs, whatever the tensions.
     """
     _check_selection(count, below_hz)
-    blanket, length = array.blanket, array.truss.length
-    axial = math.pi / length * math.sqrt(blanket.tension_x / blanket.mass_per_area)
-    transverse = math.pi / blanket.width * math.sqrt(blanket.tension_y / blanket.mass_per_area)
+    parameters = BlanketParameters.of_array(array)
+    lowest = float(np.sqrt(parameters.axial[0]))  # (1, 0)
     if below_hz is not None:
         omega_max = 2.0 * math.pi * below_hz
+        total = blanket_pair_count(parameters, omega_max)
+        if total > MAX_MODES:
+            raise InputError(f"below_hz = {below_hz:.6g} Hz: {total:.3g} blanket (m, n) pairs lie below it, more "
+                             f"than {MAX_MODES}; lower it", field="below_hz", value=below_hz)
+        omegas, axial_orders, transverse_orders = _blanket_pairs(parameters, omega_max, MAX_MODES)
+        keep = omegas < omega_max
     else:
-        # Enough pairs: the count-th lowest omega is at most max(count * axial, axial + count * transverse).
-        omega_max = max(count * axial, axial + count * transverse) * (1 + 1e-12)
-    pairs = []
-    for m in range(1, int(omega_max / axial) + 2):
-        for n in range(0, int(omega_max / transverse) + 2):
-            omega = float(blanket_frequency(array, m, n))
-            if omega > omega_max:
-                break
-            pairs.append((omega, m, n))
-    pairs.sort()
-    if below_hz is not None:
-        pairs = [p for p in pairs if p[0] < omega_max]
-    else:
-        pairs = pairs[:count]
-    modes = tuple(
-        BlanketMode(array, omega, index, m, n, _blanket_multiplicity(n))
-        for index, (omega, m, n) in enumerate(pairs, start=1)
-    )
-    return ModeSet("blanket", modes, array.to_dict())
+        assert count is not None
+        omega_max = lowest
+        while blanket_pair_count(parameters, omega_max * (1 + 1e-12)) < count:
+            omega_max *= 2.0
+        omegas, axial_orders, transverse_orders = _blanket_pairs(parameters, omega_max * (1 + 1e-12), count)
+        keep = np.arange(omegas.size) < count
+    multiplicities = _blanket_multiplicity(transverse_orders[keep])
+    modes = tuple(BlanketMode(array, float(omega), index, int(m), int(n), int(k))
+                  for index, (omega, m, n, k) in enumerate(zip(omegas[keep], axial_orders[keep],
+                                                               transverse_orders[keep], multiplicities), start=1))
+    return ModeSet(array, "blanket", modes)
+
+
+def blanket_frequency_hz(array: SolarArray, axial_order, transverse_order) -> np.ndarray:
+    """f_mn of Eq. (20) [Hz] for one array."""
+    parameters = BlanketParameters.of_array(array)
+    single = BlanketParameters(parameters.axial[0], parameters.transverse[0])
+    return blanket_frequency(single, axial_order, transverse_order) / (2.0 * math.pi)
 
 
 @dataclass(frozen=True)
-class ModeSet:
+class ModeSet(Result):
     """Modes of one family, in increasing frequency.
 
     Attributes
     ----------
+    array : SolarArray
     family : str
         "flexural", "torsional" or "blanket".
     modes : tuple
         The mode objects.
-    case : dict
-        The full case they came from.
     """
 
+    array: SolarArray = field(repr=False)
     family: str
     modes: tuple
-    case: dict[str, Any] = field(repr=False, default_factory=dict)
 
     def __len__(self) -> int:
         return len(self.modes)
@@ -570,48 +470,81 @@ class ModeSet:
         """Natural frequencies [Hz]."""
         return np.array([mode.frequency_hz for mode in self.modes])
 
-    def to_dict(self) -> dict[str, Any]:
-        from thermovib.results import provenance
+    def summary(self) -> dict[str, Any]:
+        return {"family": self.family, "count": len(self.modes)}
 
-        return {"family": self.family, "modes": [mode.to_dict() for mode in self.modes], **provenance(self.case)}
+    def details(self) -> dict[str, Any]:
+        return {"modes": [mode.to_dict() for mode in self.modes]}
 
-    def plot(self, axes=None):
-        """Mode shapes along the array (Figs. 7-9); returns the matplotlib Figure."""
-        from thermovib.plotting.modes import plot_mode_set
+    def to_table(self) -> Table:
+        return _mode_table(self.modes)
 
-        return plot_mode_set(self, axes=axes)
+    def shape_table(self, points: int = 201) -> Table:
+        """Truss and blanket shapes of every mode along the truss (flexural and torsional families)."""
+        length = self.array.truss.length
+        x = np.linspace(0.0, length, points)
+        columns = [("x_over_l", "", "position along the truss x/L")]
+        data: list[Any] = [x / length]
+        for mode in self.modes:
+            columns += [(f"mode{mode.index}_truss", "", f"{self.family} mode {mode.index}: truss shape"),
+                        (f"mode{mode.index}_blanket", "", f"{self.family} mode {mode.index}: blanket shape")]
+            data += [mode.truss_shape(x), mode.blanket_shape(x)]
+        return Table.of(columns, data)
+
+    def plot(self, ax: Any = None) -> Any:
+        """Mode shapes along the array (Figs. 7-9)."""
+        return mode_plots.plot_mode_set(self, axes=ax)
+
+
+def _mode_table(modes) -> Table:
+    def column(name: str) -> list[Any]:
+        return [getattr(mode, name, None) for mode in modes]
+
+    return Table.of([("family", "", "mode family"), ("index", "", "order within the family"),
+                     ("frequency_hz", "Hz", "natural frequency"), ("period_s", "s", "period"),
+                     ("multiplicity", "", "modes sharing the frequency"),
+                     ("m", "", "blanket mode axial order (Eq. 20)"), ("n", "", "blanket mode transverse order")],
+                    [column("family"), column("index"), [mode.frequency_hz for mode in modes],
+                     [1.0 / mode.frequency_hz for mode in modes], column("multiplicity"),
+                     column("axial_order"), column("transverse_order")])
 
 
 @dataclass(frozen=True)
-class FreeVibration:
+class FreeVibration(Result):
     """All three mode families of an array and its buckling loads (Eqs. 14-20)."""
 
+    array: SolarArray = field(repr=False)
     flexural: ModeSet
     torsional: ModeSet
     blanket: ModeSet
     buckling_loads: tuple[float, ...]
-    axial_load: float
-    case: dict[str, Any] = field(repr=False, default_factory=dict)
+
+    @property
+    def axial_load(self) -> float:
+        """P [N]."""
+        return self.array.truss.axial_load
 
     def sorted_modes(self) -> list:
         """Every mode of every family, by increasing frequency."""
-        return sorted([*self.flexural, *self.torsional, *self.blanket], key=lambda mode: mode.omega)
+        return sorted([*self.flexural, *self.torsional, *self.blanket], key=lambda mode: mode.omega_rad_s)
 
-    def to_dict(self) -> dict[str, Any]:
-        from thermovib.results import provenance
-
+    def summary(self) -> dict[str, Any]:
         return {
-            "modes": [mode.to_dict() for mode in self.sorted_modes()],
             "euler_buckling_load_n": self.buckling_loads[0],
             "buckling_loads_n": list(self.buckling_loads),
             "axial_load_n": self.axial_load,
             "load_ratio": self.axial_load / self.buckling_loads[0],
-            **provenance(self.case),
         }
 
-    def plot(self):
-        """Mode shapes of the three families; returns a list of matplotlib Figures."""
-        return [self.flexural.plot(), self.torsional.plot(), self.blanket.plot()]
+    def details(self) -> dict[str, Any]:
+        return {"modes": [mode.to_dict() for mode in self.sorted_modes()]}
+
+    def to_table(self) -> Table:
+        return _mode_table(self.sorted_modes())
+
+    def plot(self, ax: Any = None) -> Any:
+        """Mode shapes of the three families (one column of panels per family)."""
+        return mode_plots.plot_free_vibration(self, axes=ax)
 
 
 def free_vibration(array: SolarArray, *, count: int | None = None, below_hz: float | None = None,
@@ -622,7 +555,7 @@ def free_vibration(array: SolarArray, *, count: int | None = None, below_hz: flo
     ----------
     array : SolarArray
     count : int, optional
-        The first ``count`` modes of *each* family (Figs. 7-9 show three each).
+        The first ``count`` modes of *each* family (Figs. 7-9 show three each; the default).
     below_hz : float, optional
         Every mode of every family below this frequency [Hz].
     buckling_orders : int, optional
@@ -630,11 +563,11 @@ def free_vibration(array: SolarArray, *, count: int | None = None, below_hz: flo
     """
     if count is None and below_hz is None:
         count = 3
+    buckling_orders = validation.integer(buckling_orders, "buckling_orders", 1, 1000)
     return FreeVibration(
+        array=array,
         flexural=flexural_modes(array, count=count, below_hz=below_hz),
         torsional=torsional_modes(array, count=count, below_hz=below_hz),
         blanket=blanket_modes(array, count=count, below_hz=below_hz),
         buckling_loads=tuple(array.truss.buckling_load(order) for order in range(1, buckling_orders + 1)),
-        axial_load=array.truss.axial_load,
-        case=array.to_dict(),
     )

@@ -1,144 +1,377 @@
-"""Guaranteed root isolation for transcendental frequency equations.
+"""Certified roots of transcendental frequency equations, for arrays of designs.
 
 The frequency equations (16) and (18) have poles at the blanket string frequencies, and their
-roots can lie arbitrarily close together (e.g. a torsional mode next to a blanket pole). A sign
-change search on a grid both reports poles as roots and misses close pairs. Instead:
+roots can lie arbitrarily close together (a torsional mode next to a blanket pole). A sign
+change search on a grid both reports poles as roots and misses close pairs. Instead, for every
+design at once:
 
-1. An exact *eigenvalue count* J(omega), the number of natural frequencies below omega, is
-   computed by the Wittrick-Williams algorithm (Wittrick & Williams, Q. J. Mech. Appl. Math. 24,
-   1971, 263-284) in :mod:`thermovib.structure.modes`.
-2. Bisection on J isolates every eigenvalue in an interval that holds exactly one.
-3. Each is refined with Brent's method on the frequency equation with its denominators cleared
-   (an entire function, so no pole can be returned), and the count is checked on both sides of
-   the refined root.
+1. an exact *eigenvalue count* J(omega), the number of natural frequencies below omega, is
+   computed by the Wittrick-Williams algorithm (:mod:`thermovib.structure.equations`);
+2. bisection on J splits the search range into intervals that hold exactly one eigenvalue
+   (intervals narrower than a resolution that still hold several are a repeated eigenvalue);
+3. each is refined by a bracketed solver (Chandrupatla's) on the frequency equation with its
+   denominators cleared (an entire function, so no pole can be returned), and the count is
+   checked on both sides of the refined root, inside the isolating interval.
 
-If any step cannot be certified, :class:`~thermovib.errors.ConvergenceError` is raised; a partial
-list is never returned.
+Nothing is returned that was not certified: a design for which a step fails gets a status code
+(:class:`Status`) and the interval concerned, from which :meth:`Roots.message` words the reason;
+:meth:`Roots.raise_failures` turns it into :class:`~thermovib.errors.ConvergenceError` for the
+analyses of one array.
 """
+
 from __future__ import annotations
 
+import enum
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Callable
+from typing import Any
 
-from scipy.optimize import brentq
+import numpy as np
 
 from thermovib.errors import ConvergenceError
 
-CountFunction = Callable[[float], int]
-CharacteristicFunction = Callable[[float], float]
+CountFunction = Callable[[Any, np.ndarray], np.ndarray]
+"""J(p, omega): eigenvalues strictly below omega [rad/s] of every design of bundle p (int array)."""
+EquationFunction = Callable[[Any, np.ndarray], np.ndarray]
+"""g(p, omega): the frequency equation with cleared denominators, zero exactly at the eigenvalues."""
+
+RESOLUTION = 1e-12
+"""Relative width below which an interval still holding several eigenvalues is one repeated eigenvalue."""
+XTOL = 1e-14
+"""Relative tolerance of the refined roots."""
+OMEGA_LIMIT = 1e7
+"""Search limit of :func:`lowest_eigenvalues` [rad/s]."""
+ITERATIONS = 200
+"""Iterations of the bracketed solver before it is declared not converged."""
+
+
+class Status(enum.IntEnum):
+    """Outcome of the root search for one design (0 = certified)."""
+
+    OK = 0
+    LIMIT = 1
+    NEAR_ZERO = 2
+    NOT_MONOTONIC = 3
+    NOT_FINITE = 4
+    NO_SIGN_CHANGE = 5
+    NOT_CONVERGED = 6
+    COUNT_CHECK = 7
 
 
 @dataclass(frozen=True)
-class Eigenvalue:
-    """A certified natural frequency omega [rad/s] and how many modes share it."""
+class EigenProblem:
+    """A family of natural frequencies: its eigenvalue count and cleared frequency equation."""
 
-    omega: float
-    multiplicity: int = 1
-
-
-def _isolate(count: CountFunction, lower: float, upper: float, count_lower: int, count_upper: int,
-             resolution: float) -> list[tuple[float, float, int, int]]:
-    """Split (lower, upper] into intervals holding exactly one eigenvalue (or a cluster below resolution)."""
-    done: list[tuple[float, float, int, int]] = []
-    stack = [(lower, upper, count_lower, count_upper)]
-    while stack:
-        low, high, n_low, n_high = stack.pop()
-        jump = n_high - n_low
-        if jump < 0:
-            raise ConvergenceError(
-                f"eigenvalue count decreased from {n_low} at {low:.12g} rad/s to {n_high} at {high:.12g} rad/s"
-            )
-        if jump == 0:
-            continue
-        if jump == 1 or high - low <= resolution * high:
-            done.append((low, high, n_low, n_high))
-            continue
-        middle = 0.5 * (low + high)
-        n_middle = count(middle)
-        stack.append((middle, high, n_middle, n_high))
-        stack.append((low, middle, n_low, n_middle))
-    return sorted(done)
+    name: str
+    count: CountFunction
+    equation: EquationFunction
 
 
-def _refine(count: CountFunction, characteristic: CharacteristicFunction, low: float, high: float,
-            n_low: int, n_high: int, xtol: float) -> Eigenvalue:
-    jump = n_high - n_low
-    if jump > 1:  # a cluster narrower than the resolution: a repeated root
-        return Eigenvalue(0.5 * (low + high), jump)
-    f_low, f_high = characteristic(low), characteristic(high)
-    if f_low == 0.0:
-        root = low
-    elif f_high == 0.0:
-        root = high
-    elif f_low * f_high > 0:
-        raise ConvergenceError(
-            f"frequency equation has no sign change on [{low:.12g}, {high:.12g}] rad/s although the "
-            f"eigenvalue count rises by one there; cannot certify the root"
-        )
-    else:
-        root = brentq(characteristic, low, high, xtol=xtol * high, rtol=1e-15, maxiter=200)
-    step = max(1e-8 * root, 2 * xtol * high)
-    # Probe inside the isolating interval: a neighbouring eigenvalue closer than the step would
-    # otherwise be counted too and fail the check for a perfectly isolated root.
-    below, above = max(root - step, 0.5 * (low + root)), min(root + step, 0.5 * (root + high))
-    if count(below) != n_low or count(above) != n_high:
-        raise ConvergenceError(
-            f"root {root:.12g} rad/s of the frequency equation is not the eigenvalue counted in "
-            f"[{low:.12g}, {high:.12g}] rad/s (count check failed)"
-        )
-    return Eigenvalue(root, 1)
+@dataclass(frozen=True)
+class Roots:
+    """Certified natural frequencies of every design.
+
+    Attributes
+    ----------
+    omega_rad_s : numpy.ndarray
+        Shape (size, width): the eigenvalues of each design in increasing order, a repeated one
+        once per multiplicity; NaN beyond ``number`` and for failed designs [rad/s].
+    multiplicity : numpy.ndarray
+        Shape (size, width): how many modes share each eigenvalue (0 where none).
+    number : numpy.ndarray
+        Eigenvalues found per design (the number asked for, or all below the limit).
+    status : numpy.ndarray
+        :class:`Status` per design.
+    low, high, value : numpy.ndarray
+        The interval [rad/s] and the value that a failure is about (NaN where none).
+    evaluations : int
+        Count evaluations plus equation evaluations, summed over designs (for benchmarks).
+    """
+
+    omega_rad_s: np.ndarray
+    multiplicity: np.ndarray
+    number: np.ndarray
+    status: np.ndarray
+    low: np.ndarray
+    high: np.ndarray
+    value: np.ndarray
+    evaluations: int = 0
+
+    @property
+    def ok(self) -> np.ndarray:
+        """Designs whose eigenvalues are all certified."""
+        return self.status == Status.OK
+
+    def message(self, index: int) -> str:
+        """Why the roots of design ``index`` could not be certified ("" if they were)."""
+        status = Status(int(self.status[index]))
+        low, high, value = (float(a[index]) for a in (self.low, self.high, self.value))
+        texts = {
+            Status.OK: "",
+            Status.LIMIT: f"fewer than {value:.0f} eigenvalues below {high:.3g} rad/s",
+            Status.NEAR_ZERO: f"a natural frequency lies below {high:.3g} rad/s; the model is at or near instability",
+            Status.NOT_MONOTONIC: (f"eigenvalue count is not monotonic in omega on [{low:.12g}, {high:.12g}] rad/s"),
+            Status.NOT_FINITE: (f"frequency equation is not finite on [{low:.12g}, {high:.12g}] rad/s (overflow); "
+                                "cannot certify the root"),
+            Status.NO_SIGN_CHANGE: (f"frequency equation has no sign change on [{low:.12g}, {high:.12g}] rad/s "
+                                    "although the eigenvalue count rises by one there; cannot certify the root"),
+            Status.NOT_CONVERGED: (f"bracketed root solver did not converge on [{low:.12g}, {high:.12g}] rad/s "
+                                   f"in {ITERATIONS} iterations"),
+            Status.COUNT_CHECK: (f"root {value:.12g} rad/s of the frequency equation is not the eigenvalue counted "
+                                 f"in [{low:.12g}, {high:.12g}] rad/s (count check failed)"),
+        }
+        return texts[status]
+
+    def raise_failures(self, family: str) -> None:
+        """ConvergenceError naming the first failed design, if any failed."""
+        failed = np.flatnonzero(~self.ok)
+        if failed.size:
+            where = f" of design {failed[0]} ({failed.size} failed)" if self.status.size > 1 else ""
+            raise ConvergenceError(f"{family} frequencies{where}: {self.message(int(failed[0]))}")
 
 
-def eigenvalues_below(count: CountFunction, characteristic: CharacteristicFunction, omega_max: float,
-                      *, resolution: float = 1e-12, xtol: float = 1e-14) -> list[Eigenvalue]:
-    """Every eigenvalue in (0, omega_max], certified, in increasing order.
+class _Failures:
+    """Per-design first failure: status and the numbers its message quotes."""
+
+    def __init__(self, size: int) -> None:
+        self.status = np.zeros(size, dtype=np.int8)
+        self.low = np.full(size, np.nan)
+        self.high = np.full(size, np.nan)
+        self.value = np.full(size, np.nan)
+
+    def mark(self, designs: np.ndarray, status: Status, low: Any = np.nan, high: Any = np.nan,
+             value: Any = np.nan) -> None:
+        designs = np.asarray(designs, dtype=np.int64)
+        if designs.size == 0:
+            return
+        low, high, value = (np.broadcast_to(np.asarray(a, dtype=float), designs.shape) for a in (low, high, value))
+        fresh = self.status[designs] == Status.OK
+        designs, low, high, value = designs[fresh], low[fresh], high[fresh], value[fresh]
+        # One design may appear several times (several intervals): keep its first entry.
+        designs, first = np.unique(designs, return_index=True)
+        self.status[designs] = status
+        self.low[designs], self.high[designs], self.value[designs] = low[first], high[first], value[first]
+
+
+def lowest_eigenvalues(problem: EigenProblem, p: Any, number: int, upper_guess: np.ndarray, *,
+                       omega_limit: float = OMEGA_LIMIT) -> Roots:
+    """The lowest ``number`` eigenvalues of every design (repeated ones counted with multiplicity).
 
     Parameters
     ----------
-    count : callable
-        J(omega): exact number of eigenvalues strictly below omega [rad/s]; J(0) = 0.
-    characteristic : callable
-        Frequency equation with cleared denominators; zero exactly at the eigenvalues.
-    omega_max : float
-        Upper end of the search [rad/s].
-    resolution : float, optional
-        Relative width below which an interval still holding several eigenvalues is reported as
-        one repeated eigenvalue.
-    xtol : float, optional
-        Relative tolerance of the refined roots.
+    problem : EigenProblem
+    p : parameter bundle
+        The designs.
+    number : int
+        Eigenvalues wanted per design (>= 1).
+    upper_guess : numpy.ndarray
+        A frequency per design at which to start looking [rad/s] (ideally an upper bound of the
+        first eigenvalue); the search interval doubles from it until it holds ``number``.
+    omega_limit : float, optional
+        The doubling stops here [rad/s]; designs with fewer eigenvalues below it fail (LIMIT).
     """
-    n_max = count(omega_max)
+    size = np.size(upper_guess)
+    failures = _Failures(size)
+    upper = np.asarray(upper_guess, dtype=float).copy()
+    count_upper = np.asarray(problem.count(p, upper), dtype=np.int64)
+    evaluations = size
+    pending = np.flatnonzero(count_upper < number)
+    while pending.size:
+        upper[pending] *= 2.0
+        over = upper[pending] > omega_limit
+        failures.mark(pending[over], Status.LIMIT, high=omega_limit, value=number)
+        pending = pending[~over]
+        if pending.size:
+            count_upper[pending] = problem.count(p.take(pending), upper[pending])
+            evaluations += pending.size
+        pending = pending[count_upper[pending] < number]
+    wanted = np.full(size, number, dtype=np.int64)
+    return _certify(problem, p, upper, count_upper, wanted, failures, evaluations)
+
+
+def eigenvalues_below(problem: EigenProblem, p: Any, omega_max: np.ndarray) -> Roots:
+    """Every eigenvalue strictly below ``omega_max`` [rad/s] of every design, certified, in increasing order."""
+    upper = np.asarray(omega_max, dtype=float).copy()
+    count_upper = np.asarray(problem.count(p, upper), dtype=np.int64)
+    return _certify(problem, p, upper, count_upper, count_upper.copy(), _Failures(upper.size), upper.size)
+
+
+def _certify(problem: EigenProblem, p: Any, upper: np.ndarray, count_upper: np.ndarray, wanted: np.ndarray,
+             failures: _Failures, evaluations: int) -> Roots:
+    size = upper.size
     # The equations are degenerate at omega = 0 (sin kL = 0 there), so start just above it.
-    floor = omega_max * 1e-9
-    if count(floor) != 0:
-        raise ConvergenceError(
-            f"a natural frequency lies below {floor:.3g} rad/s; the model is at or near instability"
-        )
-    intervals = _isolate(count, floor, omega_max, 0, n_max, resolution)
-    roots = [_refine(count, characteristic, *interval, xtol) for interval in intervals]
-    if sum(root.multiplicity for root in roots) != n_max:
-        raise ConvergenceError(f"found {sum(r.multiplicity for r in roots)} of the {n_max} eigenvalues below {omega_max:.6g} rad/s")
-    return roots
+    floor = upper * 1e-9
+    candidates = np.flatnonzero(failures.status == Status.OK)
+    if candidates.size:
+        low_count = problem.count(p.take(candidates), floor[candidates])
+        evaluations += candidates.size
+        failures.mark(candidates[low_count != 0], Status.NEAR_ZERO, high=floor[candidates[low_count != 0]])
+    active = np.flatnonzero((failures.status == Status.OK) & (wanted > 0))
+    design, low, high, n_low, n_high, added = _isolate(problem, p, active, floor[active], upper[active],
+                                                       np.zeros(active.size, dtype=np.int64), count_upper[active],
+                                                       wanted[active], failures)
+    evaluations += added
+    omega = np.full(design.size, np.nan)
+    cluster = n_high - n_low > 1
+    omega[cluster] = 0.5 * (low[cluster] + high[cluster])
+    single = np.flatnonzero(~cluster)
+    refined, added = _refine(problem, p, design[single], low[single], high[single], n_low[single], n_high[single],
+                             failures)
+    evaluations += added
+    omega[single] = refined
+
+    width = int(max(wanted.max(initial=0), 1))
+    result = np.full((size, width), np.nan)
+    multiplicity = np.zeros((size, width), dtype=np.int64)
+    for slot in range(int((n_high - n_low).max(initial=1))):
+        # Interval (n_low, n_high] fills slots n_low .. n_high - 1 of its design.
+        inside = (n_low + slot < n_high) & (n_low + slot < wanted[design])
+        result[design[inside], n_low[inside] + slot] = omega[inside]
+        multiplicity[design[inside], n_low[inside] + slot] = (n_high - n_low)[inside]
+    failed = failures.status != Status.OK
+    result[failed] = np.nan
+    multiplicity[failed] = 0
+    number = np.where(failed, 0, wanted)
+    return Roots(result, multiplicity, number, failures.status, failures.low, failures.high, failures.value,
+                 evaluations)
 
 
-def first_eigenvalues(count: CountFunction, characteristic: CharacteristicFunction, number: int,
-                      omega_guess: float, *, omega_limit: float = 1e7) -> list[Eigenvalue]:
-    """The lowest ``number`` eigenvalues (repeated ones counted with multiplicity).
+def _isolate(problem: EigenProblem, p: Any, design: np.ndarray, low: np.ndarray, high: np.ndarray,
+             n_low: np.ndarray, n_high: np.ndarray, wanted: np.ndarray, failures: _Failures):
+    """Split every interval (low, high] until each holds one eigenvalue (or a cluster below the resolution).
 
-    The search interval grows from ``omega_guess`` by doubling until it holds ``number``
-    eigenvalues; beyond ``omega_limit`` rad/s a ConvergenceError is raised.
+    Intervals whose eigenvalues all lie beyond a design's ``wanted`` are dropped. Returns the
+    isolating intervals sorted by design and frequency, and the number of count evaluations.
     """
-    upper = omega_guess
-    while count(upper) < number:
-        upper *= 2.0
-        if upper > omega_limit:
-            raise ConvergenceError(f"fewer than {number} eigenvalues below {omega_limit:.3g} rad/s")
-    roots = eigenvalues_below(count, characteristic, upper)
-    selected: list[Eigenvalue] = []
-    total = 0
-    for root in roots:
-        if total >= number:
+    done: list[tuple[np.ndarray, ...]] = []
+    evaluations = 0
+    while design.size:
+        jump = n_high - n_low
+        needed = (jump > 0) & (n_low < wanted)
+        design, low, high, n_low, n_high, wanted, jump = (a[needed] for a in (design, low, high, n_low, n_high,
+                                                                              wanted, jump))
+        finished = (jump == 1) | (high - low <= RESOLUTION * high)
+        if finished.any():
+            done.append(tuple(a[finished] for a in (design, low, high, n_low, n_high)))
+        keep = ~finished
+        design, low, high, n_low, n_high, wanted = (a[keep] for a in (design, low, high, n_low, n_high, wanted))
+        if not design.size:
             break
-        selected.append(root)
-        total += root.multiplicity
-    return selected
+        middle = 0.5 * (low + high)
+        n_middle = np.asarray(problem.count(p.take(design), middle), dtype=np.int64)
+        evaluations += design.size
+        broken = (n_middle < n_low) | (n_middle > n_high)
+        if broken.any():
+            failures.mark(design[broken], Status.NOT_MONOTONIC, low[broken], high[broken])
+        good = ~broken & (failures.status[design] == Status.OK)
+        design, low, high, middle, n_low, n_high, n_middle, wanted = (
+            a[good] for a in (design, low, high, middle, n_low, n_high, n_middle, wanted))
+        design = np.concatenate([design, design])
+        low, high = np.concatenate([low, middle]), np.concatenate([middle, high])
+        n_low, n_high = np.concatenate([n_low, n_middle]), np.concatenate([n_middle, n_high])
+        wanted = np.concatenate([wanted, wanted])
+    if not done:
+        empty = np.empty(0)
+        return (np.empty(0, dtype=np.int64), empty, empty, np.empty(0, dtype=np.int64),
+                np.empty(0, dtype=np.int64), evaluations)
+    design, low, high, n_low, n_high = (np.concatenate(parts) for parts in zip(*done))
+    ok = failures.status[design] == Status.OK
+    design, low, high, n_low, n_high = (a[ok] for a in (design, low, high, n_low, n_high))
+    order = np.lexsort((low, design))
+    return (design[order], low[order], high[order], n_low[order], n_high[order], evaluations)
+
+
+def _refine(problem: EigenProblem, p: Any, design: np.ndarray, low: np.ndarray, high: np.ndarray,
+            n_low: np.ndarray, n_high: np.ndarray, failures: _Failures):
+    """The root in each isolating interval, refined on the equation and checked by the count."""
+    roots = np.full(design.size, np.nan)
+    if not design.size:
+        return roots, 0
+    sub = p.take(design)
+    f_low, f_high = problem.equation(sub, low), problem.equation(sub, high)
+    evaluations = 2 * design.size
+    not_finite = ~(np.isfinite(f_low) & np.isfinite(f_high))
+    failures.mark(design[not_finite], Status.NOT_FINITE, low[not_finite], high[not_finite])
+    no_change = (f_low * f_high > 0) & ~not_finite
+    failures.mark(design[no_change], Status.NO_SIGN_CHANGE, low[no_change], high[no_change])
+    good = np.flatnonzero(~(not_finite | no_change))
+    found, solver_evaluations = chandrupatla(problem.equation, sub.take(good), low[good], high[good], f_low[good],
+                                             f_high[good], XTOL * high[good])
+    evaluations += solver_evaluations
+    roots[good] = found
+    stuck = good[np.isnan(found)]
+    failures.mark(design[stuck], Status.NOT_CONVERGED, low[stuck], high[stuck])
+    good = good[np.isfinite(found)]
+    root = roots[good]
+    step = np.maximum(1e-8 * root, 2 * XTOL * high[good])
+    # Probe inside the isolating interval: a neighbouring eigenvalue closer than the step would
+    # otherwise be counted too and fail the check for a perfectly isolated root.
+    below = np.maximum(root - step, 0.5 * (low[good] + root))
+    above = np.minimum(root + step, 0.5 * (root + high[good]))
+    checked = sub.take(good)
+    wrong = ((problem.count(checked, below) != n_low[good]) | (problem.count(checked, above) != n_high[good]))
+    evaluations += 2 * good.size
+    failures.mark(design[good[wrong]], Status.COUNT_CHECK, low[good[wrong]], high[good[wrong]], root[wrong])
+    return roots, evaluations
+
+
+def chandrupatla(function: EquationFunction, p: Any, low: np.ndarray, high: np.ndarray, f_low: np.ndarray,
+                 f_high: np.ndarray, xtol: np.ndarray, *, iterations: int = ITERATIONS) -> tuple[np.ndarray, int]:
+    """Roots of ``function(p, x)`` in the sign-changing brackets [low, high], elementwise.
+
+    Chandrupatla (Adv. Eng. Softw. 28, 1997, 145-149): inverse quadratic interpolation when it
+    is safe, bisection otherwise, and (as in Brent's method) bisection whenever two steps have
+    not halved the bracket, so each element converges at least a third as fast as bisection.
+    An element is done when its bracket is below ``xtol`` or the function vanishes; the end of
+    the bracket with the smaller |f| is returned. Converged elements leave the working set.
+    Elements not done after ``iterations`` steps are NaN.
+
+    Returns
+    -------
+    (numpy.ndarray, int)
+        The roots and the number of function evaluations.
+    """
+    root = np.where(f_low == 0, low, high)
+    index = np.flatnonzero((f_low != 0) & (f_high != 0))
+    a, b = high[index], low[index]
+    fa, fb, fc = f_high[index], f_low[index], f_high[index]
+    c = high[index]
+    tol = xtol[index]
+    t = np.full(index.size, 0.5)
+    width = np.abs(b - a)
+    width_before = np.full(index.size, np.inf)
+    p = p.take(index)
+    eps2 = 2.0 * np.finfo(float).eps
+    evaluations = 0
+    for _ in range(iterations):
+        if index.size == 0:
+            return root, evaluations
+        xt = a + t * (b - a)
+        ft = function(p, xt)
+        evaluations += index.size
+        same = (ft > 0) == (fa > 0)
+        c = np.where(same, a, b)
+        fc = np.where(same, fa, fb)
+        b = np.where(same, b, a)
+        fb = np.where(same, fb, fa)
+        a, fa = xt, ft
+        xm = np.where(np.abs(fa) < np.abs(fb), a, b)
+        bracket = np.abs(b - a)
+        tlim = (eps2 * np.abs(xm) + tol) / bracket
+        done = (tlim > 0.5) | (fa == 0)
+        if done.any():
+            root[index[done]] = xm[done]
+            keep = ~done
+            index, a, b, c, fa, fb, fc, tol, tlim, bracket, width, width_before = (
+                v[keep] for v in (index, a, b, c, fa, fb, fc, tol, tlim, bracket, width, width_before))
+            p = p.take(keep)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            xi = (a - b) / (c - b)
+            phi = (fa - fb) / (fc - fb)
+            interpolate = (phi * phi < xi) & ((1.0 - phi) ** 2 < 1.0 - xi) & (bracket <= 0.5 * width_before)
+            t = np.where(interpolate,
+                         fa / (fb - fa) * fc / (fb - fc) + (c - a) / (b - a) * fa / (fc - fa) * fb / (fc - fb), 0.5)
+        t = np.minimum(np.maximum(t, tlim), 1.0 - tlim)
+        width_before, width = width, bracket
+    root[index] = np.nan
+    return root, evaluations

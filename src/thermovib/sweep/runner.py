@@ -31,8 +31,8 @@ from typing import Any
 
 
 from thermovib.errors import InputError
-from thermovib.results import atomic_target, write_atomic
-from thermovib.sweep.batch import STATUSES, evaluate_designs
+from thermovib.evaluation import STATUSES, evaluate_designs
+from thermovib.results import atomic_target, provenance, thermovib_version, write_atomic
 from thermovib.sweep.spec import SweepSpec
 
 MANIFEST = "manifest.json"
@@ -117,8 +117,8 @@ class SweepSummary:
     elapsed : float
         Wall time of this run [s].
     spec_hash : str
-    case : dict
-        The full base case.
+    array : SolarArray
+        The base case.
     """
 
     output: Path
@@ -129,16 +129,14 @@ class SweepSummary:
     designs_computed: int
     elapsed: float
     spec_hash: str
-    case: dict[str, Any] = field(repr=False, default_factory=dict)
+    array: Any = field(repr=False, default=None)
 
     def to_dict(self) -> dict[str, Any]:
-        from thermovib.results import provenance
-
         return {"output": str(self.output), "designs": self.designs, "statuses": self.statuses,
                 "chunks": self.chunks, "chunks_computed": self.chunks_computed,
                 "designs_computed": self.designs_computed, "elapsed_s": self.elapsed,
                 "designs_per_s": self.designs_computed / max(self.elapsed, 1e-9),
-                "spec_hash": self.spec_hash, **provenance(self.case)}
+                "spec_hash": self.spec_hash, **provenance(self.array)}
 
 
 def parts_folder(output: Path) -> Path:
@@ -147,9 +145,7 @@ def parts_folder(output: Path) -> Path:
 
 
 def _manifest(spec: SweepSpec) -> dict[str, Any]:
-    from thermovib import __version__
-
-    return {"spec_hash": spec.digest(), "thermovib_version": __version__, "source": spec.source,
+    return {"spec_hash": spec.digest(), "thermovib_version": thermovib_version(), "source": spec.source,
             "designs": spec.size, "chunk_size": spec.chunk_size, "chunks": spec.chunks,
             "columns": columns(spec)}
 
@@ -380,8 +376,6 @@ class _Merger:
         import pyarrow.csv as pcsv
         import pyarrow.parquet as pq
 
-        from thermovib import __version__
-
         self.spec, self.folder, self.output = spec, folder, output
         self.schema = schema(spec)
         self.next = 0
@@ -393,7 +387,7 @@ class _Merger:
         else:
             units = ", ".join(f"{name} [{meta['unit'] or '-'}]" for name, meta in columns(spec).items())
             self.stream = open(self.temporary, "wb")
-            self.stream.write((f"# thermovib {__version__} sweep of {spec.source}\n"
+            self.stream.write((f"# thermovib {thermovib_version()} sweep of {spec.source}\n"
                                f"# spec_hash: {spec.digest()}\n# units: {units}\n").encode())
             self.writer = pcsv.CSVWriter(self.stream, self.schema, write_options=pcsv.WriteOptions(include_header=True))
 
@@ -444,7 +438,7 @@ def _summary(spec: SweepSpec, output: Path, computed: list[int], started: float)
         statuses[entry["values"]] = entry["counts"]
     designs = sum(stop - start for start, stop in map(spec.chunk_range, computed))
     return SweepSummary(output, table.num_rows, statuses, spec.chunks, len(computed), designs,
-                        time.perf_counter() - started, spec.digest(), spec.base.to_dict())
+                        time.perf_counter() - started, spec.digest(), spec.base)
 
 
 def read_results(path: str | Path, columns: list[str] | None = None):

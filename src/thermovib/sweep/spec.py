@@ -47,9 +47,12 @@ from typing import Any
 
 import numpy as np
 
-from thermovib import checks
+from thermovib import validation
+from thermovib.cases import load_case, preset_names
+from thermovib.designs import PARAMETERS, DesignBatch
 from thermovib.errors import InputError
-from thermovib.sweep.batch import OUTPUTS, PARAMETERS, DesignBatch, output_columns
+from thermovib.evaluation import OUTPUTS, output_columns
+from thermovib.results import thermovib_version
 
 SAMPLE_BLOCK = 4096
 """Monte Carlo samples drawn per random stream; fixed, so samples do not depend on chunking."""
@@ -211,18 +214,13 @@ class SweepSpec:
                   for name, values in inputs.items() if name != "design"}
         if not varied:
             varied = {"truss.length": np.full(len(inputs["design"]), self.base.truss.length)}
-        batch = DesignBatch.from_case(self.base, varied, **self.analysis)
-        if self.axial_load == "equilibrium":
-            values = {**batch.values, "truss.axial_load": 2.0 * batch["blanket.width"] * batch["blanket.tension_x"]}
-            batch = DesignBatch(values, batch.size, derived=("truss.axial_load",))
-        return batch
+        preload = "equilibrium" if self.axial_load == "equilibrium" else None
+        return DesignBatch.from_case(self.base, varied, preload=preload, **self.analysis)
 
     def canonical(self) -> dict[str, Any]:
         """Everything that determines the results, as plain data (hashed by :meth:`digest`)."""
-        from thermovib import __version__
-
         return {
-            "thermovib_version": __version__,
+            "thermovib_version": thermovib_version(),
             "base": self.base.to_dict(),
             "analysis": self.analysis,
             # Each axis by its size, ends and the hash of its exact values (compact for huge grids).
@@ -295,18 +293,18 @@ def _grid_axis(name: str, definition, where: str) -> GridAxis:
         values = definition["values"]
         if not isinstance(values, list) or not values:
             raise InputError(f"{key}.values = {values!r}: must be a non-empty list of numbers")
-        return GridAxis(name, np.array([checks.number(v, f"{key}.values") for v in values]))
+        return GridAxis(name, np.array([validation.number(v, f"{key}.values") for v in values]))
     for required in ("start", "stop"):
         if required not in definition:
             raise InputError(f"{key}.{required}: missing (a range needs start, stop and count or step)")
-    start, stop = checks.number(definition["start"], f"{key}.start"), checks.number(definition["stop"], f"{key}.stop")
+    start, stop = validation.number(definition["start"], f"{key}.start"), validation.number(definition["stop"], f"{key}.stop")
     spacing = definition.get("spacing", "linear")
     if spacing not in ("linear", "log"):
         raise InputError(f"{key}.spacing = {spacing!r}: must be 'linear' or 'log'")
     if ("count" in definition) == ("step" in definition):
         raise InputError(f"{key}: give exactly one of count and step")
     if "count" in definition:
-        count = checks.integer(definition["count"], f"{key}.count", 1)
+        count = validation.integer(definition["count"], f"{key}.count", 1)
         if count == 1 and start != stop:
             raise InputError(f"{key}.count = 1: needs start = stop (use a list for one value)")
         if spacing == "log":
@@ -316,7 +314,7 @@ def _grid_axis(name: str, definition, where: str) -> GridAxis:
         return GridAxis(name, np.linspace(start, stop, count))
     if spacing == "log":
         raise InputError(f"{key}.spacing = 'log': needs count, not step")
-    step = checks.number(definition["step"], f"{key}.step")
+    step = validation.number(definition["step"], f"{key}.step")
     if step == 0 or (stop - start) * step < 0:
         raise InputError(f"{key}.step = {step:g}: must be non-zero and lead from start = {start:g} to stop = {stop:g}")
     count = int(math.floor((stop - start) / step * (1 + 1e-12) + 1e-9)) + 1
@@ -341,7 +339,7 @@ def _random_parameter(name: str, definition, where: str) -> RandomParameter:
     for option in names:
         if option not in definition:
             raise InputError(f"{key}.{option}: missing (a {distribution} distribution needs {' and '.join(names)})")
-        arguments[option] = checks.number(definition[option], f"{key}.{option}")
+        arguments[option] = validation.number(definition[option], f"{key}.{option}")
     if distribution == "uniform" and not arguments["low"] < arguments["high"]:
         raise InputError(f"{key}: low = {arguments['low']:g} must be < high = {arguments['high']:g}")
     if distribution == "normal" and not arguments["std"] > 0:
@@ -369,8 +367,6 @@ def spec_from_mapping(data: dict[str, Any], source: str = "<spec>", *, base_dir:
     case : str, optional
         Base case overriding ``sweep.case`` (a preset name or a path).
     """
-    from thermovib.cases import load_case
-
     for table in data:
         if table not in _TABLES:
             raise InputError(f"{source}: [{table}]: unknown table; allowed: {', '.join(sorted(_TABLES))}")
@@ -381,17 +377,16 @@ def spec_from_mapping(data: dict[str, Any], source: str = "<spec>", *, base_dir:
         if key not in _SWEEP_KEYS:
             raise InputError(f"{source}: sweep.{key}: unknown key; allowed: {', '.join(sorted(_SWEEP_KEYS))}")
     try:
-        return _parse(data, sweep, source, base_dir, case, load_case)
+        return _parse(data, sweep, source, base_dir, case)
     except InputError as error:
         message = str(error)
         raise InputError(message if message.startswith(source) else f"{source}: {message}") from None
 
 
-def _parse(data, sweep, source, base_dir, case, load_case) -> SweepSpec:
+def _parse(data, sweep, source, base_dir, case) -> SweepSpec:
     case_name = case if case is not None else sweep.get("case", "ssf")
     if not isinstance(case_name, str):
         raise InputError(f"sweep.case = {case_name!r}: must be a preset name or a case-file path")
-    from thermovib.cases import preset_names
 
     if case is None and case_name not in preset_names() and base_dir is not None and not Path(case_name).is_absolute():
         case_name = str(base_dir / case_name)
@@ -405,10 +400,10 @@ def _parse(data, sweep, source, base_dir, case, load_case) -> SweepSpec:
             raise InputError(f"sweep.outputs: {name!r}: unknown output; allowed: {', '.join(OUTPUTS)}")
     if len(set(outputs)) != len(outputs):
         raise InputError(f"sweep.outputs = {outputs!r}: lists an output twice")
-    modes = checks.integer(sweep.get("modes", 1), "sweep.modes", 1)
+    modes = validation.integer(sweep.get("modes", 1), "sweep.modes", 1)
     if modes > _MAX_MODES:
         raise InputError(f"sweep.modes = {modes}: must be <= {_MAX_MODES}")
-    chunk_size = checks.integer(sweep.get("chunk_size", DEFAULT_CHUNK_SIZE), "sweep.chunk_size", 1)
+    chunk_size = validation.integer(sweep.get("chunk_size", DEFAULT_CHUNK_SIZE), "sweep.chunk_size", 1)
     output_format = sweep.get("format", "parquet")
     if output_format not in FORMATS:
         raise InputError(f"sweep.format = {output_format!r}: must be one of {', '.join(FORMATS)}")
@@ -434,8 +429,8 @@ def _parse(data, sweep, source, base_dir, case, load_case) -> SweepSpec:
             raise InputError("monte_carlo.seed: missing (an integer >= 0 makes the samples reproducible)")
         if "samples" not in monte_carlo:
             raise InputError("monte_carlo.samples: missing (samples per grid point, an integer >= 1)")
-        seed = checks.integer(monte_carlo["seed"], "monte_carlo.seed", 0)
-        samples = checks.integer(monte_carlo["samples"], "monte_carlo.samples", 1)
+        seed = validation.integer(monte_carlo["seed"], "monte_carlo.seed", 0)
+        samples = validation.integer(monte_carlo["samples"], "monte_carlo.samples", 1)
     else:
         for key in ("seed", "samples"):
             if key in monte_carlo:
@@ -456,7 +451,7 @@ def _parse(data, sweep, source, base_dir, case, load_case) -> SweepSpec:
         if key in names:
             raise InputError(f"analysis.{key}: also varied; give it in one place")
         meta = SPEC_PARAMETERS[key]
-        analysis[meta["parameter"]] = checks.number(value, f"analysis.{key}") * meta["scale"]
+        analysis[meta["parameter"]] = validation.number(value, f"analysis.{key}") * meta["scale"]
     flutter = [o for o in outputs if o not in ("shadow_factor", "flexural_hz", "torsional_hz")]
     if flutter:
         for key in ("solar_angle_deg", "damping_ratio"):

@@ -5,7 +5,7 @@ all starting at sunrise with the structure at rest and Delta T(0) = 0:
 
 ``linear``
     Eq. (33): U'' + 2 zeta omega_0 U' + omega_0^2 U + c_0 int_0^t U dt = -b_0 t, with the slope
-    linearised as cos(theta_s - w') ~ cos theta_s + w' sin theta_s (NOTES.md). The state
+    linearised as cos(theta_s - w') ~ cos theta_s + w' sin theta_s (the Taylor expansion). The state
     (int U, U, U', t, 1) obeys z' = A z and is propagated exactly with the matrix exponential
     (no integrator error).
 ``nonlinear``
@@ -18,7 +18,7 @@ all starting at sunrise with the structure at rest and Delta T(0) = 0:
     both radiate 4 sigma epsilon T^4, over rho c d) with q_n = q_s cos(theta_s - N_b' U)
     (Eq. 25), and M_T = E alpha_T D A cos(gamma) Delta T / 4 (Eq. 28). It needs the temperature
     at the end of eclipse: ``initial_temperature`` (default
-    :func:`~thermovib.thermal.parallel_member.end_of_eclipse_temperature`).
+    :func:`~thermovib.parallel_member.thermal.end_of_eclipse_temperature`).
 
 Decomposition: the *quasi-static* part U_qs is the inertia- and damping-free solution of the
 same model, K U_qs(t) = F(t), with the thermal state driven by U_qs itself (for the linear
@@ -28,33 +28,30 @@ extrema (:func:`envelope_rate`) and compared with Re of the oscillatory roots of
 """
 from __future__ import annotations
 
-import csv
-import io
 import math
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
-from thermovib import checks
+from scipy.integrate import solve_ivp
+from scipy.linalg import expm
+
+from thermovib import validation
 from thermovib.config import SolarArray
-from thermovib.coupled.reduction import SdofReduction, _gauss_legendre
-from thermovib.coupled.stability import (
+from thermovib.designs import check_parameter
+from thermovib.errors import ConvergenceError, InputError
+from thermovib.parallel_member import thermal
+from thermovib.parallel_member.reduction import SdofReduction, gauss_legendre
+from thermovib.parallel_member.stability import (
     FlutterPoint,
     flutter_point,
     resolve_reduction,
     thermal_coupling_coefficient,
 )
-from thermovib.errors import ConvergenceError, InputError
-from thermovib.thermal.parallel_member import (
-    _cant,
-    _rear_shadow_factor,
-    check_temperature,
-    end_of_eclipse_temperature,
-    heating_rate_difference,
-    longeron_heating_rates,
-    thermal_moment,
-)
+from thermovib.plotting import flutter as flutter_plots
+from thermovib.results import Result, Table
+from thermovib.structure.modes import flexural_modes
 
 MODELS = ("linear", "nonlinear", "radiation")
 """Time-domain models, see the module docstring."""
@@ -107,7 +104,7 @@ def envelope_rate(time, signal, *, skip_periods: float = 0.0) -> float:
     """
     time, signal = np.asarray(time, dtype=float), np.asarray(signal, dtype=float)
     if time.shape != signal.shape or time.ndim != 1:
-        raise InputError("time and signal: must be 1-D arrays of the same length")
+        raise InputError("time and signal: must be 1-D arrays of the same length", field="time")
     slope = np.diff(signal)
     index = np.nonzero(slope[:-1] * slope[1:] < 0)[0] + 1
     if index.size < 5:
@@ -130,11 +127,12 @@ def envelope_rate(time, signal, *, skip_periods: float = 0.0) -> float:
 
 
 @dataclass(frozen=True)
-class ThermalResponse:
+class ThermalResponse(Result):
     """Tip response U(t) after a night-to-day transition (module docstring).
 
     Attributes
     ----------
+    array : SolarArray
     model : str
         "linear", "nonlinear" or "radiation".
     time : numpy.ndarray
@@ -160,9 +158,9 @@ class ThermalResponse:
         Integrator relative tolerance (nan for the exact linear propagation).
     nodes : int
         Gauss nodes of the x-integral (0 for the linear model, which uses the exact integrals).
-    case : dict
     """
 
+    array: SolarArray = field(repr=False)
     model: str
     time: np.ndarray
     tip_displacement: np.ndarray
@@ -177,7 +175,6 @@ class ThermalResponse:
     initial_temperature: float | None = None
     rtol: float = math.nan
     nodes: int = 0
-    case: dict[str, Any] = field(repr=False, default_factory=dict)
 
     @property
     def vibratory(self) -> np.ndarray:
@@ -214,49 +211,32 @@ class ThermalResponse:
             "eta_critical": self.flutter.eta_critical,
             "margin": self.flutter.margin,
             "stable": bool(self.flutter.stable),
-            "omega0_rad_s": self.flutter.omega0,
+            "omega0_rad_s": self.flutter.omega0_rad_s,
             "rtol": self.rtol,
             "nodes": self.nodes,
         }
 
-    def to_dict(self) -> dict[str, Any]:
-        """Summary, the time history and provenance."""
-        from thermovib.results import provenance
+    def details(self) -> dict[str, Any]:
+        """The time history (SI units)."""
+        table = self.to_table()
+        return {"history": {column.name: list(values) for column, values in zip(table.columns, table.data)}}
 
-        return {
-            **self.summary(),
-            "history": {
-                "time_s": self.time.tolist(),
-                "tip_displacement_m": self.tip_displacement.tolist(),
-                "quasi_static_m": self.quasi_static.tolist(),
-                "vibratory_m": self.vibratory.tolist(),
-                "temperature_difference_k": self.temperature_difference.tolist(),
-            },
-            **provenance(self.case),
-        }
+    def to_table(self) -> Table:
+        """The time history (one row per sample, SI units)."""
+        return Table.of([("time_s", "s", "time after sunrise"), ("tip_displacement_m", "m", "U(t)"),
+                         ("quasi_static_m", "m", "quasi-static part U_qs(t)"),
+                         ("vibratory_m", "m", "vibratory part U - U_qs"),
+                         ("temperature_difference_k", "K", "curvature-weighted front-rear temperature difference")],
+                        [self.time.tolist(), self.tip_displacement.tolist(), self.quasi_static.tolist(),
+                         self.vibratory.tolist(), self.temperature_difference.tolist()])
 
     def to_csv(self) -> str:
         """The time history as CSV text (one header line, SI units)."""
-        stream = io.StringIO()
-        writer = csv.writer(stream, lineterminator="\n")
-        writer.writerow(["time_s", "tip_displacement_m", "quasi_static_m", "vibratory_m", "temperature_difference_k"])
-        for row in zip(self.time, self.tip_displacement, self.quasi_static, self.vibratory, self.temperature_difference):
-            writer.writerow([repr(float(value)) for value in row])
-        return stream.getvalue()
+        return self.to_table().to_csv()
 
-    def plot(self, axes=None):
-        """U(t) with its quasi-static part, and the vibratory part with the fitted envelope."""
-        from thermovib.plotting.flutter import plot_response
-
-        return plot_response(self, axes=axes)
-
-
-def _check_positive_duration(duration) -> float:
-    if isinstance(duration, bool) or not isinstance(duration, (int, float)) \
-            or not (math.isfinite(duration) and duration > 0):
-        shown = f"{duration:g}" if isinstance(duration, (int, float)) else repr(duration)
-        raise InputError(f"duration = {shown} s: must be finite and > 0")
-    return float(duration)
+    def plot(self, ax: Any = None) -> Any:
+        """U(t) with its quasi-static part, and the vibratory part with the fitted envelope (two panels)."""
+        return flutter_plots.plot_response(self, axes=ax)
 
 
 def thermal_response(array: SolarArray, *, solar_angle: float, damping_ratio: float, duration: float,
@@ -281,7 +261,7 @@ def thermal_response(array: SolarArray, *, solar_angle: float, damping_ratio: fl
         gamma [rad]; default ``array.truss.cant_angle``.
     initial_temperature : float, optional
         Longeron temperature at sunrise [K], radiation model only; default
-        :func:`~thermovib.thermal.parallel_member.end_of_eclipse_temperature`.
+        :func:`~thermovib.parallel_member.thermal.end_of_eclipse_temperature`.
     rtol : float, optional
         Relative tolerance of the DOP853 integrator (nonlinear and radiation), in [1e-13, 1e-4].
     nodes : int, optional
@@ -309,35 +289,39 @@ def thermal_response(array: SolarArray, *, solar_angle: float, damping_ratio: fl
     Eqs. (25-33); the radiation model extends the paper with Eq. (26).
     """
     if model not in MODELS:
-        raise InputError(f"model = {model!r}: must be one of {', '.join(MODELS)}")
-    theta = checks.solar_angle(solar_angle)
-    zeta = checks.damping_ratio(damping_ratio)
+        raise InputError(f"model = {model!r}: must be one of {', '.join(MODELS)}", field="model", value=model)
+    theta = check_parameter("solar_angle", solar_angle)
+    zeta = check_parameter("damping_ratio", damping_ratio)
     duration = _check_positive_duration(duration)
-    gamma = _cant(array, cant_angle)
-    shad = _rear_shadow_factor(array, shadow_factor)
-    samples_per_period = checks.integer(samples_per_period, "samples_per_period", 8)
+    gamma = thermal.cant(array, cant_angle)
+    shad = thermal.rear_shadow_factor(array, shadow_factor)
+    samples_per_period = validation.integer(samples_per_period, "samples_per_period", 8)
+    start: float | None
     if model == "radiation":
-        start = end_of_eclipse_temperature(array) if initial_temperature is None else check_temperature(initial_temperature)
+        start = (thermal.end_of_eclipse_temperature(array) if initial_temperature is None
+                 else validation.checked(initial_temperature, "initial_temperature", "positive", "K"))
     elif initial_temperature is not None:
-        raise InputError(f"initial_temperature = {initial_temperature!r}: only used by model = 'radiation'")
+        raise InputError(f"initial_temperature = {initial_temperature!r}: only used by model = 'radiation'",
+                         field="initial_temperature", value=initial_temperature)
     else:
         start = None
+    if isinstance(rtol, bool) or not isinstance(rtol, (int, float)) or not 1e-13 <= rtol <= 1e-4:
+        raise InputError(f"rtol = {rtol!r}: must be in [1e-13, 1e-4]", field="rtol", value=rtol,
+                         allowed="must be in [1e-13, 1e-4]")
     if model != "linear":
-        nodes = checks.integer(nodes, "nodes", 2)
-        if isinstance(rtol, bool) or not isinstance(rtol, (int, float)) or not 1e-13 <= rtol <= 1e-4:
-            raise InputError(f"rtol = {rtol!r}: must be in [1e-13, 1e-4]")
+        nodes = validation.integer(nodes, "nodes", 2, 1000)
     reduction = resolve_reduction(array, reduction)
     point = flutter_point(array, solar_angle=theta, damping_ratio=zeta, cant_angle=gamma,
                           reduction=reduction, shadow_factor=shad)
-    period = 2.0 * math.pi / reduction.omega0
+    period = 2.0 * math.pi / reduction.omega0_rad_s
     count = int(math.ceil(duration / period * samples_per_period)) + 1
     if count > MAX_SAMPLES:
         raise InputError(f"duration = {duration:.6g} s: gives {count} samples, more than {MAX_SAMPLES}; "
-                         "shorten it or lower samples_per_period")
+                         "shorten it or lower samples_per_period", field="duration", value=duration)
     time = np.linspace(0.0, duration, max(count, 3))
     coupling = thermal_coupling_coefficient(array, cant_angle=gamma, shadow_factor=shad)
     if model == "linear":
-        displacement, quasi_static, difference = _linear(point, reduction, coupling, time, array, gamma, shad)
+        displacement, quasi_static, difference = _linear(point, reduction, coupling, time, array, shad)
         used_rtol, used_nodes = math.nan, 0
     else:
         displacement, quasi_static, difference = _integrated(
@@ -348,6 +332,7 @@ def thermal_response(array: SolarArray, *, solar_angle: float, damping_ratio: fl
     except ConvergenceError:
         fitted = math.nan
     return ThermalResponse(
+        array=array,
         model=model,
         time=time,
         tip_displacement=displacement,
@@ -362,15 +347,16 @@ def thermal_response(array: SolarArray, *, solar_angle: float, damping_ratio: fl
         initial_temperature=start,
         rtol=used_rtol,
         nodes=used_nodes,
-        case=array.to_dict(),
     )
 
 
-def _linear(point: FlutterPoint, reduction: SdofReduction, coupling: float, time: np.ndarray,
-            array: SolarArray, gamma: float, shad: float):
-    """Exact propagation of Eq. (33) on the uniform grid ``time``."""
-    from scipy.linalg import expm
+def _check_positive_duration(duration) -> float:
+    return validation.checked(duration, "duration", "positive", "s")
 
+
+def _linear(point: FlutterPoint, reduction: SdofReduction, coupling: float, time: np.ndarray,
+            array: SolarArray, shad: float):
+    """Exact propagation of Eq. (33) on the uniform grid ``time``."""
     _, damping, omega_squared, constant = point.coefficients
     forcing = coupling * math.cos(point.solar_angle) * reduction.curvature_integral / reduction.mass  # b_0
     system = np.zeros((5, 5))
@@ -386,7 +372,7 @@ def _linear(point: FlutterPoint, reduction: SdofReduction, coupling: float, time
     displacement, integral = states[:, 1], states[:, 0]
     quasi_static = -forcing / omega_squared * time * _phi1(-constant / omega_squared * time) + 0.0  # no -0.0
     # Delta T(x, t) = rate (cos theta t + sin theta N_b'(x) int U), weighted by N_b'' (Eq. 27 linearised).
-    rate = heating_rate_difference(array, shad)
+    rate = thermal.heating_rate_difference(array, shad)
     weighted_slope = reduction.slope_curvature_integral / reduction.curvature_integral
     difference = rate * (math.cos(point.solar_angle) * time + math.sin(point.solar_angle) * weighted_slope * integral)
     return displacement, quasi_static, difference
@@ -394,24 +380,21 @@ def _linear(point: FlutterPoint, reduction: SdofReduction, coupling: float, time
 
 def _integrated(model, array, reduction, point, coupling, time, gamma, shad, start, rtol, nodes):
     """DOP853 integration of the nonlinear or radiation model and its quasi-static counterpart."""
-    from scipy.integrate import solve_ivp
-    from thermovib.structure.modes import flexural_modes
-
     if reduction.shape_name != "first flexural mode":
         raise InputError("model: the nonlinear and radiation models use the default (first flexural mode) shapes")
     mode = flexural_modes(array, count=1)[0]
-    positions, weights = _gauss_legendre(array.truss.length, nodes)
+    positions, weights = gauss_legendre(array.truss.length, nodes)
     slope = mode.truss_shape(positions, 1)
     curvature_weights = weights * mode.truss_shape(positions, 2)
     theta = point.solar_angle
-    omega0, damping = reduction.omega0, point.coefficients[1]
+    omega0, damping = reduction.omega0_rad_s, point.coefficients[1]
     stiffness, mass = reduction.stiffness, reduction.mass
     curvature_integral = float(np.sum(curvature_weights))
     flux = array.sun.flux
-    moment_per_kelvin = thermal_moment(array, 1.0, gamma)
+    moment_per_kelvin = thermal.thermal_moment(array, 1.0, gamma)
     # Scales for the absolute tolerances: displacement of the vibration excited at sunrise.
     displacement_scale = abs(coupling) * max(abs(curvature_integral), 1e-300) / (mass * omega0**3)
-    rate = heating_rate_difference(array, shad)
+    rate = thermal.heating_rate_difference(array, shad)
     n = nodes
 
     if model == "nonlinear":
@@ -432,7 +415,7 @@ def _integrated(model, array, reduction, point, coupling, time, gamma, shad, sta
 
         def thermal_rates(u, front, difference):
             normal_flux = flux * np.cos(theta - slope * u)  # Eq. (25)
-            front_rate, rear_rate = longeron_heating_rates(array, front, front - difference, normal_flux, shad)
+            front_rate, rear_rate = thermal.longeron_heating_rates(array, front, front - difference, normal_flux, shad)
             return front_rate, front_rate - rear_rate  # Eq. (26)
 
         def rhs(_, y):

@@ -8,7 +8,7 @@ gamma + epsilon] (gamma = cant angle, epsilon = tolerance angle; Johnston & Thor
 so the entry and exit times of each section follow in closed form from asin, and the shadowed
 x-interval at any instant from certified root finding in x (no frame sampling).
 
-Which rotation decides shadowing is an option (NOTES.md): ``"total"`` (the rotation of the
+Which rotation decides shadowing is an option (the paper does not say): ``"total"`` (the rotation of the
 section in inertial space; right for a sun fixed in inertial space, the default) or
 ``"elastic"`` (the rotation relative to the base, theta - theta_0 sin Omega t).
 
@@ -26,15 +26,16 @@ from typing import Any
 import numpy as np
 from scipy.optimize import brentq, minimize_scalar
 
-from thermovib import checks
+from thermovib import validation
 from thermovib.config import SolarArray
 from thermovib.errors import InputError
+from thermovib.plotting import cross_member as cross_plots
+from thermovib.results import Result, Table
 from thermovib.structure.forced import (
     Rotation,
     TorsionalResponse,
-    _check_positive,
     check_rotation,
-    first_torsional_frequency,
+    first_torsional_frequency_hz,
     torsional_response,
 )
 
@@ -59,11 +60,12 @@ def _root(function, low: float, high: float) -> float:
 
 
 @dataclass(frozen=True)
-class CrossShadowHistory:
+class CrossShadowHistory(Result):
     """Shadowing of the rear longerons over one period of the forced torsional oscillation.
 
     Attributes
     ----------
+    array : SolarArray
     response : TorsionalResponse
         The steady-state torsional response (Eqs. 21-23).
     rotation : str
@@ -76,12 +78,12 @@ class CrossShadowHistory:
         Frames per period for :attr:`frames` (Fig. 11 uses 20).
     """
 
-    response: TorsionalResponse
+    array: SolarArray = field(repr=False)
+    response: TorsionalResponse = field(repr=False)
     rotation: str
     cant_angle: float
     tolerance_angle: float
     frame_count: int = DEFAULT_FRAMES
-    array: SolarArray | None = field(default=None, repr=False, compare=False)
 
     # ---- geometry of the band -----------------------------------------------------------
 
@@ -133,7 +135,7 @@ class CrossShadowHistory:
         An interval that wraps past T_q is returned with t_end > T_q.
         """
         amplitude, phase = self.amplitude_and_phase(float(x))
-        frequency, period = self.response.frequency, self.period
+        frequency, period = self.response.frequency_rad_s, self.period
         out = []
         for start, end in self._phase_intervals(float(amplitude)):
             t_start = ((start - float(phase)) / frequency) % period
@@ -160,7 +162,7 @@ class CrossShadowHistory:
         amplitude = np.asarray(amplitude, dtype=float)
         enter, inner = self.band_phases(amplitude)
         phase = np.where(amplitude <= low, 0.0, np.where(amplitude <= high, np.pi - 2.0 * enter, inner - enter))
-        return phase / self.response.frequency
+        return phase / self.response.frequency_rad_s
 
     def section_shadow_durations(self, x) -> tuple[np.ndarray, np.ndarray]:
         """Longest single shadow and total shadow per period [s] of the sections at ``x`` [m]."""
@@ -234,7 +236,7 @@ class CrossShadowHistory:
     def _slope_bound(self) -> float:
         """An upper bound of |d theta / dx| over all x and t [rad/m]."""
         basis = self.response.basis
-        gains = np.abs(basis.modal_gains(self.response.frequency, self.response.damping_ratio))
+        gains = np.abs(basis.modal_gains(self.response.frequency_rad_s, self.response.damping_ratio))
         return float(self.response.amplitude * np.sum(gains * basis.truss_wavenumbers))
 
     def _level_crossings(self, t: float, level: float, x: np.ndarray, values: np.ndarray, bound: float) -> list[float]:
@@ -267,7 +269,7 @@ class CrossShadowHistory:
         pair of roots could hide in them given a bound on |d theta / dx|.
         """
         x = self.sections
-        values = np.imag(self._grid_phasor * np.exp(1j * self.response.frequency * t))
+        values = np.imag(self._grid_phasor * np.exp(1j * self.response.frequency_rad_s * t))
         low, high = self.band
         bound = self._slope_bound
         points = sorted({0.0, self.length, *self._level_crossings(t, low, x, values, bound),
@@ -310,7 +312,7 @@ class CrossShadowHistory:
     def peak_time(self) -> float:
         """Time at which the tip reaches its largest rotation towards the band [s]."""
         _, phase = self.amplitude_and_phase(self.length)
-        return float(((math.pi / 2 - phase) / self.response.frequency) % self.period)
+        return float(((math.pi / 2 - phase) / self.response.frequency_rad_s) % self.period)
 
     @property
     def peak_shadowed_length(self) -> float:
@@ -393,57 +395,64 @@ class CrossShadowHistory:
             "shadow_presence_s": self.shadow_presence,
         }
 
-    def to_dict(self) -> dict[str, Any]:
-        from thermovib.results import provenance
-
+    def details(self) -> dict[str, Any]:
         frames = self.frames
-        x = np.linspace(0.0, self.length, 33)
-        amplitude, phase = self.amplitude_and_phase(x)
-        longest, total = self.section_shadow_durations(x)
+        table = self.to_table()
         return {
-            **self.summary(),
             **self.frame_summary(frames),
-            "sections": [
-                {"x_over_l": xi / self.length, "amplitude_deg": math.degrees(a), "phase_deg": math.degrees(p),
-                 "longest_shadow_s": d, "shadow_per_period_s": t}
-                for xi, a, p, d, t in zip(x, amplitude, phase, longest, total)
-            ],
+            "sections": [dict(zip(table.names, row)) for row in table.rows()],
             "frames": [
                 {"index": frame["index"], "time_s": frame["time"], "time_over_period": frame["time"] / self.period,
                  "intervals_x_over_l": [[a / self.length, b / self.length] for a, b in frame["intervals"]]}
                 for frame in frames
             ],
-            **provenance(self.response.case),
         }
 
-    def plot(self, ax=None):
-        """Fig. 11: the shadowed region in the (t / T_q, x / L) plane; returns the Axes."""
-        from thermovib.plotting.cross_shadow import plot_cross_shadow
+    def to_table(self, points: int = 33) -> Table:
+        """Amplitude, phase and shadow durations of sections along the truss."""
+        x = np.linspace(0.0, self.length, points)
+        amplitude, phase = self.amplitude_and_phase(x)
+        longest, total = self.section_shadow_durations(x)
+        return Table.of([("x_over_l", "", "position x/L"), ("amplitude_deg", "deg", "rotation amplitude A(x)"),
+                         ("phase_deg", "deg", "rotation phase psi(x)"),
+                         ("longest_shadow_s", "s", "longest single shadow of the section"),
+                         ("shadow_per_period_s", "s", "total shadow of the section per period")],
+                        [x / self.length, np.degrees(amplitude), np.degrees(phase), longest, total])
 
-        return plot_cross_shadow(self, ax=ax)
+    def shadow_table(self, points: int = 201) -> Table:
+        """Every shadow interval of sections along the truss, in fractions of the period (Fig. 11)."""
+        rows = []
+        for fraction in np.linspace(0.0, 1.0, points):
+            for start, stop in self.section_shadow_intervals(fraction * self.length):
+                rows.append((fraction, start / self.period, stop / self.period))
+        columns = list(zip(*rows)) if rows else [(), (), ()]
+        return Table.of([("x_over_l", "", "section x/L"), ("shadow_start_over_period", "", "shadow start t/T_q"),
+                         ("shadow_end_over_period", "", "shadow end t/T_q (may exceed 1: wraps)")],
+                        [list(column) for column in columns])
+
+    def plot(self, ax: Any = None) -> Any:
+        """Fig. 11: the shadowed region in the (t / T_q, x / L) plane."""
+        return cross_plots.plot_cross_shadow(self, ax=ax)
 
 
 def check_tolerance_angle(tolerance_angle: float, cant_angle: float) -> float:
     """``tolerance_angle`` as a float if 0 < epsilon < |gamma| [rad]."""
-    if isinstance(tolerance_angle, bool) or not isinstance(tolerance_angle, (int, float, np.floating)) \
-            or not math.isfinite(tolerance_angle):
-        raise InputError(f"tolerance_angle = {tolerance_angle!r}: must be a finite angle [rad]")
+    tolerance_angle = validation.number(tolerance_angle, "tolerance_angle")
     if not 0 < tolerance_angle < abs(cant_angle):
         raise InputError(
             f"tolerance_angle = {math.degrees(tolerance_angle):.6g} deg: must be > 0 and < the cant angle "
-            f"|gamma| = {math.degrees(abs(cant_angle)):.6g} deg"
-        )
+            f"|gamma| = {math.degrees(abs(cant_angle)):.6g} deg", field="tolerance_angle", value=tolerance_angle)
     return float(tolerance_angle)
 
 
-def shadow_tracking(response: TorsionalResponse, *, cant_angle: float, tolerance_angle: float = DEFAULT_TOLERANCE_ANGLE,
-                    rotation: Rotation = "total", frames: int = DEFAULT_FRAMES,
-                    array: SolarArray | None = None) -> CrossShadowHistory:
+def shadow_tracking(array: SolarArray, response: TorsionalResponse, *, cant_angle: float,
+                    tolerance_angle: float = DEFAULT_TOLERANCE_ANGLE, rotation: Rotation = "total",
+                    frames: int = DEFAULT_FRAMES) -> CrossShadowHistory:
     """Track the shadows of a given torsional response (see :func:`cross_member_shadow_history`)."""
     check_rotation(rotation)
     tolerance_angle = check_tolerance_angle(tolerance_angle, cant_angle)
-    checks.integer(frames, "frames", 1, 10000)
-    return CrossShadowHistory(response, rotation, float(cant_angle), tolerance_angle, frames, array)
+    frames = validation.integer(frames, "frames", 1, 10000)
+    return CrossShadowHistory(array, response, rotation, float(cant_angle), tolerance_angle, frames)
 
 
 def cross_member_shadow_history(array: SolarArray, *, amplitude: float = DEFAULT_AMPLITUDE,
@@ -486,16 +495,16 @@ def cross_member_shadow_history(array: SolarArray, *, amplitude: float = DEFAULT
 
     Notes
     -----
-    Johnston & Thornton, "Shadowing Analysis": a section is shadowed while its rotation is in
-    gamma +- epsilon.
+    Thornton, Chini & Gulik (1995), "Shadowing Analysis": a section is shadowed while its
+    rotation is in gamma +- epsilon.
     """
     gamma = array.truss.cant_angle
     check_rotation(rotation)
     check_tolerance_angle(tolerance_angle, gamma)
-    frequency_ratio = _check_positive("frequency_ratio", frequency_ratio)
-    _check_positive("amplitude", amplitude, " rad")
-    frequency = frequency_ratio * first_torsional_frequency(array)
-    response = torsional_response(array, amplitude=amplitude, frequency=frequency, damping_ratio=damping_ratio,
-                                  tolerance=series_tolerance)
-    return shadow_tracking(response, cant_angle=gamma, tolerance_angle=tolerance_angle, rotation=rotation,
-                           frames=frames, array=array)
+    frequency_ratio = validation.checked(frequency_ratio, "frequency_ratio", "positive")
+    validation.checked(amplitude, "amplitude", "positive", "rad")
+    response = torsional_response(array, amplitude=amplitude,
+                                  frequency_hz=frequency_ratio * first_torsional_frequency_hz(array),
+                                  damping_ratio=damping_ratio, tolerance=series_tolerance)
+    return shadow_tracking(array, response, cant_angle=gamma, tolerance_angle=tolerance_angle, rotation=rotation,
+                           frames=frames)

@@ -1,6 +1,6 @@
 """Temperature of a rear-longeron segment under cross-member shadowing (Eq. 24) and its thermal moment (Eq. 28).
 
-Johnston & Thornton, "Thermal Analysis": each shadowed segment is isothermal (no axial
+Thornton, Chini & Gulik (1995), "Thermal Analysis": each shadowed segment is isothermal (no axial
 conduction, conservative) and obeys Eq. (24),
 
     rho c d dT/dt = alpha SHAD(t) q_s - 4 sigma epsilon T^4,
@@ -34,10 +34,14 @@ import numpy as np
 from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
 
-from thermovib import checks
+from thermovib import validation
 from thermovib.config import STEFAN_BOLTZMANN, SolarArray
+from thermovib.cross_member.tracking import CrossShadowHistory
 from thermovib.errors import ConvergenceError, InputError
-from thermovib.thermal.parallel_member import sunlit_equilibrium_temperature, thermal_moment
+from thermovib.geometry.shadow import member_shadow_factor
+from thermovib.parallel_member.thermal import sunlit_equilibrium_temperature, thermal_moment
+from thermovib.plotting import cross_member as cross_plots
+from thermovib.results import Result, Table
 
 DEFAULT_SIGNIFICANCE = 0.01
 """Moment ratio below which a cross-member thermal moment is called insignificant [-]: 1 % of the
@@ -52,11 +56,10 @@ def unshadowed_temperature(array: SolarArray) -> float:
     return sunlit_equilibrium_temperature(array)
 
 
-def _check_shadow_factor(shadow_factor) -> float:
-    if isinstance(shadow_factor, bool) or not isinstance(shadow_factor, (int, float, np.floating)) \
-            or not 0 <= shadow_factor <= 1:
-        raise InputError(f"shadow_factor = {shadow_factor!r}: must be in [0, 1]")
-    return float(shadow_factor)
+def _shadow_factor(array: SolarArray, shadow_factor: float | None) -> float:
+    if shadow_factor is None:
+        return member_shadow_factor(array)
+    return validation.checked(shadow_factor, "shadow_factor", "shadow_factor")
 
 
 def _pieces(intervals, period: float) -> list[tuple[float, bool]]:
@@ -77,17 +80,15 @@ def _pieces(intervals, period: float) -> list[tuple[float, bool]]:
 
 
 def _check_intervals(intervals, period: float) -> list[tuple[float, float]]:
-    period = float(period)
-    if not (math.isfinite(period) and period > 0):
-        raise InputError(f"period = {period!r} s: must be finite and > 0")
+    period = validation.checked(period, "period", "positive", "s")
     checked = sorted((float(a), float(b)) for a, b in intervals)
     for (start, end), following in zip(checked, checked[1:] + [None]):
         if not (math.isfinite(start) and math.isfinite(end) and end > start):
-            raise InputError(f"shadow interval ({start}, {end}) s: must have end > start")
+            raise InputError(f"shadow interval ({start}, {end}) s: must have end > start", field="shadow_intervals")
         if following is not None and following[0] < end:
-            raise InputError("shadow intervals: must not overlap")
+            raise InputError("shadow intervals: must not overlap", field="shadow_intervals")
     if checked and checked[-1][1] - checked[0][0] > period:
-        raise InputError(f"shadow intervals span more than one period {period:.6g} s")
+        raise InputError(f"shadow intervals span more than one period {period:.6g} s", field="shadow_intervals")
     return checked
 
 
@@ -136,13 +137,14 @@ def _agree(coarse: float, fine: float, scale: float, what: str) -> float:
 
 
 @dataclass(frozen=True)
-class SegmentTemperature:
+class SegmentTemperature(Result):
     """Temperature of one periodically shadowed segment (Eq. 24).
 
     Times are measured from the segment's first shadow entry. Deviations are T - T_0 [K].
 
     Attributes
     ----------
+    array : SolarArray
     initial_temperature : float
         T_0 [K], the unshadowed equilibrium.
     shadow_factor : float
@@ -161,6 +163,7 @@ class SegmentTemperature:
         |P(T*) - T*| [K].
     """
 
+    array: SolarArray = field(repr=False)
     initial_temperature: float
     shadow_factor: float
     period: float
@@ -199,10 +202,22 @@ class SegmentTemperature:
         From the linear contraction |u_k - u*| = |u*| rho^k, rho = :attr:`contraction`.
         """
         if not 0 < tolerance < 1:
-            raise InputError(f"tolerance = {tolerance!r}: must be in (0, 1)")
+            raise InputError(f"tolerance = {tolerance!r}: must be in (0, 1)", field="tolerance", value=tolerance)
         if self.periodic_deviation[0] == 0 or not 0 < self.contraction < 1:
             return 0
         return int(math.ceil(math.log(tolerance) / math.log(self.contraction)))
+
+    def summary(self) -> dict[str, Any]:
+        return {"initial_temperature_k": self.initial_temperature, "shadow_factor": self.shadow_factor,
+                "period_s": self.period, "shadow_per_period_s": self.shadow_duration,
+                "temperature_drop_k": self.temperature_drop, "periodic_mean_drop_k": self.periodic_mean_drop,
+                "periodic_swing_k": self.periodic_swing, "periodic_contraction_per_period": self.contraction,
+                "periodic_residual_k": self.periodic_residual}
+
+    def to_table(self) -> Table:
+        return Table.of([("time_s", "s", "time from the first shadow"),
+                         ("deviation_k", "K", "T - T_0 over the first period from T_0")],
+                        [self.first_period_time, self.first_period_deviation])
 
 
 def segment_temperature(array: SolarArray, shadow_intervals, period: float, *,
@@ -230,10 +245,8 @@ def segment_temperature(array: SolarArray, shadow_intervals, period: float, *,
         If the integration fails, disagrees with a tighter tolerance, or the periodic state
         cannot be bracketed.
     """
-    from thermovib.geometry.shadow import member_shadow_factor
-
     intervals = _check_intervals(shadow_intervals, period)
-    shad = member_shadow_factor(array) if shadow_factor is None else _check_shadow_factor(shadow_factor)
+    shad = _shadow_factor(array, shadow_factor)
     origin = intervals[0][0] if intervals else 0.0
     relative = tuple((start - origin, end - origin) for start, end in intervals)
     segment = _Segment(array, intervals, period, shad)
@@ -260,6 +273,7 @@ def segment_temperature(array: SolarArray, shadow_intervals, period: float, *,
                         - segment.period_map(periodic - step, _RTOL / 100)[0]) / (2 * step))
     _, (periodic_time, periodic_deviation) = segment.period_map(periodic, _RTOL / 100, dense=True)
     return SegmentTemperature(
+        array=array,
         initial_temperature=segment.reference,
         shadow_factor=shad,
         period=float(period),
@@ -282,18 +296,17 @@ def parallel_member_temperature_difference(array: SolarArray, shadow_factor: flo
 
     The reference against which the cross-member gradient is judged.
     """
-    from thermovib.geometry.shadow import member_shadow_factor
-
-    shad = member_shadow_factor(array) if shadow_factor is None else _check_shadow_factor(shadow_factor)
+    shad = _shadow_factor(array, shadow_factor)
     return unshadowed_temperature(array) - sunlit_equilibrium_temperature(array, shadow_factor=shad)
 
 
 @dataclass(frozen=True)
-class ShadowedSegmentTemperature:
+class ShadowedSegmentTemperature(Result):
     """Eq. (24) for the cross-shadowed rear longeron and the Eq. (28) moment it could produce.
 
     Attributes
     ----------
+    array : SolarArray
     history : CrossShadowHistory
         The shadow tracking it was computed from.
     worst : SegmentTemperature
@@ -308,13 +321,13 @@ class ShadowedSegmentTemperature:
         Moment ratio below which the moment is called insignificant [-].
     """
 
-    history: Any = field(repr=False)
+    array: SolarArray = field(repr=False)
+    history: CrossShadowHistory = field(repr=False)
     worst: SegmentTemperature
     worst_x: float
     profile_x: np.ndarray = field(repr=False)
     profile_drop: np.ndarray = field(repr=False)
     significance: float = DEFAULT_SIGNIFICANCE
-    array: SolarArray | None = field(default=None, repr=False, compare=False)
 
     @property
     def initial_temperature(self) -> float:
@@ -367,23 +380,7 @@ class ShadowedSegmentTemperature:
         """Whether the cross-member thermal moment reaches ``significance`` of the parallel-member one."""
         return self.moment_ratio >= self.significance
 
-    @property
-    def conclusion(self) -> str:
-        verdict = "can" if self.can_drive_vibrations else "cannot"
-        return (
-            f"cross-member shadowing {verdict} drive thermally induced vibrations: the largest drop is "
-            f"{self.max_temperature_drop:.3g} K over a {self.history.longest_section_shadow[0]:.3g} s shadow, "
-            f"giving M_T = {self.thermal_moment:.3g} N m (Eq. 28), {100 * self.moment_ratio:.3g} % of the "
-            f"parallel-member moment {self.parallel_member_moment:.3g} N m (threshold {100 * self.significance:.3g} %); "
-            f"if the oscillation persisted for {self.worst.periods_to_periodic(0.01)} periods "
-            f"({self.worst.periods_to_periodic(0.01) * self.worst.period / 3600:.3g} h) the segment would settle "
-            f"{self.worst.periodic_mean_drop:.3g} K below T_0, a slow static bending ({self.periodic_offset_moment:.3g} N m), "
-            f"while its oscillating swing stays {self.worst.periodic_swing:.3g} K"
-        )
-
-    def to_dict(self) -> dict[str, Any]:
-        from thermovib.results import provenance
-
+    def summary(self) -> dict[str, Any]:
         worst = self.worst
         length = self.history.length
         return {
@@ -408,29 +405,32 @@ class ShadowedSegmentTemperature:
             / (2.0 * self.array.truss.flexural_stiffness),
             "significance": self.significance,
             "can_drive_vibrations": self.can_drive_vibrations,
-            "conclusion": self.conclusion,
-            "drop_profile": [{"x_over_l": x / length, "drop_k": drop}
-                             for x, drop in zip(self.profile_x, self.profile_drop)],
-            **provenance(self.history.response.case),
         }
 
-    def plot(self, ax=None):
-        """Temperature of the worst section: first period from T_0 and the periodic cycle; returns the Axes."""
-        from thermovib.plotting.cross_shadow import plot_segment_temperature
+    def details(self) -> dict[str, Any]:
+        table = self.to_table()
+        return {"drop_profile": [dict(zip(table.names, row)) for row in table.rows()]}
 
-        return plot_segment_temperature(self, ax=ax)
+    def to_table(self) -> Table:
+        """First-period temperature drop along the shadowed sections."""
+        length = self.history.length
+        return Table.of([("x_over_l", "", "section x/L"), ("drop_k", "K", "largest drop below T_0 in the first period")],
+                        [self.profile_x / length, self.profile_drop])
+
+    def plot(self, ax: Any = None) -> Any:
+        """Temperature of the worst section: first period from T_0 and the periodic cycle."""
+        return cross_plots.plot_segment_temperature(self, ax=ax)
 
 
-def shadowed_segment_temperature(history, *, array: SolarArray | None = None, shadow_factor: float | None = None,
-                                 sections: int = 17, significance: float = DEFAULT_SIGNIFICANCE) -> ShadowedSegmentTemperature:
+def shadowed_segment_temperature(history: CrossShadowHistory, *, shadow_factor: float | None = None,
+                                 sections: int = 17,
+                                 significance: float = DEFAULT_SIGNIFICANCE) -> ShadowedSegmentTemperature:
     """Eq. (24) along a cross-shadowed rear longeron, and whether its moment can matter (Eq. 28).
 
     Parameters
     ----------
     history : CrossShadowHistory
-        From :func:`thermovib.geometry.cross_shadow.cross_member_shadow_history`.
-    array : SolarArray, optional
-        The array (default: the one the history was computed for).
+        From :func:`thermovib.cross_member.tracking.cross_member_shadow_history`.
     shadow_factor : float, optional
         SHAD while shadowed; default :func:`~thermovib.geometry.shadow.member_shadow_factor`.
     sections : int, optional
@@ -448,12 +448,9 @@ def shadowed_segment_temperature(history, *, array: SolarArray | None = None, sh
     The worst section is the one with the longest single shadow (a section whose amplitude is
     gamma + epsilon); its shadow per period is also the longest.
     """
-    array = history.array if array is None else array
-    if array is None:
-        raise InputError("array: required when the history does not carry its array")
-    checks.integer(sections, "sections", 2, 10000)
-    if not (isinstance(significance, (int, float)) and 0 < significance < 1):
-        raise InputError(f"significance = {significance!r}: must be in (0, 1)")
+    array = history.array
+    sections = validation.integer(sections, "sections", 2, 10000)
+    significance = validation.checked(significance, "significance", "damping")
     longest, worst_x = history.longest_section_shadow
     if worst_x is None:
         worst_x = array.truss.length
@@ -468,4 +465,5 @@ def shadowed_segment_temperature(history, *, array: SolarArray | None = None, sh
             segment_temperature(array, history.section_shadow_intervals(x), history.period,
                                 shadow_factor=shadow_factor).temperature_drop for x in profile_x
         ])
-    return ShadowedSegmentTemperature(history, worst, float(worst_x), profile_x, profile_drop, float(significance), array)
+    return ShadowedSegmentTemperature(array, history, worst, float(worst_x), profile_x, profile_drop,
+                                      float(significance))

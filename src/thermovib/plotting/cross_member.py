@@ -2,16 +2,17 @@
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 
-from thermovib.plotting import pyplot
+from thermovib.plotting import Plot, new_axes
 
 
 def _pass_boundaries(history, x):
     """Entry/exit times of the rising and falling passes of each section, in periods (NaN if never shadowed)."""
     amplitude, phase = history.amplitude_and_phase(x)
-    frequency, period = history.response.frequency, history.period
+    frequency, period = history.response.frequency_rad_s, history.period
     enter, inner = history.band_phases(amplitude)
     to_time = lambda u: ((u - phase) / frequency) / period
     shift = np.floor(np.nanmin(to_time(enter))) if np.any(np.isfinite(enter)) else 0.0
@@ -20,11 +21,10 @@ def _pass_boundaries(history, x):
     return rising, falling
 
 
-def plot_cross_shadow(history, ax=None, points: int = 401):
+def plot_cross_shadow(history: Any, ax: Any = None, points: int = 401) -> Plot:
     """Shadowed region of the rear longeron over one period, with the T_q/20 frames' intervals."""
-    plt = pyplot()
-    if ax is None:
-        _, ax = plt.subplots(figsize=(6.5, 4), layout="constrained")
+    plot = new_axes(ax, figsize=(6.5, 4))
+    ax = plot.ax
     x = np.linspace(0.0, history.length, points)
     rising, falling = _pass_boundaries(history, x)
     for start, end in (rising, falling):
@@ -41,14 +41,13 @@ def plot_cross_shadow(history, ax=None, points: int = 401):
     ax.set_title(f"Cross-member shadowing (Fig. 11), {history.rotation} rotation, "
                  f"$\\gamma$ = {math.degrees(history.cant_angle):.3g} $\\pm$ {math.degrees(history.tolerance_angle):.3g} deg, "
                  f"$T_q$ = {history.period:.3g} s", fontsize="small")
-    return ax
+    return plot
 
 
-def plot_segment_temperature(result, ax=None):
+def plot_segment_temperature(result: Any, ax: Any = None) -> Plot:
     """Temperature drop of the worst section: first period from T_0 and the periodic cycle."""
-    plt = pyplot()
-    if ax is None:
-        _, ax = plt.subplots(figsize=(6, 3.5), layout="constrained")
+    plot = new_axes(ax, figsize=(6, 3.5))
+    ax = plot.ax
     worst = result.worst
     ax.plot(worst.first_period_time, 1e3 * worst.first_period_deviation, label="first period from $T_0$")
     swing = worst.periodic_deviation - worst.periodic_deviation[0]
@@ -62,4 +61,4 @@ def plot_segment_temperature(result, ax=None):
     ax.legend(fontsize="x-small")
     ax.set_title(f"Shadowed segment (Eq. 24) at x/L = {result.worst_x / result.history.length:.3f}, "
                  f"$T_0$ = {result.initial_temperature:.4g} K", fontsize="small")
-    return ax
+    return plot

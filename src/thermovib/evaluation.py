@@ -1,0 +1,185 @@
+"""Every output of many designs at once, with a status per design: what a sweep evaluates.
+
+For each design of a :class:`~thermovib.designs.DesignBatch` this runs the same kernels as the
+analyses of one array: the width-averaged SHAD (Eqs. 2-4), the first N flexural and torsional
+frequencies (Eqs. 15-18, certified), the reduction K, M, omega_0 (Eqs. 30-31) and the flutter
+groups (Eqs. 36-37). A design never gets a silently wrong number: an invalid input (the checks
+of :mod:`thermovib.config` and the analysis parameters) marks it ``invalid``, an uncertifiable
+root or a non-finite output ``failed``, each with its one-line reason.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable
+from typing import Any
+
+import numpy as np
+
+from thermovib import validation
+from thermovib.designs import DesignBatch
+from thermovib.errors import InputError
+from thermovib.geometry.shadow import member_shadow_factors
+from thermovib.parallel_member.reduction import reductions
+from thermovib.parallel_member.stability import flutter_groups
+from thermovib.structure.modes import MAX_MODES, flexural_roots, torsional_roots
+
+OUTPUTS: dict[str, dict[str, str]] = {
+    "shadow_factor": {"unit": "", "description": "width-averaged SHAD of the shadowed longeron, aligned sun (Eqs. 2-4)"},
+    "flexural_hz": {"unit": "Hz", "description": "flexural natural frequency (Eqs. 15-16)"},
+    "torsional_hz": {"unit": "Hz", "description": "torsional natural frequency (Eqs. 17-18)"},
+    "stiffness": {"unit": "N/m", "description": "SDOF stiffness K (Eq. 31b)"},
+    "mass": {"unit": "kg", "description": "SDOF mass M (Eq. 31c)"},
+    "omega0": {"unit": "rad/s", "description": "SDOF circular frequency omega_0 = sqrt(K/M) (Eq. 31a)"},
+    "radiation_temperature": {"unit": "K", "description": "shadowed-longeron radiation temperature T_R (Eq. 36d)"},
+    "thermal_time_constant": {"unit": "s", "description": "longeron thermal time constant tau (Eq. 36a)"},
+    "kappa": {"unit": "", "description": "structural over thermal response time, 1/(omega_0 tau) (Eq. 36c)"},
+    "eta": {"unit": "", "description": "thermal-structural coupling parameter (Eq. 36b)"},
+    "eta_critical": {"unit": "", "description": "stability boundary 2 zeta / kappa (Eq. 37)"},
+    "flutter_margin": {"unit": "", "description": "eta_critical / eta; inf where eta <= 0 (Eq. 37)"},
+    "stable": {"unit": "", "description": "eta < eta_critical (Eq. 37)"},
+}
+"""Quantities :func:`evaluate_designs` can return; ``flexural_hz`` and ``torsional_hz`` give one
+column per mode, ``flexural_1_hz`` ... ``flexural_N_hz``."""
+
+FLUTTER_OUTPUTS = frozenset({"stiffness", "mass", "omega0", "radiation_temperature", "thermal_time_constant",
+                             "kappa", "eta", "eta_critical", "flutter_margin", "stable"})
+"""The outputs that need the analysis parameters ``solar_angle`` and ``damping_ratio``."""
+
+STATUSES = ("ok", "invalid", "failed")
+"""Values of the ``status`` column: valid and computed; refused by the input checks; numerical failure."""
+
+BLOCK = 8192
+"""Designs per kernel pass: keeps the working set in cache."""
+
+
+def output_columns(outputs: Iterable[str], modes: int = 1) -> dict[str, dict[str, str]]:
+    """Column name -> {unit, description} for the requested ``outputs``, in output order."""
+    columns = {}
+    for name in outputs:
+        if name not in OUTPUTS:
+            raise InputError(f"outputs: {name!r}: unknown output; allowed: {', '.join(OUTPUTS)}", field="outputs")
+        meta = OUTPUTS[name]
+        if name in ("flexural_hz", "torsional_hz"):
+            family = name[:-3]
+            for index in range(1, modes + 1):
+                columns[f"{family}_{index}_hz"] = {"unit": "Hz", "description": f"{meta['description']}, mode {index}"}
+        else:
+            columns[name] = dict(meta)
+    return columns
+
+
+def evaluate_designs(batch: DesignBatch, outputs: Iterable[str] = tuple(OUTPUTS), *,
+                     modes: int = 1) -> dict[str, np.ndarray]:
+    """Every requested output of every design, with a ``status`` and a ``reason`` per design.
+
+    Parameters
+    ----------
+    batch : DesignBatch
+        The designs; ``solar_angle`` and ``damping_ratio`` are needed for the flutter outputs.
+    outputs : sequence of str, optional
+        Names from :data:`OUTPUTS` (default: all).
+    modes : int, optional
+        Number of flexural / torsional frequencies for ``flexural_hz`` / ``torsional_hz``.
+
+    Returns
+    -------
+    dict of str to numpy.ndarray
+        The columns of :func:`output_columns` (float64, ``stable`` bool), ``status`` (one of
+        :data:`STATUSES`) and ``reason`` (the one-line message of an invalid or failed design,
+        "" otherwise). Outputs of invalid designs, and those a failure prevented, are NaN
+        (``stable`` is False there; the status says why).
+
+    Notes
+    -----
+    Never raises for a bad design: an invalid input or an uncertifiable root marks that design only.
+    """
+    modes = validation.integer(modes, "modes", 1, MAX_MODES)
+    outputs = list(outputs)
+    columns = output_columns(outputs, modes)
+    wanted = set(outputs)
+    if FLUTTER_OUTPUTS & wanted:
+        for name in ("solar_angle", "damping_ratio"):
+            if name not in batch:
+                raise InputError(f"{name}: needed for the flutter outputs "
+                                 f"({', '.join(sorted(FLUTTER_OUTPUTS & wanted))})", field=name)
+    result = {name: np.full(batch.size, np.nan) for name in columns}
+    if "stable" in result:
+        result["stable"] = np.zeros(batch.size, dtype=bool)
+    verdicts = batch.verdicts()
+    reasons = verdicts.reason.copy()
+    status = np.where(verdicts.invalid, "invalid", "ok").astype(object)
+    valid = np.flatnonzero(~verdicts.invalid)
+    for start in range(0, valid.size, BLOCK):
+        where = valid[start:start + BLOCK]
+        block, failure = _evaluate_valid(batch.take(where) if where.size != batch.size else batch, wanted, modes)
+        for name, values in block.items():
+            result[name][where] = values
+        failed = failure != None  # noqa: E711
+        status[where[failed]] = "failed"
+        reasons[where[failed]] = failure[failed]
+    # No silent NaN: an output that came out non-finite for a design marked ok fails it, by name
+    # (the margin's +inf for eta <= 0 is a value, not a failure).
+    for name, values in result.items():
+        if values.dtype == bool:
+            continue
+        bad = (status == "ok") & (np.isnan(values) if name == "flutter_margin" else ~np.isfinite(values))
+        for index in np.flatnonzero(bad):
+            status[index] = "failed"
+            reasons[index] = f"{name} = {values[index]}: not finite (overflow or a degenerate design)"
+    result["status"] = status
+    result["reason"] = np.where(reasons == None, "", reasons).astype(object)  # noqa: E711
+    return result
+
+
+def _evaluate_valid(batch: DesignBatch, outputs: set[str], modes: int) -> tuple[dict[str, np.ndarray], np.ndarray]:
+    out: dict[str, np.ndarray] = {}
+    failure = np.full(batch.size, None, dtype=object)
+
+    def note(found: Any, family: str) -> None:
+        for index in np.flatnonzero(~found.ok & (failure == None)):  # noqa: E711
+            failure[index] = f"{family} modes: {found.message(int(index))}"
+
+    need_flutter = bool(outputs & FLUTTER_OUTPUTS)
+    flexural = None
+    if "flexural_hz" in outputs or need_flutter:
+        flexural = flexural_roots(batch, modes if "flexural_hz" in outputs else 1)
+        note(flexural, "flexural")
+        if "flexural_hz" in outputs:
+            for index in range(modes):
+                out[f"flexural_{index + 1}_hz"] = flexural.omega_rad_s[:, index] / (2.0 * math.pi)
+    if "torsional_hz" in outputs:
+        torsional = torsional_roots(batch, modes)
+        note(torsional, "torsional")
+        for index in range(modes):
+            out[f"torsional_{index + 1}_hz"] = torsional.omega_rad_s[:, index] / (2.0 * math.pi)
+    shadow = member_shadow_factors(batch) if ("shadow_factor" in outputs or need_flutter) else None
+    if "shadow_factor" in outputs:
+        out["shadow_factor"] = shadow  # type: ignore[assignment]
+    if need_flutter:
+        assert flexural is not None
+        first = flexural.omega_rad_s[:, 0]
+        ok = np.isfinite(first)
+        with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+            reduction = reductions(batch, np.where(ok, first, 1.0))
+            groups = flutter_groups(batch, reduction, shadow_factor=shadow)
+        values = {
+            "stiffness": reduction.stiffness, "mass": reduction.mass, "omega0": reduction.omega0_rad_s,
+            "radiation_temperature": groups.radiation_temperature,
+            "thermal_time_constant": groups.thermal_time_constant, "kappa": groups.kappa, "eta": groups.eta,
+            "eta_critical": groups.eta_critical, "flutter_margin": groups.margin, "stable": groups.stable,
+        }
+        bad_reduction = ok & ~(reduction.stiffness > 0)
+        for index in np.flatnonzero(bad_reduction & (failure == None)):  # noqa: E711
+            failure[index] = (f"SDOF stiffness K = {reduction.stiffness[index]:.6g} N/m of Eq. (31b) is not > 0; "
+                              f"omega_0 and the flutter quantities are undefined")
+        for name in outputs & FLUTTER_OUTPUTS:
+            column = np.array(values[name], copy=True)
+            if name == "stable":
+                column &= ok & ~bad_reduction
+            elif name not in ("radiation_temperature", "thermal_time_constant"):
+                column[~ok] = np.nan
+                if name not in ("stiffness", "mass"):
+                    column[bad_reduction] = np.nan
+            out[name] = column
+    return out, failure

@@ -1,0 +1,446 @@
+"""Single-degree-of-freedom reduction of the array for parallel-member shadowing (Eqs. 30-31).
+
+The truss and blanket deflections are taken as w_b = N_b(x) U(t), w_sb = N_sb(x) U(t) (Eq. 30)
+and the method of weighted residuals gives U'' + omega_0^2 U = F / M with the stiffness K and
+mass M of Eqs. (31b, 31c). The default shape functions are those of the paper ("Parallel-Member
+Shadowing"): the first flexural mode of Eq. (15), N_b = phi, N_sb = psi, normalised to the tip,
+phi(L) = 1, so that U(t) is the tip deflection.
+
+Eq. (31b) is implemented as printed: the blanket term is P int N_sb'^2. The modes use the
+blanket force 2 b F_x of Eq. (9a) in Eq. (16); with the Table 1 preload P = 667.2 N
+(2 b F_x = 667.185 N rounded) omega_0 therefore differs from the exact first flexural frequency
+in the fifth digit, and equals it to rounding when P = 2 b F_x (``preload = "equilibrium"``).
+
+The reduction of many designs (:func:`reductions`) and of one (:func:`sdof_reduction`) are the
+same computation: :func:`eq31` assembles K and M from the integrals of the shapes, which come
+from Gauss-Legendre quadrature of the truss shape (order chosen per design by an a-priori error
+bound) and closed forms for the blanket's sines, or from quadrature of user-supplied shapes.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from thermovib import validation
+from thermovib.config import SolarArray
+from thermovib.designs import DesignBatch
+from thermovib.errors import InputError
+from thermovib.results import Result, Table
+from thermovib.structure.equations import (
+    FlexuralParameters,
+    beam_wavenumbers,
+    flexural_blanket_amplitude,
+    flexural_shape,
+    sine_squared_means,
+)
+from thermovib.structure.modes import FlexuralMode, flexural_modes, flexural_roots
+
+USER_QUADRATURE_ORDER = 32
+"""Gauss-Legendre points on [0, L] for user-supplied shapes (the default shapes choose their own)."""
+
+QUADRATURE_ORDERS = (8, 12, 16, 24, 32)
+"""Orders the default shapes choose from (see :func:`quadrature_order`)."""
+
+_QUADRATURE_TOLERANCE = 1e-15
+_ADMISSIBILITY_TOLERANCE = 1e-9
+"""Relative tolerance of the boundary conditions of Eq. (30) checked on user-supplied shapes."""
+_BLOCK = 8192  # designs per quadrature pass: keeps the working set in cache
+
+ShapeFunction = Callable[..., Any]
+"""``f(x, derivative=0)`` -> array: a shape function and its x-derivatives [m^-derivative]."""
+
+
+def gauss_legendre(length: Any, order: int) -> tuple[np.ndarray, np.ndarray]:
+    """Gauss-Legendre nodes [m] and weights [m] on [0, length]; an array of lengths gives one row per length."""
+    reference_nodes, reference_weights = np.polynomial.legendre.leggauss(order)
+    length = np.asarray(length, dtype=float)
+    if length.ndim:
+        length = length[..., None]
+    return 0.5 * length * (reference_nodes + 1.0), 0.5 * length * reference_weights
+
+
+def quadrature_order(wave_phase) -> np.ndarray:
+    """Fewest Gauss nodes of :data:`QUADRATURE_ORDERS` whose a-priori error bound is below 1e-15.
+
+    ``wave_phase`` is kappa = max(delta, epsilon) L of the first mode. The truss integrands are sums
+    of products of sin, cos (delta x) and sinh, cosh (epsilon x), whose 2n-th derivative is at
+    most (2 kappa / L)^(2n) times the integrand's scale; the n-point Gauss-Legendre error is then
+    below (2 kappa)^(2n) (n!)^4 / ((2n + 1) ((2n)!)^3) relative (Davis & Rabinowitz, Methods of
+    Numerical Integration, Sec. 2.7).
+    """
+    order = np.full(np.shape(wave_phase), QUADRATURE_ORDERS[-1])
+    with np.errstate(divide="ignore"):
+        log_kappa = np.log(2.0 * np.asarray(wave_phase, dtype=float))
+    for count in reversed(QUADRATURE_ORDERS[:-1]):
+        log_factor = 4 * math.lgamma(count + 1) - 3 * math.lgamma(2 * count + 1) - math.log(2 * count + 1)
+        order = np.where(2 * count * log_kappa + log_factor < math.log(_QUADRATURE_TOLERANCE), count, order)
+    return order
+
+
+@dataclass(frozen=True)
+class ShapeIntegrals:
+    """The integrals of Eq. (31) over [0, L], per design.
+
+    Attributes
+    ----------
+    curvature_squared, slope_squared, value_squared : int N_b''^2 [1/m^3], int N_b'^2 [1/m], int N_b^2 [m].
+    blanket_slope_squared, blanket_value_squared : int N_sb'^2 [1/m], int N_sb^2 [m].
+    tip_value : N_b(L) [-].  tip_slope : N_b'(L) [1/m].
+    slope_curvature : int N_b' N_b'' [1/m^2] (Eq. 36b).  curvature : int N_b'' [1/m] (Eq. 33).
+    """
+
+    curvature_squared: Any
+    slope_squared: Any
+    value_squared: Any
+    blanket_slope_squared: Any
+    blanket_value_squared: Any
+    tip_value: Any
+    tip_slope: Any
+    slope_curvature: Any
+    curvature: Any
+
+
+def eq31(p: FlexuralParameters, blanket_mass: Any, integrals: ShapeIntegrals) -> tuple[tuple, tuple]:
+    """The three terms of K (Eq. 31b) [N/m] and of M (Eq. 31c) [kg].
+
+    K = EI int N_b''^2 - P int N_b'^2 + P int N_sb'^2 (as printed, with P),
+    M = m_x int N_b^2 + 2 b sigma_sb int N_sb^2 + M_s N_b(L)^2; ``blanket_mass`` is b sigma_sb.
+    """
+    stiffness_terms = (p.stiffness * integrals.curvature_squared, -p.load * integrals.slope_squared,
+                       p.load * integrals.blanket_slope_squared)
+    mass_terms = (p.mass * integrals.value_squared, 2.0 * blanket_mass * integrals.blanket_value_squared,
+                  p.tip_mass * integrals.tip_value**2)
+    return stiffness_terms, mass_terms
+
+
+def _mode_integrals(p: FlexuralParameters, omega: np.ndarray, order: int) -> ShapeIntegrals:
+    """Integrals of the first-mode shapes N_b = phi / phi(L), N_sb = psi (Eq. 15) of every design."""
+    x, w = gauss_legendre(p.length, order)
+    column = p.column()
+    shape, slope, curvature, _ = flexural_shape(column, omega[:, None], x)
+    tip_shape, tip_slope, _, tip_third = flexural_shape(p, omega)
+    shape, slope, curvature = shape / tip_shape[:, None], slope / tip_shape[:, None], curvature / tip_shape[:, None]
+    normalised_slope, normalised_third = tip_slope / tip_shape, tip_third / tip_shape
+    # psi = c sin(kx) (Eq. 15b with phi(L) = 1) integrates in closed form.
+    amplitude = flexural_blanket_amplitude(p, omega, 1.0, normalised_slope, normalised_third)
+    wavenumber = p.slowness * omega
+    sine_square, cosine_square = sine_squared_means(wavenumber * p.length)
+    return ShapeIntegrals(
+        curvature_squared=np.sum(curvature**2 * w, axis=1),
+        slope_squared=np.sum(slope**2 * w, axis=1),
+        value_squared=np.sum(shape**2 * w, axis=1),
+        blanket_slope_squared=amplitude**2 * wavenumber**2 * p.length * cosine_square,
+        blanket_value_squared=amplitude**2 * p.length * sine_square,
+        tip_value=np.ones_like(omega),
+        tip_slope=normalised_slope,
+        slope_curvature=np.sum(slope * curvature * w, axis=1),
+        curvature=np.sum(curvature * w, axis=1),
+    )
+
+
+@dataclass(frozen=True)
+class Reductions:
+    """The reduction of Eqs. (30-31) of every design, one array per quantity.
+
+    Attributes
+    ----------
+    stiffness : K of Eq. (31b) [N/m].
+    mass : M of Eq. (31c) [kg].
+    first_flexural_omega_rad_s : the exact first flexural frequency whose mode shapes are N_b, N_sb [rad/s].
+    integrals : ShapeIntegrals
+    stiffness_terms, mass_terms : tuple of arrays, the terms of Eqs. (31b, 31c).
+    quadrature_order : Gauss nodes used per design.
+    """
+
+    stiffness: np.ndarray
+    mass: np.ndarray
+    first_flexural_omega_rad_s: np.ndarray
+    integrals: ShapeIntegrals
+    stiffness_terms: tuple
+    mass_terms: tuple
+    quadrature_order: np.ndarray
+
+    @property
+    def omega0_rad_s(self) -> np.ndarray:
+        """omega_0 = sqrt(K / M) [rad/s] (Eq. 31a); NaN where K <= 0."""
+        with np.errstate(invalid="ignore"):
+            return np.sqrt(self.stiffness / self.mass)
+
+    @property
+    def slope_curvature_integral(self) -> np.ndarray:
+        """int_0^L N_b' N_b'' dx [1/m^2] (Eqs. 33-36)."""
+        return self.integrals.slope_curvature
+
+    @property
+    def curvature_integral(self) -> np.ndarray:
+        """int_0^L N_b'' dx [1/m] (Eq. 33)."""
+        return self.integrals.curvature
+
+
+def reductions(batch: DesignBatch, first_flexural_omega=None, *, nodes: int | None = None) -> Reductions:
+    """K, M and omega_0 of Eqs. (31b, c) of every design, with its first flexural mode as N_b and N_sb.
+
+    Parameters
+    ----------
+    batch : DesignBatch
+    first_flexural_omega : array_like, optional
+        First flexural frequency of every design [rad/s]; computed (certified) if not given.
+    nodes : int, optional
+        Gauss-Legendre nodes on [0, L] for every design; by default each design gets the fewest
+        of :data:`QUADRATURE_ORDERS` that :func:`quadrature_order` proves converged.
+    """
+    if first_flexural_omega is None:
+        found = flexural_roots(batch, 1)
+        found.raise_failures("flexural")
+        first_flexural_omega = found.omega_rad_s[:, 0]
+    omega = np.ascontiguousarray(np.broadcast_to(np.asarray(first_flexural_omega, dtype=float), (batch.size,)))
+    p = FlexuralParameters.of(batch)
+    if nodes is None:
+        delta, epsilon2 = beam_wavenumbers(p, omega)
+        order = quadrature_order(np.maximum(delta, np.sqrt(epsilon2)) * p.length)
+    else:
+        order = np.full(batch.size, validation.integer(nodes, "quadrature_order", 4))
+    names = [spec for spec in ShapeIntegrals.__dataclass_fields__]
+    columns = {name: np.empty(batch.size) for name in names}
+    for count in np.unique(order):
+        group = np.flatnonzero(order == count)
+        for start in range(0, group.size, _BLOCK):
+            where = group[start:start + _BLOCK]
+            sub = p if where.size == batch.size else p.take(where)
+            block = _mode_integrals(sub, omega[where], int(count))
+            for name in names:
+                columns[name][where] = getattr(block, name)
+    integrals = ShapeIntegrals(**columns)
+    blanket_mass = batch["blanket.width"] * batch["blanket.mass_per_area"]
+    stiffness_terms, mass_terms = eq31(p, blanket_mass, integrals)
+    stiffness = stiffness_terms[0] + stiffness_terms[1] + stiffness_terms[2]
+    mass = mass_terms[0] + mass_terms[1] + mass_terms[2]
+    return Reductions(stiffness, mass, omega.copy(), integrals, stiffness_terms, mass_terms, order)
+
+
+# --------------------------------------------------------------------------------------------
+# One array
+# --------------------------------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class SdofReduction(Result):
+    """The single-degree-of-freedom model of Eqs. (30-31) of one array.
+
+    Attributes
+    ----------
+    array : SolarArray
+    stiffness : float
+        K of Eq. (31b) [N/m].
+    mass : float
+        M of Eq. (31c) [kg].
+    first_flexural_omega_rad_s : float
+        The exact first flexural natural frequency of Eq. (16) [rad/s].
+    slope_curvature_integral : float
+        int_0^L N_b' N_b'' dx [1/m^2] (Eqs. 33-36).
+    curvature_integral : float
+        int_0^L N_b'' dx [1/m] (Eq. 33).
+    tip_slope : float
+        N_b'(L) [1/m].
+    tip_value : float
+        N_b(L) [-] (1 for the shapes accepted here).
+    stiffness_terms : tuple of float
+        (EI int N_b''^2, -P int N_b'^2, P int N_sb'^2) [N/m], the three terms of Eq. (31b).
+    mass_terms : tuple of float
+        (m_x int N_b^2, 2 b sigma_sb int N_sb^2, M_s N_b(L)^2) [kg], the three terms of Eq. (31c).
+    shape_name : str
+        "first flexural mode" for the default shapes, else "user".
+    quadrature_order : int
+        Gauss-Legendre points used on [0, L].
+    """
+
+    array: SolarArray = field(repr=False)
+    stiffness: float
+    mass: float
+    first_flexural_omega_rad_s: float
+    slope_curvature_integral: float
+    curvature_integral: float
+    tip_slope: float
+    tip_value: float
+    stiffness_terms: tuple[float, float, float]
+    mass_terms: tuple[float, float, float]
+    shape_name: str
+    quadrature_order: int
+
+    @property
+    def omega0_rad_s(self) -> float:
+        """sqrt(K / M) [rad/s] (Eq. 31a): the Rayleigh-quotient approximation of the first flexural frequency."""
+        return math.sqrt(self.stiffness / self.mass)
+
+    @property
+    def first_flexural_hz(self) -> float:
+        """Exact first flexural frequency [Hz]."""
+        return self.first_flexural_omega_rad_s / (2.0 * math.pi)
+
+    @property
+    def frequency_hz(self) -> float:
+        """omega_0 / 2 pi [Hz]."""
+        return self.omega0_rad_s / (2.0 * math.pi)
+
+    @property
+    def frequency_error(self) -> float:
+        """omega_0 / omega_1 - 1 [-]: relative error of the reduction's frequency."""
+        return self.omega0_rad_s / self.first_flexural_omega_rad_s - 1.0
+
+    def summary(self) -> dict[str, Any]:
+        return {
+            "stiffness_n_per_m": self.stiffness,
+            "mass_kg": self.mass,
+            "omega0_rad_s": self.omega0_rad_s,
+            "frequency_hz": self.frequency_hz,
+            "first_flexural_omega_rad_s": self.first_flexural_omega_rad_s,
+            "first_flexural_hz": self.first_flexural_hz,
+            "frequency_error": self.frequency_error,
+            "slope_curvature_integral_per_m2": self.slope_curvature_integral,
+            "curvature_integral_per_m": self.curvature_integral,
+            "tip_slope_per_m": self.tip_slope,
+            "stiffness_terms_n_per_m": list(self.stiffness_terms),
+            "mass_terms_kg": list(self.mass_terms),
+            "shape": self.shape_name,
+            "quadrature_order": self.quadrature_order,
+        }
+
+    def to_table(self) -> Table:
+        names = ["EI int N_b''^2", "-P int N_b'^2", "P int N_sb'^2", "m_x int N_b^2", "2 b sigma_sb int N_sb^2",
+                 "M_s N_b(L)^2"]
+        return Table.of([("term", "", "term of Eq. (31b) or (31c)"), ("value", "", "N/m for K, kg for M")],
+                        [names, [*self.stiffness_terms, *self.mass_terms]])
+
+
+def _evaluate(function: ShapeFunction, x, derivative: int, name: str) -> np.ndarray:
+    try:
+        values = np.asarray(function(x, derivative), dtype=float)
+    except (TypeError, ValueError) as error:
+        raise InputError(f"shape {name}: must be callable as f(x, derivative) returning numbers ({error})",
+                         field="shape") from None
+    values = np.broadcast_to(values, np.shape(x))
+    if not np.all(np.isfinite(values)):
+        raise InputError(f"shape {name} (derivative {derivative}): must be finite on [0, L]", field="shape")
+    return values
+
+
+def _check_admissible(truss_shape: ShapeFunction, blanket_shape: ShapeFunction, length: float) -> None:
+    """The conditions after Eq. (30), and N_b(L) = 1 so that U(t) is the tip deflection."""
+    tip = float(_evaluate(truss_shape, np.float64(length), 0, "N_b"))
+    if not math.isclose(tip, 1.0, rel_tol=_ADMISSIBILITY_TOLERANCE):
+        raise InputError(f"shape N_b(L) = {tip:.6g}: must be 1 (U(t) is the tip deflection, Eq. 30)", field="shape")
+    # Values are compared with the tip value 1, the base slope with 1 / L (its scale over the truss).
+    conditions = (
+        ("N_b(0)", float(_evaluate(truss_shape, np.float64(0.0), 0, "N_b")), 1.0),
+        ("N_b'(0)", float(_evaluate(truss_shape, np.float64(0.0), 1, "N_b")), 1.0 / length),
+        ("N_sb(0)", float(_evaluate(blanket_shape, np.float64(0.0), 0, "N_sb")), 1.0),
+        ("N_sb(L) - N_b(L)", float(_evaluate(blanket_shape, np.float64(length), 0, "N_sb")) - tip, 1.0),
+    )
+    for label, value, scale in conditions:
+        if abs(value) > _ADMISSIBILITY_TOLERANCE * scale:
+            raise InputError(f"shape {label} = {value:.3g}: must be 0 (admissibility conditions of Eq. 30)",
+                             field="shape")
+
+
+def _user_integrals(truss_shape: ShapeFunction, blanket_shape: ShapeFunction, length: float,
+                    order: int) -> ShapeIntegrals:
+    nodes, weights = gauss_legendre(length, order)
+
+    def integral(values: np.ndarray) -> np.ndarray:
+        return np.array([float(np.dot(weights, values))])
+
+    deflection, slope, curvature = (_evaluate(truss_shape, nodes, k, "N_b") for k in range(3))
+    blanket_deflection, blanket_slope = (_evaluate(blanket_shape, nodes, k, "N_sb") for k in range(2))
+    return ShapeIntegrals(
+        curvature_squared=integral(curvature**2), slope_squared=integral(slope**2),
+        value_squared=integral(deflection**2), blanket_slope_squared=integral(blanket_slope**2),
+        blanket_value_squared=integral(blanket_deflection**2),
+        tip_value=np.array([float(_evaluate(truss_shape, np.float64(length), 0, "N_b"))]),
+        tip_slope=np.array([float(_evaluate(truss_shape, np.float64(length), 1, "N_b"))]),
+        slope_curvature=integral(slope * curvature), curvature=integral(curvature))
+
+
+def _shape_pair(shape: Any) -> tuple[ShapeFunction, ShapeFunction]:
+    if hasattr(shape, "truss_shape") and hasattr(shape, "blanket_shape"):
+        return shape.truss_shape, shape.blanket_shape
+    try:
+        truss_shape, blanket_shape = shape
+    except (TypeError, ValueError):
+        raise InputError("shape: must be None, a mode object with truss_shape/blanket_shape, or a pair "
+                         "(N_b, N_sb) of callables f(x, derivative)", field="shape") from None
+    if not (callable(truss_shape) and callable(blanket_shape)):
+        raise InputError("shape: both N_b and N_sb must be callables f(x, derivative)", field="shape")
+    return truss_shape, blanket_shape
+
+
+def sdof_reduction(array: SolarArray, shape: Any = None, *, quadrature_order: int | None = None) -> SdofReduction:
+    """Stiffness, mass and frequency of the single-degree-of-freedom model (Eqs. 30-31).
+
+    Parameters
+    ----------
+    array : SolarArray
+    shape : None, mode object or (callable, callable), optional
+        The approximating functions N_b, N_sb of Eq. (30). ``None`` (default) uses the first
+        flexural mode of Eq. (15) normalised to the tip (N_b = phi, N_sb = psi, phi(L) = 1), as
+        the paper does. Otherwise an object with ``truss_shape(x, derivative)`` and
+        ``blanket_shape(x, derivative)`` (e.g. a :class:`~thermovib.structure.modes.FlexuralMode`),
+        or a pair ``(N_b, N_sb)`` of callables ``f(x, derivative)``; N_b needs derivatives 0-2
+        [m^-k], N_sb 0-1. They must satisfy N_b(0) = N_b'(0) = 0, N_sb(0) = 0,
+        N_sb(L) = N_b(L) (Eq. 30) and N_b(L) = 1.
+    quadrature_order : int, optional
+        Gauss-Legendre points on [0, L] (>= 4). Default: chosen per the error bound of
+        :func:`quadrature_order` for the default shapes, :data:`USER_QUADRATURE_ORDER` for others.
+
+    Returns
+    -------
+    SdofReduction
+
+    Raises
+    ------
+    InputError
+        If the shapes are not admissible or the order is too small.
+
+    Notes
+    -----
+    K = EI int N_b''^2 - P int N_b'^2 + P int N_sb'^2 (Eq. 31b, as printed, with P),
+    M = m_x int N_b^2 + 2 b sigma_sb int N_sb^2 + M_s N_b(L)^2 (Eq. 31c), omega_0 = sqrt(K/M).
+
+    Examples
+    --------
+    >>> from thermovib import load_case
+    >>> reduction = sdof_reduction(load_case("ssf"))
+    >>> round(reduction.omega0_rad_s / reduction.first_flexural_omega_rad_s, 4)
+    1.0
+    """
+    if quadrature_order is not None:
+        quadrature_order = validation.integer(quadrature_order, "quadrature_order", 4)
+    first = flexural_modes(array, count=1)[0]
+    if shape is None or (isinstance(shape, FlexuralMode) and shape == first and quadrature_order is None):
+        batch = DesignBatch.from_array(array)
+        reduced = reductions(batch, [first.omega_rad_s], nodes=quadrature_order)
+        integrals, order, name = reduced.integrals, int(reduced.quadrature_order[0]), "first flexural mode"
+        if shape is not None:
+            name = "user"
+    else:
+        truss_shape, blanket_shape = _shape_pair(shape)
+        _check_admissible(truss_shape, blanket_shape, array.truss.length)
+        order = USER_QUADRATURE_ORDER if quadrature_order is None else quadrature_order
+        integrals = _user_integrals(truss_shape, blanket_shape, array.truss.length, order)
+        name = "user"
+    parameters = FlexuralParameters.of_array(array)
+    stiffness_terms, mass_terms = eq31(parameters, array.blanket.width * array.blanket.mass_per_area, integrals)
+    stiffness_values = tuple(float(term[0]) for term in stiffness_terms)
+    mass_values = tuple(float(term[0]) for term in mass_terms)
+    stiffness, mass = math.fsum(stiffness_values), math.fsum(mass_values)
+    if not stiffness > 0:
+        raise InputError(f"shape: gives K = {stiffness:.6g} N/m of Eq. (31b): must be > 0", field="shape")
+    return SdofReduction(
+        array=array, stiffness=stiffness, mass=mass, first_flexural_omega_rad_s=first.omega_rad_s,
+        slope_curvature_integral=float(integrals.slope_curvature[0]), curvature_integral=float(integrals.curvature[0]),
+        tip_slope=float(integrals.tip_slope[0]), tip_value=float(integrals.tip_value[0]),
+        stiffness_terms=stiffness_values, mass_terms=mass_values,  # type: ignore[arg-type]
+        shape_name=name, quadrature_order=order)

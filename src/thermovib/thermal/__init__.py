@@ -1,1 +1,0 @@
-"""Lumped longeron thermal models (Eqs. 24, 26, 27)."""

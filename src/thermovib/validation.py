@@ -1,0 +1,220 @@
+"""Input checks written once, evaluated elementwise.
+
+Every input of every analysis is checked by one *rule* (the range of a single field) or one
+*relation* (a law linking several fields, e.g. the axial load below the Euler load). Rules and
+relations work on plain floats and on arrays of designs alike, so the same check serves
+
+* a single design (a :class:`~thermovib.config.SolarArray`, an analysis parameter): the first
+  violated check is raised as :class:`~thermovib.errors.InputError`, carrying the field name;
+* a batch of designs (:class:`~thermovib.designs.DesignBatch`): every design gets its first
+  violated check as a one-line reason, and the others are evaluated.
+
+Messages name the field, the value (angles in degrees) and what is allowed.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Iterable, Mapping
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from thermovib.errors import InputError
+
+Values = Mapping[str, Any]
+"""Inputs by dotted name (``"truss.length"``), as floats or arrays of designs [SI units]."""
+
+
+@dataclass(frozen=True)
+class Rule:
+    """The allowed range of one field: an elementwise predicate and its wording."""
+
+    allows: Callable[[Any], Any]
+    allowed: str
+
+
+def _positive(value):
+    return value > 0
+
+
+def _nonnegative(value):
+    return value >= 0
+
+
+def _fraction(value):
+    return (value > 0) & (value <= 1)
+
+
+def _angle(value):
+    return np.abs(value) < 0.5 * math.pi
+
+
+def _open_unit(value):
+    return (value > 0) & (value < 1)
+
+
+def _closed_unit(value):
+    return (value >= 0) & (value <= 1)
+
+
+RULES: dict[str, Rule] = {
+    "positive": Rule(_positive, "must be > 0"),
+    "nonnegative": Rule(_nonnegative, "must be >= 0"),
+    "fraction": Rule(_fraction, "must be in (0, 1]"),
+    "angle": Rule(_angle, "must be in (-90, 90) deg"),
+    "damping": Rule(_open_unit, "must be in (0, 1)"),
+    "shadow_factor": Rule(_closed_unit, "must be in [0, 1]"),
+}
+"""Field ranges by name; each field's metadata names its rule."""
+
+
+def format_value(value: float, unit: str) -> str:
+    """A value as a message shows it: angles [rad] in degrees, others with their SI unit."""
+    if unit == "rad":
+        return f"{math.degrees(value):.6g} deg"
+    return f"{value:.6g} {unit}".rstrip()
+
+
+def number(value: Any, name: str) -> float:
+    """``value`` as a float if it is a finite real number (not a bool); else InputError naming ``name``."""
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise InputError(f"{name} = {value!r}: must be a number", field=name, value=value, allowed="must be a number")
+    try:
+        result = float(value)
+    except OverflowError:
+        raise InputError(f"{name} = {value!r}: must be a finite number", field=name, value=value,
+                         allowed="must be a finite number") from None
+    if not math.isfinite(result):
+        raise InputError(f"{name} = {value}: must be finite", field=name, value=result, allowed="must be finite")
+    return result
+
+
+def integer(value: Any, name: str, minimum: int, maximum: int | None = None) -> int:
+    """A count or size: an integer (not bool) >= ``minimum`` and, if given, <= ``maximum``."""
+    allowed = f">= {minimum}" if maximum is None else f"in [{minimum}, {maximum}]"
+    if (isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < minimum
+            or (maximum is not None and value > maximum)):
+        shown = repr(value) if not isinstance(value, int) or abs(value) < 10**20 else f"{value:.3e}"
+        raise InputError(f"{name} = {shown}: must be an integer {allowed}", field=name, value=value,
+                         allowed=f"must be an integer {allowed}")
+    return int(value)
+
+
+def checked(value: Any, name: str, rule: str, unit: str = "") -> float:
+    """``value`` as a float after the finite-number check and ``rule``; InputError naming ``name``."""
+    result = number(value, name)
+    if not bool(RULES[rule].allows(result)):
+        raise InputError(f"{name} = {format_value(result, unit)}: {RULES[rule].allowed}", field=name, value=result,
+                         allowed=RULES[rule].allowed)
+    return result
+
+
+@dataclass(frozen=True)
+class Relation:
+    """A law linking several inputs, checked elementwise.
+
+    Attributes
+    ----------
+    field : str
+        The input the message is about (the one a user changes to satisfy it).
+    inputs : tuple of str
+        Every input it reads.
+    violated : callable
+        ``violated(values)`` -> bool or bool array: where the law fails.
+    message : callable
+        ``message(values, index)`` -> the one-line reason for design ``index`` (``None`` for a
+        single design of floats).
+    """
+
+    field: str
+    inputs: tuple[str, ...]
+    violated: Callable[[Values], Any]
+    message: Callable[[Values, Any], str]
+
+
+@dataclass(frozen=True)
+class Check:
+    """One step of a validation: a rule on a field, or a relation."""
+
+    field: str
+    rule: str | None = None
+    unit: str = ""
+    relation: Relation | None = None
+
+
+def field_checks(fields: Mapping[str, Mapping[str, str]]) -> list[Check]:
+    """A :class:`Check` per field from its metadata (``check`` names the rule, ``unit`` its unit)."""
+    return [Check(name, meta["check"], meta["unit"]) for name, meta in fields.items()]
+
+
+def _pick(value: Any, index: Any) -> Any:
+    return value if index is None else value[index]
+
+
+def _reason(check: Check, values: Values, index: Any) -> str:
+    if check.relation is not None:
+        return check.relation.message(values, index)
+    value = _pick(values[check.field], index)
+    if not math.isfinite(value):
+        return f"{check.field} = {value}: must be finite"
+    assert check.rule is not None
+    return f"{check.field} = {format_value(value, check.unit)}: {RULES[check.rule].allowed}"
+
+
+def first_violation(checks: Iterable[Check], values: Values) -> None:
+    """Raise InputError for the first check that a single design of floats fails."""
+    for check in checks:
+        if _fails(check, values):
+            reason = _reason(check, values, None)
+            raise InputError(reason, field=check.field, value=values.get(check.field),
+                             allowed=reason.split(": ", 1)[-1])
+
+
+def _fails(check: Check, values: Values) -> Any:
+    if check.relation is not None:
+        with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+            return np.asarray(check.relation.violated(values), dtype=bool)
+    value = values[check.field]
+    assert check.rule is not None
+    with np.errstate(invalid="ignore"):
+        return np.logical_not(np.isfinite(value)) | np.logical_not(RULES[check.rule].allows(value))
+
+
+@dataclass(frozen=True)
+class Verdicts:
+    """Per-design outcome of a batch validation.
+
+    Attributes
+    ----------
+    invalid : numpy.ndarray of bool
+        Designs failing a check.
+    field : numpy.ndarray of object
+        The field of each invalid design's first failed check (``None`` where valid).
+    reason : numpy.ndarray of object
+        Its one-line message (``None`` where valid).
+    """
+
+    invalid: np.ndarray
+    field: np.ndarray
+    reason: np.ndarray
+
+
+def verdicts(checks: Iterable[Check], values: Values, size: int) -> Verdicts:
+    """Every design's first failed check, in order; a design's later checks are not reported."""
+    invalid = np.zeros(size, dtype=bool)
+    field = np.full(size, None, dtype=object)
+    reason = np.full(size, None, dtype=object)
+    for check in checks:
+        if check.relation is not None and not all(name in values for name in check.relation.inputs):
+            continue
+        if check.relation is None and check.field not in values:
+            continue
+        bad = np.broadcast_to(_fails(check, values), (size,)) & ~invalid
+        if bad.any():
+            for index in np.flatnonzero(bad):
+                field[index] = check.field
+                reason[index] = _reason(check, values, index)
+            invalid |= bad
+    return Verdicts(invalid, field, reason)
