@@ -387,9 +387,11 @@ class SolarArray:
                 top[key] = value
         if "axial_load" in nested.get("truss", {}) and "preload" not in top:
             top["preload"] = "stated"
-        for section, values in nested.items():
+        for section in nested:
             if section not in SECTIONS:
                 raise InputError(f"{section}: unknown section; allowed: {', '.join(SECTIONS)}", field=section)
+        for section in (name for name in SECTIONS if name in nested):  # the order a case is checked in
+            values = nested[section]
             current = getattr(self, section)
             allowed = {f.name for f in fields(current)}
             for name in values:

@@ -94,7 +94,7 @@ class DesignBatch:
             if value is not None:
                 values[name] = np.full(size, float(value))
         for name, array in zip(varied, arrays):
-            values[name] = np.ascontiguousarray(np.broadcast_to(array, (size,)), dtype=float)
+            values[name] = np.array(np.broadcast_to(array, (size,)), dtype=float)
         preload = base.preload if preload is None else preload
         derived: tuple[str, ...] = ()
         if preload == "equilibrium":

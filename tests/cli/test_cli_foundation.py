@@ -112,11 +112,11 @@ def test_bad_case_file_one_line_exit_2(tmp_path, capsys, edit, fragment):
 @pytest.mark.parametrize(
     "args, fragment",
     [
-        (["modes", "--count", "0"], "--count = 0: must be >= 1"),
-        (["modes", "--below", "-1"], "--below = -1.0 Hz: must be > 0"),
+        (["modes", "--count", "0"], "--count = 0: must be an integer in [1, 100000]"),
+        (["modes", "--below", "-1"], "--below = -1 Hz: must be a finite frequency > 0 Hz"),
         (["modes", "--count", "x"], "invalid int value"),
         (["modes", "--case", "nonexistent"], "no such preset or file"),
-        (["shadow", "--angle-deg", "90"], "--angle-deg = 90.0: must be in (-90, 90) deg"),
+        (["shadow", "--angle-deg", "90"], "--angle-deg = 90: must be in (-90, 90) deg"),
         (["modes", "--count", "2", "--below", "1"], "not allowed with argument"),
     ],
 )

@@ -15,4 +15,4 @@ def test_orbit_json(capsys):
 def test_orbit_bad_altitude(capsys):
     assert main(["orbit", "--altitude-km", "-3"]) == 2
     err = capsys.readouterr().err
-    assert err == "thermovib: error: orbit.altitude = -3000 m: must be > 0\n"
+    assert err == "thermovib: error: --altitude-km = -3 km: must be > 0\n"  # the option and unit the user typed

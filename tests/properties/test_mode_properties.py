@@ -164,7 +164,7 @@ def test_flexural_shapes_satisfy_eq5_eq8_and_boundary_conditions(array):
     length = truss.length
     for mode in flexural_modes(array, count=MODES):
         # Eq. (15d): delta^2 and -epsilon^2 are the roots of EI r^2 - P r - m_x omega^2 = 0 in r = kappa^2.
-        delta, epsilon = (float(v) for v in beam_wavenumbers(truss, mode.omega_rad_s))
+        delta, epsilon = (float(v) for v in beam_wavenumbers(array, mode.omega_rad_s))
         inertia = truss.mass_per_length * mode.omega_rad_s**2
         for value in (delta**2, -epsilon**2):
             terms = [truss.flexural_stiffness * value**2, -truss.axial_load * value, -inertia]

@@ -58,7 +58,7 @@ def test_longest_single_shadow_is_the_band_limit(history):
     # Longest single stay in [c1, c2] of any sinusoid: amplitude c2, (pi - 2 asin(c1 / c2)) / Omega.
     low, high = history.band
     longest, where = history.longest_section_shadow
-    assert_allclose(longest, (math.pi - 2 * math.asin(low / high)) / history.response.frequency, rtol=1e-12)
+    assert_allclose(longest, (math.pi - 2 * math.asin(low / high)) / history.response.frequency_rad_s, rtol=1e-12)
     assert_allclose(history.amplitude_and_phase(where)[0], high, rtol=1e-10)
     grid_longest, _ = history.section_shadow_durations(history.sections)
     assert np.all(grid_longest <= longest * (1 + 1e-12))
@@ -100,7 +100,7 @@ def test_elastic_reading_never_shadows_the_base(ssf):
 
 def test_negative_cant_angle_mirrors_the_band(ssf):
     plus = cross_member_shadow_history(ssf)
-    minus = shadow_tracking(plus.response, cant_angle=-ssf.truss.cant_angle, tolerance_angle=0.5 * DEG)
+    minus = shadow_tracking(ssf, plus.response, cant_angle=-ssf.truss.cant_angle, tolerance_angle=0.5 * DEG)
     x = 0.6 * ssf.truss.length
     shifted = [((a + plus.period / 2) % plus.period, b - a) for a, b in plus.section_shadow_intervals(x)]
     mirrored = [(a, b - a) for a, b in minus.section_shadow_intervals(x)]
@@ -108,8 +108,8 @@ def test_negative_cant_angle_mirrors_the_band(ssf):
 
 
 @pytest.mark.parametrize("arguments, message", [
-    ({"amplitude": 0.0}, "amplitude = 0 rad: must be > 0"),
-    ({"amplitude": -0.1}, "amplitude = -0.1 rad: must be > 0"),
+    ({"amplitude": 0.0}, "amplitude = 0 deg: must be > 0"),
+    ({"amplitude": -0.1}, "amplitude = -5.72958 deg: must be > 0"),
     ({"damping_ratio": 0.0}, r"damping_ratio = 0: must be in \(0, 1\)"),
     ({"damping_ratio": 1.2}, r"damping_ratio = 1.2: must be in \(0, 1\)"),
     ({"frequency_ratio": 0.0}, "frequency_ratio = 0: must be > 0"),
@@ -124,5 +124,5 @@ def test_bad_input_is_refused(ssf, arguments, message):
 
 
 def test_plot_draws_the_shadow_region(history):
-    ax = history.plot()
+    ax = history.plot().ax
     assert ax.get_xlabel() == "$t / T_q$" and len(ax.collections) == 2

@@ -8,7 +8,7 @@ from scipy.integrate import quad
 
 from thermovib import InputError
 from thermovib.structure.forced import (
-    first_torsional_frequency,
+    first_torsional_frequency_hz,
     frequency_response,
     torsional_modal_basis,
     torsional_response,
@@ -46,21 +46,21 @@ def closed_form_phasor(array, frequency, x):
 
 @pytest.fixture(scope="module")
 def first(ssf):
-    return first_torsional_frequency(ssf)
+    return 2 * math.pi * first_torsional_frequency_hz(ssf)
 
 
 @pytest.mark.parametrize("ratio", [0.3, 0.95, 1.05, 1.5, 2.4])
 def test_modal_series_matches_closed_form_without_damping(ssf, first, ratio):
     # zeta -> 0 limit; tolerance 1e-8 theta_0 on the series, so agreement to ~1e-7 of the response.
     frequency = ratio * first
-    response = torsional_response(ssf, amplitude=1.0, frequency=frequency, damping_ratio=1e-10, tolerance=1e-8)
+    response = torsional_response(ssf, amplitude=1.0, frequency_hz=(frequency) / (2 * math.pi), damping_ratio=1e-10, tolerance=1e-8)
     x = np.linspace(0.0, ssf.truss.length, 23)
     exact = closed_form_phasor(ssf, frequency, x)
     assert np.max(np.abs(response.phasor(x) - exact)) < 1e-6 * max(1.0, np.max(np.abs(exact)))
 
 
 def test_tip_elastic_amplification_at_fig11_frequency_matches_closed_form(ssf, first):
-    response = torsional_response(ssf, amplitude=math.radians(5), frequency=0.95 * first, damping_ratio=0.001)
+    response = torsional_response(ssf, amplitude=math.radians(5), frequency_hz=(0.95 * first) / (2 * math.pi), damping_ratio=0.001)
     exact = closed_form_phasor(ssf, 0.95 * first, ssf.truss.length) - 1.0
     # zeta = 0.001 changes |theta_E| by O(zeta^2 / (1 - r^2)^2) relative, ~1e-4 at r = 0.95.
     assert_allclose(response.tip_elastic_amplification, exact, rtol=1e-3)
@@ -81,7 +81,7 @@ def test_damped_series_approaches_closed_form_with_order_zeta_bound(ssf, first, 
     zetas = np.array([1e-2, 1e-3, 1e-4])
     errors = []
     for zeta in zetas:
-        response = torsional_response(ssf, amplitude=1.0, frequency=frequency, damping_ratio=zeta, tolerance=1e-8)
+        response = torsional_response(ssf, amplitude=1.0, frequency_hz=(frequency) / (2 * math.pi), damping_ratio=zeta, tolerance=1e-8)
         error = np.abs(response.phasor(x) - exact)
         bound = zeta * _damping_bound(response.basis, frequency, x) + 1e-6
         assert np.all(error <= bound)
@@ -91,8 +91,8 @@ def test_damped_series_approaches_closed_form_with_order_zeta_bound(ssf, first, 
 
 
 def test_series_converges_and_reports_its_modes(ssf, first):
-    coarse = torsional_response(ssf, amplitude=1.0, frequency=0.95 * first, tolerance=1e-4)
-    fine = torsional_response(ssf, amplitude=1.0, frequency=0.95 * first, tolerance=1e-7)
+    coarse = torsional_response(ssf, amplitude=1.0, frequency_hz=(0.95 * first) / (2 * math.pi), tolerance=1e-4)
+    fine = torsional_response(ssf, amplitude=1.0, frequency_hz=(0.95 * first) / (2 * math.pi), tolerance=1e-7)
     assert coarse.series_change < 1e-4 and fine.series_change < 1e-7
     assert fine.modes_used > coarse.modes_used > 1
     x = np.linspace(0.0, ssf.truss.length, 17)
@@ -104,13 +104,13 @@ def test_series_converges_and_reports_its_modes(ssf, first):
 
 def test_phase_is_quadrant_correct_and_principal_arctan_flips_the_sign(ssf, first):
     # Below the first resonance the elastic twist follows the base; above it, it opposes it.
-    below = torsional_response(ssf, amplitude=1.0, frequency=0.95 * first, damping_ratio=0.001)
-    above = torsional_response(ssf, amplitude=1.0, frequency=1.05 * first, damping_ratio=0.001)
+    below = torsional_response(ssf, amplitude=1.0, frequency_hz=(0.95 * first) / (2 * math.pi), damping_ratio=0.001)
+    above = torsional_response(ssf, amplitude=1.0, frequency_hz=(1.05 * first) / (2 * math.pi), damping_ratio=0.001)
     length = ssf.truss.length
     assert abs(np.angle(below.phasor(length, rotation="elastic"))) < 0.05
     assert abs(abs(np.angle(above.phasor(length, rotation="elastic"))) - math.pi) < 0.05
     # Eq. (23a) with the principal-value arctan of Eq. (23c), evaluated at Omega t = pi/2:
-    basis, frequency, zeta = below.basis, below.frequency, below.damping_ratio
+    basis, frequency, zeta = below.basis, below.frequency_rad_s, below.damping_ratio
     principal = np.arctan((frequency**2 - basis.omegas**2) / (2 * zeta * frequency * basis.omegas))
     magnitude = np.abs(basis.omegas**2 - frequency**2 + 2j * zeta * basis.omegas * frequency)
     printed = np.sum(basis.participation * np.sin(basis.truss_wavenumbers * length) * frequency**2
@@ -145,30 +145,30 @@ def test_modes_are_orthogonal_with_the_weights_of_eq_22(ssf):
 
 
 def test_quasi_static_limit_is_the_rigid_rotation(ssf, first):
-    response = torsional_response(ssf, amplitude=0.1, frequency=1e-3 * first)
+    response = torsional_response(ssf, amplitude=0.1, frequency_hz=(1e-3 * first) / (2 * math.pi))
     x = np.linspace(0.0, ssf.truss.length, 11)
     assert_allclose(response.phasor(x), 0.1, rtol=1e-5)
     assert response.phasor(0.0, rotation="elastic") == 0
 
 
 @pytest.mark.parametrize("field, value, message", [
-    ("amplitude", 0.0, "amplitude = 0 rad: must be > 0"),
-    ("amplitude", -0.1, "amplitude = -0.1 rad: must be > 0"),
-    ("frequency", 0.0, "frequency = 0 rad/s: must be > 0"),
+    ("amplitude", 0.0, "amplitude = 0 deg: must be > 0"),
+    ("amplitude", -0.1, "amplitude = -5.72958 deg: must be > 0"),
+    ("frequency_hz", 0.0, "frequency_hz = 0 Hz: must be > 0"),
     ("damping_ratio", 0.0, r"damping_ratio = 0: must be in \(0, 1\)"),
     ("damping_ratio", 1.0, r"damping_ratio = 1: must be in \(0, 1\)"),
     ("damping_ratio", float("nan"), "damping_ratio = nan"),
     ("tolerance", -1e-6, "tolerance = -1e-06: must be > 0"),
 ])
 def test_bad_response_input_is_refused(ssf, field, value, message):
-    arguments = {"amplitude": 0.1, "frequency": 0.5, "damping_ratio": 0.001, "tolerance": 1e-6, field: value}
+    arguments = {"amplitude": 0.1, "frequency_hz": 0.08, "damping_ratio": 0.001, "tolerance": 1e-6, field: value}
     with pytest.raises(InputError, match=message):
         torsional_response(ssf, **arguments)
 
 
 def test_bad_frequency_response_input_is_refused(ssf):
-    with pytest.raises(InputError, match="frequency_max = 0.5 rad/s: must be > frequency_min = 1 rad/s"):
-        frequency_response(ssf, frequency_min=1.0, frequency_max=0.5)
+    with pytest.raises(InputError, match="frequency_max_hz = 0.5 Hz: must be > frequency_min_hz = 1 Hz"):
+        frequency_response(ssf, frequency_min_hz=1.0, frequency_max_hz=0.5)
     with pytest.raises(InputError, match="points = 1"):
         frequency_response(ssf, points=1)
     with pytest.raises(InputError, match=r"damping_ratio = 1.5: must be in \(0, 1\)"):
@@ -212,6 +212,51 @@ def test_frequency_response_dict_has_the_documented_keys(frf):
 
 
 def test_plots_return_axes(ssf, first, frf):
-    assert frf.plot().get_xlabel() == "excitation frequency [Hz]"
-    response = torsional_response(ssf, amplitude=0.1, frequency=0.95 * first)
-    assert response.plot().get_xlabel() == "x / L"
+    assert frf.plot().ax.get_xlabel() == "excitation frequency [Hz]"
+    response = torsional_response(ssf, amplitude=0.1, frequency_hz=(0.95 * first) / (2 * math.pi))
+    assert response.plot().ax.get_xlabel() == "x / L"
+
+
+@pytest.fixture(scope="module")
+def matched(ssf):
+    """I_x / GJ = sigma_sb / F_x: truss and blankets share one torsional wave speed. Every mode with
+    sin(kL) = 0 then has the spreader bar at rest, where Eq. (17b) is 0/0."""
+    return ssf.replace(**{"truss.torsional_inertia_per_length":
+                          ssf.truss.torsional_stiffness * ssf.blanket.mass_per_area / ssf.blanket.tension_x})
+
+
+def test_matched_wave_speeds_give_the_limit_of_eq_17b_not_gamma(matched):
+    truss, blanket = matched.truss, matched.blanket
+    length = truss.length
+    at_rest = [mode for mode in torsional_modes(matched, below_hz=0.5) if abs(math.sin(mode.truss_wavenumber * length)) < 1e-8]
+    assert len(at_rest) >= 2
+    for mode in at_rest:
+        # The bar's moment balance (Eq. 10a) with theta(L) = 0: GJ Gamma'(L) + F_I Lambda'(L) = 0,
+        # so Lambda = -(GJ / F_I) Gamma, not Gamma (which the 0/0 ratio would give).
+        assert_allclose(mode.blanket_amplitude, -truss.torsional_stiffness / blanket.torsional_tension, rtol=1e-10)
+        terms = [truss.torsional_stiffness * float(mode.truss_shape(length, 1)),
+                 blanket.torsional_tension * float(mode.blanket_shape(length, 1))]
+        assert abs(sum(terms)) < 1e-10 * max(map(abs, terms))
+
+
+def test_matched_wave_speeds_modes_are_orthogonal_and_the_response_is_exact(matched):
+    modes = torsional_modes(matched, below_hz=0.5)
+    truss, blanket, length = matched.truss, matched.blanket, matched.truss.length
+
+    def inner(m, n):
+        truss_part = quad(lambda x: m.truss_shape(x) * n.truss_shape(x), 0, length, epsabs=0, epsrel=1e-12)[0]
+        blanket_part = quad(lambda x: m.blanket_shape(x) * n.blanket_shape(x), 0, length, epsabs=0, epsrel=1e-12)[0]
+        return (truss.torsional_inertia_per_length * truss_part
+                + matched.spreader_bar.inertia * m.truss_shape(length) * n.truss_shape(length)
+                + blanket.rotary_inertia_per_length * blanket_part)
+
+    gram = np.array([[inner(m, n) for n in modes] for m in modes])
+    assert np.max(np.abs(gram - np.diag(np.diag(gram)))) < 1e-8 * np.max(np.abs(np.diag(gram)))
+    # Inside the span the forced response (modal series) equals the untruncated solution.
+    first = modes[0].omega_rad_s
+    for ratio in (0.6, 1.7):
+        response = torsional_response(matched, amplitude=1.0, frequency_hz=ratio * first / (2 * math.pi),
+                                      damping_ratio=1e-10, tolerance=1e-8)
+        x = np.linspace(0.0, length, 23)
+        exact = closed_form_phasor(matched, ratio * first, x)
+        assert np.max(np.abs(response.phasor(x) - exact)) < 1e-6 * max(1.0, np.max(np.abs(exact)))

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import math
+import re
 
 import numpy as np
 import pytest
@@ -28,9 +29,9 @@ def _pole(array, order=1):
 
 @pytest.mark.parametrize("function", SELECTORS[:3])
 @pytest.mark.parametrize("selection, message", [
-    ({"count": 0}, "count = 0: must be an integer >= 1"),
-    ({"count": 2.0}, "count = 2.0: must be an integer >= 1"),
-    ({"count": True}, "count = True: must be an integer >= 1"),
+    ({"count": 0}, "count = 0: must be an integer in [1, 100000]"),
+    ({"count": 2.0}, "count = 2.0: must be an integer in [1, 100000]"),
+    ({"count": True}, "count = True: must be an integer in [1, 100000]"),
     ({"below_hz": -0.1}, "below_hz = -0.1: must be a finite frequency > 0 Hz"),
     ({"below_hz": 0.0}, "below_hz = 0.0: must be a finite frequency > 0 Hz"),
     ({"below_hz": math.inf}, "below_hz = inf"),
@@ -39,7 +40,7 @@ def _pole(array, order=1):
     ({"count": 3, "below_hz": 0.3}, "give exactly one of count"),
 ])
 def test_bad_selection_is_an_input_error(ssf, function, selection, message):
-    with pytest.raises(InputError, match=message.replace("(", r"\(").replace(")", r"\)")):
+    with pytest.raises(InputError, match=re.escape(message)):
         function(ssf, **selection)
 
 
@@ -60,7 +61,7 @@ def test_bad_torsional_derivative_order_is_an_input_error(ssf, derivative):
 def test_beam_wavenumbers_without_preload_are_equal(ssf):
     # P = 0: EI r^4 = m omega^2 gives delta = epsilon = (m omega^2 / EI)^(1/4) (Eq. 15d).
     array = ssf.replace(**{"truss.axial_load": 0.0})
-    delta, epsilon = beam_wavenumbers(array.truss, 2.0)
+    delta, epsilon = beam_wavenumbers(array, 2.0)
     expected = (array.truss.mass_per_length * 4.0 / array.truss.flexural_stiffness) ** 0.25
     assert float(delta) == pytest.approx(expected, rel=1e-14)
     assert float(epsilon) == pytest.approx(expected, rel=1e-14)

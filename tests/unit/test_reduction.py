@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 from scipy.integrate import quad
 
-from thermovib.parallel_member.reduction import DEFAULT_QUADRATURE_ORDER, sdof_reduction
+from thermovib.parallel_member.reduction import USER_QUADRATURE_ORDER, sdof_reduction
 from thermovib.errors import InputError
 from thermovib.structure.modes import flexural_modes
 
@@ -24,11 +24,14 @@ def balanced(ssf):
 def test_quadrature_converges_to_rounding(ssf):
     reference = sdof_reduction(ssf, quadrature_order=96)
     errors = {}
-    for order in (6, 8, 12, 16, DEFAULT_QUADRATURE_ORDER):
+    for order in (6, 8, 12, 16, USER_QUADRATURE_ORDER):
         value = sdof_reduction(ssf, quadrature_order=order)
         errors[order] = max(abs(value.stiffness / reference.stiffness - 1), abs(value.mass / reference.mass - 1))
-    assert errors[6] > errors[8] > 1e-13  # still converging at low order
-    assert errors[16] < 1e-13 and errors[DEFAULT_QUADRATURE_ORDER] < 1e-13
+    # The blanket integrals are closed forms; the truss ones converge to rounding by 8 points, the
+    # order the a-priori bound of quadrature_order() picks for SSF (Gauss-Legendre error ~ (2 kappa)^2n).
+    assert errors[6] > 1e-14  # still converging at 6 points
+    assert errors[8] < 1e-13 and errors[16] < 1e-13 and errors[USER_QUADRATURE_ORDER] < 1e-13
+    assert sdof_reduction(ssf).quadrature_order == 8
 
 
 def test_integrals_against_adaptive_quadrature(ssf, reduction):

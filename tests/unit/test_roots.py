@@ -1,114 +1,169 @@
-"""Unit tests of the certified root isolation (thermovib.structure.roots) on synthetic problems.
+"""The certified root engine (thermovib.structure.roots) on synthetic problems, several designs at once.
 
-A synthetic problem is a known set of eigenvalues: the count is the number strictly below omega
-and the characteristic function the product of (omega - root), optionally multiplied by a
-positive factor with a pole-like profile, as Eqs. (16)/(18) are near sin(kL) = 0.
+A synthetic design is a known set of eigenvalues: its count is the number strictly below omega
+and its equation the product of (omega - root), or a function built to break one step of the
+certification. Each problem is posed for a batch mixing designs that must succeed and designs
+that must fail, so the per-design statuses are checked too.
 """
+
 from __future__ import annotations
 
-import math
+from dataclasses import dataclass
 
 import numpy as np
 import pytest
 
 from thermovib import ConvergenceError
-from thermovib.structure.roots import Eigenvalue, eigenvalues_below, first_eigenvalues
+from thermovib.structure.roots import EigenProblem, Status, eigenvalues_below, lowest_eigenvalues
 
 
-def _problem(roots):
-    roots = sorted(roots)
+@dataclass(frozen=True)
+class Designs:
+    """Design i has the eigenvalues roots[i] (NaN-padded)."""
 
-    def count(omega):
-        return sum(1 for root in roots if root < omega)
+    roots: np.ndarray
 
-    def characteristic(omega):
-        return math.prod(omega - root for root in roots)
-
-    return count, characteristic
+    def take(self, index):
+        return Designs(self.roots[index])
 
 
-def test_well_separated_roots_are_all_found_in_order():
-    count, characteristic = _problem([0.5, 1.3, 2.0, 3.7])
-    found = eigenvalues_below(count, characteristic, 4.0)
-    np.testing.assert_allclose([r.omega for r in found], [0.5, 1.3, 2.0, 3.7], rtol=1e-13)
-    assert all(r.multiplicity == 1 for r in found)
+def _count(p, omega):
+    return np.sum(p.roots < np.asarray(omega)[:, None], axis=1)
+
+
+def _product(p, omega):
+    factors = np.where(np.isnan(p.roots), 1.0, np.asarray(omega)[:, None] - p.roots)
+    return np.prod(factors, axis=1)
+
+
+PRODUCT = EigenProblem("synthetic", _count, _product)
+
+
+def designs(*root_lists):
+    width = max(len(roots) for roots in root_lists)
+    return Designs(np.array([list(roots) + [np.nan] * (width - len(roots)) for roots in root_lists], dtype=float))
+
+
+def test_well_separated_roots_of_several_designs_are_all_found_in_order():
+    p = designs([0.5, 1.3, 2.0, 3.7], [0.2, 3.0], [1.0, 1.1, 1.2])
+    found = eigenvalues_below(PRODUCT, p, np.full(3, 4.0))
+    assert found.ok.all()
+    assert list(found.number) == [4, 2, 3]
+    np.testing.assert_allclose(found.omega_rad_s[0], [0.5, 1.3, 2.0, 3.7], rtol=1e-13)
+    np.testing.assert_allclose(found.omega_rad_s[1, :2], [0.2, 3.0], rtol=1e-13)
+    assert np.isnan(found.omega_rad_s[1, 2:]).all()
+    assert (found.multiplicity[0] == 1).all()
 
 
 @pytest.mark.parametrize("gap", [1e-6, 1e-9, 1e-11])
 def test_close_pairs_are_both_found(gap):
-    """Regression: the count check after refinement used to probe omega (1 +- 1e-8), beyond a
-    neighbour closer than that, and raised ConvergenceError for a perfectly isolated pair."""
+    """The count check probes inside the isolating interval, so a neighbour closer than its step is not counted."""
     roots = [1.0, 1.0 + gap, 2.0]
-    count, characteristic = _problem(roots)
-    found = eigenvalues_below(count, characteristic, 3.0)
-    assert [r.multiplicity for r in found] == [1, 1, 1]
-    np.testing.assert_allclose([r.omega for r in found], roots, rtol=1e-14, atol=0)
+    found = eigenvalues_below(PRODUCT, designs(roots), np.array([3.0]))
+    assert found.ok.all() and list(found.multiplicity[0]) == [1, 1, 1]
+    np.testing.assert_allclose(found.omega_rad_s[0], roots, rtol=1e-14, atol=0)
 
 
 def test_a_cluster_below_the_resolution_is_one_repeated_eigenvalue():
-    # A double root: the count jumps by two at 1.5, the characteristic touches zero there.
-    count = lambda omega: (omega > 1.5) * 2 + (omega > 2.5)
-    characteristic = lambda omega: (omega - 1.5) ** 2 * (omega - 2.5)
-    found = eigenvalues_below(count, characteristic, 3.0)
-    assert [r.multiplicity for r in found] == [2, 1]
-    assert found[0].omega == pytest.approx(1.5, rel=1e-11)
+    found = eigenvalues_below(PRODUCT, designs([1.5, 1.5, 2.5]), np.array([3.0]))
+    assert list(found.multiplicity[0]) == [2, 2, 1]
+    assert found.omega_rad_s[0, 0] == found.omega_rad_s[0, 1] == pytest.approx(1.5, rel=1e-11)
 
 
-def test_a_pole_in_the_characteristic_is_refused_not_returned():
-    # An uncleared equation: a sign change through a pole at 1.0 and a zero at 2.0 cancel over
-    # the isolating interval. The search must raise, not report the pole (hence Eqs. 16/18 are
-    # solved with their denominators cleared).
-    count = lambda omega: int(omega > 2.0)
-    characteristic = lambda omega: (omega - 2.0) / (omega - 1.0)
-    with pytest.raises(ConvergenceError, match="no sign change"):
-        eigenvalues_below(count, characteristic, 3.0)
+def _mixed(equation, count=_count):
+    """A batch of a well-posed design and the broken one: only the broken one fails."""
+    def combined_count(p, omega):
+        return np.where(p.roots[:, 0] < 0, count(p, omega), _count(p, omega))
+
+    def combined_equation(p, omega):
+        return np.where(p.roots[:, 0] < 0, equation(p, omega), _product(p, omega))
+
+    return EigenProblem("mixed", combined_count, combined_equation)
 
 
-def test_count_jump_without_a_sign_change_is_a_convergence_error():
-    count = lambda omega: int(omega > 1.5)
-    characteristic = lambda omega: omega - 5.0  # no zero near 1.5
-    with pytest.raises(ConvergenceError, match="no sign change"):
-        eigenvalues_below(count, characteristic, 3.0)
+def test_a_pole_in_the_equation_is_refused_not_returned():
+    # An uncleared equation: a sign change through a pole at 1.0 and a zero at 2.0 cancel over the
+    # isolating interval. Only the broken design (marked by a negative first entry) fails.
+    def count(p, omega):
+        return (np.asarray(omega) > 2.0).astype(int)
+
+    def equation(p, omega):
+        return (omega - 2.0) / (omega - 1.0)
+
+    p = Designs(np.array([[0.5, 1.5], [-1.0, np.nan]]))
+    found = eigenvalues_below(_mixed(equation, count), p, np.array([3.0, 3.0]))
+    assert list(found.status) == [Status.OK, Status.NO_SIGN_CHANGE]
+    assert "no sign change" in found.message(1)
+    np.testing.assert_allclose(found.omega_rad_s[0], [0.5, 1.5], rtol=1e-13)
+    with pytest.raises(ConvergenceError, match="of design 1 .1 failed.: frequency equation has no sign change"):
+        found.raise_failures("mixed")
 
 
-def test_a_zero_that_is_not_the_counted_eigenvalue_is_a_convergence_error():
-    # The count puts its eigenvalue at 1.9, the characteristic its zero at 1.6; both lie in the
+def test_a_zero_that_is_not_the_counted_eigenvalue_fails_the_count_check():
+    # The count puts its eigenvalue at 1.9, the equation its zero at 1.6; both lie in the
     # isolating interval, so only the count check after refinement can catch the mismatch.
-    count = lambda omega: int(omega > 1.9)
-    characteristic = lambda omega: omega - 1.6
-    with pytest.raises(ConvergenceError, match="count check failed"):
-        eigenvalues_below(count, characteristic, 2.0)
+    def count(p, omega):
+        return (np.asarray(omega) > 1.9).astype(int)
+
+    def equation(p, omega):
+        return omega - 1.6
+
+    found = eigenvalues_below(_mixed(equation, count), Designs(np.array([[0.7], [-1.0]])), np.array([2.0, 2.0]))
+    assert list(found.status) == [Status.OK, Status.COUNT_CHECK]
+    assert "count check failed" in found.message(1)
 
 
-def test_a_decreasing_count_is_a_convergence_error():
-    # J(2) = 2 but J(1) = 3: the bisection meets an interval over which the count falls.
-    count = lambda omega: 0 if omega <= 0.5 else (3 if omega <= 1.5 else 2)
-    characteristic = lambda omega: omega - 0.7
-    with pytest.raises(ConvergenceError, match="count decreased"):
-        eigenvalues_below(count, characteristic, 2.0)
+def test_a_decreasing_count_fails():
+    def count(p, omega):
+        omega = np.asarray(omega)
+        return np.where(omega <= 0.5, 0, np.where(omega <= 1.5, 3, 2))
+
+    def equation(p, omega):
+        return omega - 0.7
+
+    found = eigenvalues_below(_mixed(equation, count), Designs(np.array([[0.7], [-1.0]])), np.array([2.0, 2.0]))
+    assert list(found.status) == [Status.OK, Status.NOT_MONOTONIC]
+    assert "not monotonic" in found.message(1)
 
 
-def test_an_eigenvalue_at_zero_frequency_is_a_convergence_error():
-    count = lambda omega: 1 + int(omega > 1.0)  # a root at (or below) omega = 0: a buckled model
-    characteristic = lambda omega: omega - 1.0
-    with pytest.raises(ConvergenceError, match="instability"):
-        eigenvalues_below(count, characteristic, 2.0)
+def test_an_eigenvalue_at_zero_frequency_fails():
+    def count(p, omega):
+        return 1 + (np.asarray(omega) > 1.0)
+
+    def equation(p, omega):
+        return omega - 1.0
+
+    found = eigenvalues_below(_mixed(equation, count), Designs(np.array([[0.7], [-1.0]])), np.array([2.0, 2.0]))
+    assert list(found.status) == [Status.OK, Status.NEAR_ZERO]
+    assert "instability" in found.message(1)
 
 
-def test_a_count_that_never_finishes_is_a_convergence_error():
-    count, characteristic = _problem([1.0])
-    with pytest.raises(ConvergenceError, match="fewer than 2 eigenvalues"):
-        first_eigenvalues(count, characteristic, 2, 0.3, omega_limit=1e3)
+def test_a_design_without_enough_eigenvalues_below_the_limit_fails():
+    found = lowest_eigenvalues(PRODUCT, designs([1.0], [1.0, 2.0]), 2, np.array([0.3, 0.3]), omega_limit=1e3)
+    assert list(found.status) == [Status.LIMIT, Status.OK]
+    assert found.message(0) == "fewer than 2 eigenvalues below 1e+03 rad/s"
+    np.testing.assert_allclose(found.omega_rad_s[1], [1.0, 2.0], rtol=1e-13)
+    assert np.isnan(found.omega_rad_s[0]).all() and found.number[0] == 0
 
 
-def test_first_eigenvalues_grows_the_interval_and_stops_at_the_number():
-    count, characteristic = _problem([0.9, 10.0, 55.0, 300.0])
-    found = first_eigenvalues(count, characteristic, 3, 0.1)
-    np.testing.assert_allclose([r.omega for r in found], [0.9, 10.0, 55.0], rtol=1e-13)
+def test_lowest_eigenvalues_grows_the_interval_and_stops_at_the_number():
+    found = lowest_eigenvalues(PRODUCT, designs([0.9, 10.0, 55.0, 300.0]), 3, np.array([0.1]))
+    np.testing.assert_allclose(found.omega_rad_s[0], [0.9, 10.0, 55.0], rtol=1e-13)
 
 
-def test_first_eigenvalues_keeps_a_repeated_root_whole():
-    count = lambda omega: (omega > 1.0) + (omega > 2.0) * 2
-    characteristic = lambda omega: (omega - 1.0) * (omega - 2.0) ** 2
-    found = first_eigenvalues(count, characteristic, 2, 0.5)
-    assert found == [Eigenvalue(pytest.approx(1.0, rel=1e-13), 1), Eigenvalue(pytest.approx(2.0, rel=1e-11), 2)]
+def test_lowest_eigenvalues_keeps_a_repeated_root_whole():
+    found = lowest_eigenvalues(PRODUCT, designs([1.0, 2.0, 2.0]), 2, np.array([0.5]))
+    assert list(found.multiplicity[0]) == [1, 2]
+    np.testing.assert_allclose(found.omega_rad_s[0], [1.0, 2.0], rtol=1e-11)
+
+
+def test_equation_that_overflows_fails_as_not_finite():
+    def count(p, omega):
+        return (np.asarray(omega) > 1.5).astype(int)
+
+    def equation(p, omega):
+        return np.full(np.shape(omega), np.inf)
+
+    found = eigenvalues_below(_mixed(equation, count), Designs(np.array([[0.7], [-1.0]])), np.array([2.0, 2.0]))
+    assert list(found.status) == [Status.OK, Status.NOT_FINITE]
+    assert "not finite" in found.message(1)

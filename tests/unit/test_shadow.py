@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import math
+import re
 
 import numpy as np
 import pytest
@@ -89,7 +90,7 @@ def test_nonpositive_spacing_ratio_is_an_input_error(spacing_ratio):
 
 
 def test_profile_points_below_two_is_an_input_error(ssf):
-    with pytest.raises(InputError, match="points = 1: must be >= 2"):
+    with pytest.raises(InputError, match=re.escape("points = 1: must be an integer in [2, 100000]")):
         shadow_profile(ssf, points=1)
 
 

@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
+from thermovib.report.prose import cross_member_conclusion
 from thermovib import STEFAN_BOLTZMANN, ConvergenceError, InputError
 from thermovib.cross_member.tracking import cross_member_shadow_history
 from thermovib.geometry.shadow import member_shadow_factor
@@ -104,17 +105,18 @@ def test_worst_section_has_the_largest_drop(result):
 
 def test_verdict_is_computed_from_the_threshold(ssf, result):
     assert result.can_drive_vibrations is False
-    assert result.conclusion.startswith("cross-member shadowing cannot drive")
+    assert cross_member_conclusion(result).startswith("cross-member shadowing cannot drive")
     strict = shadowed_segment_temperature(result.history, significance=0.5 * result.moment_ratio)
-    assert strict.can_drive_vibrations is True and strict.conclusion.startswith("cross-member shadowing can drive")
+    assert strict.can_drive_vibrations is True
+    assert cross_member_conclusion(strict).startswith("cross-member shadowing can drive")
 
 
 def test_result_dict_and_plot(result):
     data = result.to_dict()
     for key in ("initial_temperature_k", "max_temperature_drop_k", "thermal_moment_n_m", "parallel_member_moment_n_m",
-                "moment_ratio", "conclusion", "periodic_mean_drop_k", "periodic_swing_k", "case"):
+                "moment_ratio", "can_drive_vibrations", "periodic_mean_drop_k", "periodic_swing_k", "case"):
         assert key in data
-    assert result.plot().get_ylabel() == "$T - T_0$ [mK]"
+    assert result.plot().ax.get_ylabel() == "$T - T_0$ [mK]"
 
 
 def test_bad_options_are_refused(result):

@@ -60,7 +60,8 @@ def test_time_constant_and_heating_rate(ssf):
 
 def test_explicit_shadow_factor(ssf):
     assert radiation_temperature(ssf, 0.0) > radiation_temperature(ssf) > radiation_temperature(ssf, 0.9)
-    for bad in (1.0, -0.1, "x"):
+    assert radiation_temperature(ssf, 1.0) == 0.0  # no shadow: no gradient (one rule for SHAD: [0, 1])
+    for bad in (1.5, -0.1, "x"):
         with pytest.raises(InputError, match="shadow_factor"):
             radiation_temperature(ssf, bad)
 
@@ -200,7 +201,7 @@ def test_default_cant_angle_is_the_arrays(ssf, reduction):
 
 @pytest.mark.parametrize("zeta", [0.0, 1.0, 1.5, -0.1, math.nan, True, "0.1"])
 def test_damping_outside_unit_interval_is_refused(ssf, zeta):
-    with pytest.raises(InputError, match=r"damping_ratio = .*: must be in \(0, 1\)"):
+    with pytest.raises(InputError, match=r"damping_ratio = .*: must be (in \(0, 1\)|finite|a number)"):
         flutter_point(ssf, solar_angle=0.1, damping_ratio=zeta)
 
 
@@ -237,7 +238,7 @@ def test_stability_map_structure_and_plot(ssf, reduction):
             "thermal_time_constant_s", "kappa", "points", "boundaries", "case", "thermovib_version"} <= set(data)
     assert {"solar_angle_deg", "damping_ratio", "eta", "eta_critical", "margin", "stable", "roots"} <= set(
         data["points"][0])
-    ax = result.plot()
+    ax = result.plot().ax
     assert ax.get_xscale() == "log" and ax.get_yscale() == "log"
     assert len(ax.get_lines()) >= 3
 

@@ -16,7 +16,7 @@ from numpy.testing import assert_array_equal
 
 from thermovib.errors import InputError
 from thermovib.sweep import runner
-from thermovib.sweep.batch import evaluate_designs
+from thermovib.evaluation import evaluate_designs
 from thermovib.sweep.runner import parts_folder, read_results, run_sweep
 from thermovib.sweep.spec import load_spec, spec_from_mapping
 

@@ -441,7 +441,8 @@ def check_tolerance_angle(tolerance_angle: float, cant_angle: float) -> float:
     if not 0 < tolerance_angle < abs(cant_angle):
         raise InputError(
             f"tolerance_angle = {math.degrees(tolerance_angle):.6g} deg: must be > 0 and < the cant angle "
-            f"|gamma| = {math.degrees(abs(cant_angle)):.6g} deg", field="tolerance_angle", value=tolerance_angle)
+            f"{math.degrees(abs(cant_angle)):.6g} deg", field="tolerance_angle", value=tolerance_angle,
+            allowed=f"must be > 0 and < the cant angle {math.degrees(abs(cant_angle)):.6g} deg")
     return float(tolerance_angle)
 
 

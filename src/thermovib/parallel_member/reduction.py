@@ -123,11 +123,11 @@ def _mode_integrals(p: FlexuralParameters, omega: np.ndarray, order: int) -> Sha
     x, w = gauss_legendre(p.length, order)
     column = p.column()
     shape, slope, curvature, _ = flexural_shape(column, omega[:, None], x)
-    tip_shape, tip_slope, _, tip_third = flexural_shape(p, omega)
+    tip_shape, tip_slope, _, _ = flexural_shape(p, omega)
     shape, slope, curvature = shape / tip_shape[:, None], slope / tip_shape[:, None], curvature / tip_shape[:, None]
-    normalised_slope, normalised_third = tip_slope / tip_shape, tip_third / tip_shape
+    normalised_slope = tip_slope / tip_shape
     # psi = c sin(kx) (Eq. 15b with phi(L) = 1) integrates in closed form.
-    amplitude = flexural_blanket_amplitude(p, omega, 1.0, normalised_slope, normalised_third)
+    amplitude = flexural_blanket_amplitude(p, omega, 1.0)
     wavenumber = p.slowness * omega
     sine_square, cosine_square = sine_squared_means(wavenumber * p.length)
     return ShapeIntegrals(

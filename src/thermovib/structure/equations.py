@@ -45,6 +45,8 @@ from thermovib.designs import DesignBatch
 _CLAMPED_CLAMPED_LAMBDA_SQUARED = 4.730040744862704**2
 # First clamped-pinned beam eigenvalue lambda L (Blevins, Table 8-1).
 _CLAMPED_PINNED_LAMBDA = 3.926602312047919
+# |sin(beta L)| below which a torsional mode's spreader bar is at rest (Eq. 17b is then 0/0).
+_TIP_AT_REST = 1e-8
 
 
 class _Bundle:
@@ -247,20 +249,17 @@ def flexural_equation(p: FlexuralParameters, omega):
             - p.tension * wavenumber * cos_k * shape)
 
 
-def flexural_blanket_amplitude(p: FlexuralParameters, omega, tip_shape, tip_slope, tip_third):
-    """c with psi(x) = c sin(kx) (Eq. 15b), from the tip of the truss shape phi.
+def flexural_blanket_amplitude(p: FlexuralParameters, omega, tip_shape):
+    """c with psi(x) = c sin(kx) (Eq. 15b), c = phi(L) / sin(kL), for the truss tip value phi(L).
 
-    Eq. (15b), c = phi(L) / sin(kL), is 0/0 where a mode sits on a blanket pole (sin kL = 0 with
-    phi(L) = 0); there the spreader bar's force balance (Eq. 9a, the terms of Eq. 16) gives
-    psi'(L) = [EI phi'''(L) + P phi'(L) + M_s omega^2 phi(L)] / (2 b F_x) and c = psi'(L) / (k cos kL).
-    At a natural frequency both are equal; each is used where its denominator is the larger.
+    The continuity psi(L) = phi(L) (Eq. 12b) holds exactly by construction. A mode exactly on a
+    blanket pole (sin kL = 0) has phi(L) = 0, where the tip normalisation phi(L) = 1 of the modes
+    is itself undefined; such modes are found and counted, but their shapes are not normalised.
     """
     wavenumber = p.slowness * omega
-    sin_k, cos_k = sincos(wavenumber * p.length)
-    balance = (p.stiffness * tip_third + p.load * tip_slope + p.tip_mass * omega * omega * tip_shape) / p.tension
-    near_pole = np.abs(sin_k) < np.abs(cos_k)
+    sin_k, _ = sincos(wavenumber * p.length)
     with np.errstate(divide="ignore", invalid="ignore"):
-        return np.where(near_pole, balance / (wavenumber * cos_k), tip_shape / sin_k)
+        return tip_shape / sin_k
 
 
 def _elements_needed(p: FlexuralParameters, omega) -> np.ndarray:
@@ -456,19 +455,20 @@ def torsional_first_bound(p: TorsionalParameters) -> np.ndarray:
 def torsional_blanket_amplitude(p: TorsionalParameters, omega):
     """c with Lambda(x) = c sin(kx) (Eq. 17b) for Gamma(x) = sin(beta x).
 
-    Eq. (17b), c = sin(beta L) / sin(kL), is 0/0 where a mode sits on a blanket pole (sin kL = 0
-    and sin(beta L) = 0; e.g. every such mode when the truss and blanket wave speeds coincide,
-    sqrt(I_x / GJ) = sqrt(sigma_sb / F_x), where the ratio would come out 1). There the spreader
-    bar's moment balance (Eq. 10a, the terms of Eq. 18) gives
-    Lambda'(L) = [I_s omega^2 Gamma(L) - GJ Gamma'(L)] / F_I and c = Lambda'(L) / (k cos kL).
-    At a natural frequency both are equal; each is used where its denominator is the larger.
+    Eq. (17b), c = sin(beta L) / sin(kL), gives the continuity Lambda(L) = Gamma(L) (Eq. 12b)
+    exactly and is used wherever the tip moves. It is 0/0 where a mode has the spreader bar at
+    rest (sin(beta L) = 0, which at a natural frequency means sin kL = 0 too: e.g. every such mode
+    when the truss and blanket wave speeds coincide, sqrt(I_x / GJ) = sqrt(sigma_sb / F_x), where
+    the ratio would come out 1). There the bar's moment balance (Eq. 10a, the terms of Eq. 18)
+    gives Lambda'(L) = [I_s omega^2 Gamma(L) - GJ Gamma'(L)] / F_I and c = Lambda'(L) / (k cos kL),
+    the limit of the ratio. At a natural frequency both are equal.
     """
     beta = p.torsion_slowness * omega
     wavenumber = p.slowness * omega
     sin_beta, cos_beta = sincos(beta * p.length)
     sin_k, cos_k = sincos(wavenumber * p.length)
     balance = (p.tip_inertia * omega * omega * sin_beta - p.stiffness * beta * cos_beta) / p.tension
-    near_pole = np.abs(sin_k) < np.abs(cos_k)
+    near_pole = np.abs(sin_beta) < _TIP_AT_REST
     with np.errstate(divide="ignore", invalid="ignore"):
         return np.where(near_pole, balance / (wavenumber * cos_k), sin_beta / sin_k)
 

@@ -111,12 +111,14 @@ def torsional_frequencies_hz(batch: DesignBatch, count: int = 1) -> np.ndarray:
 
 def flexural_frequency_function(array: SolarArray, omega) -> np.ndarray:
     """Eq. (16) with denominators cleared, for one array at circular frequencies ``omega`` [rad/s]."""
-    return flexural_equation(FlexuralParameters.of_array(array), np.asarray(omega, dtype=float))
+    omega = np.asarray(omega, dtype=float)
+    return flexural_equation(FlexuralParameters.of_array(array), omega).reshape(omega.shape)
 
 
 def torsional_frequency_function(array: SolarArray, omega) -> np.ndarray:
     """Eq. (18) with denominators cleared, for one array at circular frequencies ``omega`` [rad/s]."""
-    return torsional_equation(TorsionalParameters.of_array(array), np.asarray(omega, dtype=float))
+    omega = np.asarray(omega, dtype=float)
+    return torsional_equation(TorsionalParameters.of_array(array), omega).reshape(omega.shape)
 
 
 def flexural_eigenvalue_count(array: SolarArray, omega: float) -> int:
@@ -135,8 +137,9 @@ def torsional_eigenvalue_count(array: SolarArray, omega: float) -> int:
 
 def beam_wavenumbers(array: SolarArray, omega):
     """delta and epsilon of Eq. (15d) [1/m] for one array (see :func:`~thermovib.structure.equations.beam_wavenumbers`)."""
-    delta, epsilon2 = equations.beam_wavenumbers(FlexuralParameters.of_array(array), np.asarray(omega, dtype=float))
-    return delta, np.sqrt(epsilon2)
+    omega = np.asarray(omega, dtype=float)
+    delta, epsilon2 = equations.beam_wavenumbers(FlexuralParameters.of_array(array), omega)
+    return delta.reshape(omega.shape), np.sqrt(epsilon2).reshape(omega.shape)
 
 
 def _check_selection(count: int | None, below_hz: float | None) -> None:
@@ -221,21 +224,19 @@ class FlexuralMode(_TrussMode):
         return FlexuralParameters.of_array(self.array)
 
     @cached_property
-    def _tip(self) -> tuple[float, float, float]:
-        shape, slope, _, third = (float(v[0]) for v in flexural_shape(self._parameters, self.omega_rad_s))
-        return shape, slope / shape, third / shape
+    def _tip(self) -> float:
+        return float(flexural_shape(self._parameters, self.omega_rad_s)[0][0])
 
     def truss_shape(self, x, derivative: int = 0) -> np.ndarray:
         """phi^(derivative)(x) of Eq. (15a), normalised to phi(L) = 1 [m^-derivative]."""
         derivative = _derivative(derivative, 3)
         values = flexural_shape(self._parameters, self.omega_rad_s, np.asarray(x, dtype=float))[derivative]
-        return np.asarray(values / self._tip[0]).reshape(np.shape(x))
+        return np.asarray(values / self._tip).reshape(np.shape(x))
 
     @cached_property
     def blanket_amplitude(self) -> float:
         """c in psi(x) = c sin(kx) (Eq. 15b with phi(L) = 1)."""
-        _, slope, third = self._tip
-        return float(flexural_blanket_amplitude(self._parameters, self.omega_rad_s, 1.0, slope, third)[0])
+        return float(flexural_blanket_amplitude(self._parameters, self.omega_rad_s, 1.0)[0])
 
     def blanket_shape(self, x, derivative: int = 0) -> np.ndarray:
         """psi^(derivative)(x) of Eq. (15b) with phi(L) = 1."""
