@@ -4,6 +4,7 @@ Prints wall-clock seconds and ratios against a baseline measured in the same run
 process that only imports thermovib and matplotlib (the fixed cost every command pays). Run it
 with ``python benchmarks/report.py [--repeat N]``; it writes into a temporary folder.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -32,8 +33,18 @@ def main() -> None:
     totals, steps = [], {}
     with tempfile.TemporaryDirectory() as folder:
         for _ in range(arguments.repeat):
-            seconds, stderr = cold([sys.executable, "-m", "thermovib", "report", "--case", arguments.case,
-                                    "--out", str(Path(folder) / "report")])
+            seconds, stderr = cold(
+                [
+                    sys.executable,
+                    "-m",
+                    "thermovib",
+                    "report",
+                    "--case",
+                    arguments.case,
+                    "--out",
+                    str(Path(folder) / "report"),
+                ]
+            )
             totals.append(seconds)
             for title, step_seconds in re.findall(r"\[\d+/\d+\] (.+?): (\d+\.\d+) s", stderr):
                 steps.setdefault(title, []).append(float(step_seconds))

@@ -41,6 +41,7 @@ def _spec(symbol: str, unit: str, description: str, check: str) -> Any:
 # Laws linking fields (elementwise: floats or arrays of designs)
 # --------------------------------------------------------------------------------------------
 
+
 def euler_buckling_load(flexural_stiffness, length, order=1):
     """P_cr = n^2 pi^2 EI / L^2 [N] (Eq. 14): the truss with its tip held on the load's line of action."""
     return order**2 * math.pi**2 * flexural_stiffness / length**2
@@ -73,9 +74,11 @@ def static_tip_stiffness(length, flexural_stiffness, axial_load, blanket_pull):
     small = argument < 1e-3  # x^3 cos x / (3 (sin x - x cos x)) = 1 - x^2/10 + ...
     safe = np.where(small, 1.0, argument)
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        beam = np.where(small, 3.0 * flexural_stiffness / length**3 * (1.0 - argument**2 / 10.0),
-                        flexural_stiffness * safe**3 / length**3 * np.cos(safe)
-                        / (np.sin(safe) - safe * np.cos(safe)))
+        beam = np.where(
+            small,
+            3.0 * flexural_stiffness / length**3 * (1.0 - argument**2 / 10.0),
+            flexural_stiffness * safe**3 / length**3 * np.cos(safe) / (np.sin(safe) - safe * np.cos(safe)),
+        )
         return beam + blanket_pull / length
 
 
@@ -88,8 +91,9 @@ def _euler(values: Values):
 
 
 def _tip_stiffness(values: Values):
-    return static_tip_stiffness(values["truss.length"], values["truss.flexural_stiffness"],
-                                values["truss.axial_load"], _pull(values))
+    return static_tip_stiffness(
+        values["truss.length"], values["truss.flexural_stiffness"], values["truss.axial_load"], _pull(values)
+    )
 
 
 def _at(value, index):
@@ -98,27 +102,41 @@ def _at(value, index):
 
 RELATIONS: dict[str, Relation] = {
     "longeron_spacing": Relation(
-        "truss.longeron_spacing", ("truss.longeron_spacing", "truss.longeron_width"),
+        "truss.longeron_spacing",
+        ("truss.longeron_spacing", "truss.longeron_width"),
         lambda v: np.logical_not(v["truss.longeron_spacing"] > v["truss.longeron_width"]),
-        lambda v, i: (f"truss.longeron_spacing = {_at(v['truss.longeron_spacing'], i):.6g} m: must be > "
-                      f"truss.longeron_width = {_at(v['truss.longeron_width'], i):.6g} m (longerons may not overlap)")),
+        lambda v, i: (
+            f"truss.longeron_spacing = {_at(v['truss.longeron_spacing'], i):.6g} m: must be > "
+            f"truss.longeron_width = {_at(v['truss.longeron_width'], i):.6g} m (longerons may not overlap)"
+        ),
+    ),
     "euler_load": Relation(
-        "truss.axial_load", ("truss.axial_load", "truss.flexural_stiffness", "truss.length"),
+        "truss.axial_load",
+        ("truss.axial_load", "truss.flexural_stiffness", "truss.length"),
         lambda v: np.logical_not(v["truss.axial_load"] < _euler(v)),
-        lambda v, i: (f"truss.axial_load = {_at(v['truss.axial_load'], i):.6g} N: must be below the Euler buckling "
-                      f"load {_at(_euler(v), i):.6g} N of Eq. (14) (a buckled truss has no modes)")),
+        lambda v, i: (
+            f"truss.axial_load = {_at(v['truss.axial_load'], i):.6g} N: must be below the Euler buckling "
+            f"load {_at(_euler(v), i):.6g} N of Eq. (14) (a buckled truss has no modes)"
+        ),
+    ),
     "sun_radius": Relation(
-        "sun.radius", ("sun.radius", "sun.distance"),
+        "sun.radius",
+        ("sun.radius", "sun.distance"),
         lambda v: np.logical_not(v["sun.radius"] < v["sun.distance"]),
-        lambda v, i: (f"sun.radius = {_at(v['sun.radius'], i):.6g} m: must be < sun.distance = "
-                      f"{_at(v['sun.distance'], i):.6g} m")),
+        lambda v, i: (
+            f"sun.radius = {_at(v['sun.radius'], i):.6g} m: must be < sun.distance = {_at(v['sun.distance'], i):.6g} m"
+        ),
+    ),
     "static_stability": Relation(
-        "truss.axial_load", ("truss.axial_load", "truss.flexural_stiffness", "truss.length", "blanket.width",
-                             "blanket.tension_x"),
+        "truss.axial_load",
+        ("truss.axial_load", "truss.flexural_stiffness", "truss.length", "blanket.width", "blanket.tension_x"),
         lambda v: np.logical_not(_tip_stiffness(v) > 0),
-        lambda v, i: (f"truss.axial_load = {_at(v['truss.axial_load'], i):.6g} N: the truss buckles statically "
-                      f"against the blankets' pull 2 b F_x = {_at(_pull(v), i):.6g} N (static tip stiffness "
-                      f"{_at(_tip_stiffness(v), i):.4g} N/m, must be > 0); in equilibrium P = 2 b F_x (Eq. 9a)")),
+        lambda v, i: (
+            f"truss.axial_load = {_at(v['truss.axial_load'], i):.6g} N: the truss buckles statically "
+            f"against the blankets' pull 2 b F_x = {_at(_pull(v), i):.6g} N (static tip stiffness "
+            f"{_at(_tip_stiffness(v), i):.4g} N/m, must be > 0); in equilibrium P = 2 b F_x (Eq. 9a)"
+        ),
+    ),
 }
 """Laws linking the fields of a case, by name; see :data:`SECTION_RELATIONS` for where each is checked."""
 
@@ -136,6 +154,7 @@ SECTION_RELATIONS: dict[str, tuple[str, ...]] = {
 # --------------------------------------------------------------------------------------------
 # Sections
 # --------------------------------------------------------------------------------------------
+
 
 class _Validated:
     """Mixin: checks every field against its metadata, then the section's relations."""
@@ -341,8 +360,9 @@ class SolarArray:
     def __post_init__(self) -> None:
         for section, kind in SECTIONS.items():
             if not isinstance(getattr(self, section), kind):
-                raise InputError(f"{section}: must be a {kind.__name__}, got {type(getattr(self, section)).__name__}",
-                                 field=section)
+                raise InputError(
+                    f"{section}: must be a {kind.__name__}, got {type(getattr(self, section)).__name__}", field=section
+                )
         if self.preload not in PRELOADS:
             raise InputError(f"preload = {self.preload!r}: must be one of {', '.join(PRELOADS)}", field="preload")
         if self.preload == "equilibrium" and self.truss.axial_load != self.blanket.total_tension:
@@ -354,8 +374,9 @@ class SolarArray:
     def static_tip_stiffness(self) -> float:
         """Static lateral stiffness of the array at the spreader bar [N/m] (see :func:`static_tip_stiffness`)."""
         truss = self.truss
-        return float(static_tip_stiffness(truss.length, truss.flexural_stiffness, truss.axial_load,
-                                          self.blanket.total_tension))
+        return float(
+            static_tip_stiffness(truss.length, truss.flexural_stiffness, truss.axial_load, self.blanket.total_tension)
+        )
 
     @property
     def longeron_heat_capacity(self) -> float:
@@ -396,15 +417,21 @@ class SolarArray:
             allowed = {f.name for f in fields(current)}
             for name in values:
                 if name not in allowed:
-                    raise InputError(f"{section}.{name}: unknown field; allowed: {', '.join(sorted(allowed))}",
-                                     field=f"{section}.{name}")
+                    raise InputError(
+                        f"{section}.{name}: unknown field; allowed: {', '.join(sorted(allowed))}",
+                        field=f"{section}.{name}",
+                    )
             top[section] = replace(current, **values)
         return replace(self, **top)
 
     def to_dict(self) -> dict[str, Any]:
         """The case as nested plain data: SI units, angles in degrees under ``<name>_deg`` keys."""
-        out: dict[str, Any] = {"name": self.name, "description": self.description, "provenance": self.provenance,
-                               "preload": self.preload}
+        out: dict[str, Any] = {
+            "name": self.name,
+            "description": self.description,
+            "provenance": self.provenance,
+            "preload": self.preload,
+        }
         for section in SECTIONS:
             obj = getattr(self, section)
             out[section] = {}
@@ -418,8 +445,11 @@ class SolarArray:
 
     def same_structure(self, other: SolarArray) -> bool:
         """Whether ``other`` has the same truss (but for the cant angle), blanket and spreader bar."""
-        return (replace(self.truss, cant_angle=0.0) == replace(other.truss, cant_angle=0.0)
-                and self.blanket == other.blanket and self.spreader_bar == other.spreader_bar)
+        return (
+            replace(self.truss, cant_angle=0.0) == replace(other.truss, cant_angle=0.0)
+            and self.blanket == other.blanket
+            and self.spreader_bar == other.spreader_bar
+        )
 
 
 def field_table(array: SolarArray) -> list[dict[str, Any]]:

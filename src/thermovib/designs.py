@@ -19,10 +19,18 @@ from thermovib.config import SolarArray, case_checks, case_fields
 from thermovib.errors import InputError
 
 ANALYSIS_PARAMETERS: dict[str, dict[str, str]] = {
-    "solar_angle": {"symbol": "theta_s", "unit": "rad", "check": "angle",
-                    "description": "inclination of the solar vector from the blanket normal (Fig. 6)"},
-    "damping_ratio": {"symbol": "zeta", "unit": "", "check": "damping",
-                      "description": "equivalent viscous damping ratio of the first flexural mode (Eq. 32a)"},
+    "solar_angle": {
+        "symbol": "theta_s",
+        "unit": "rad",
+        "check": "angle",
+        "description": "inclination of the solar vector from the blanket normal (Fig. 6)",
+    },
+    "damping_ratio": {
+        "symbol": "zeta",
+        "unit": "",
+        "check": "damping",
+        "description": "equivalent viscous damping ratio of the first flexural mode (Eq. 32a)",
+    },
 }
 """Analysis parameters that are not part of a case (Eqs. 32a, 36b)."""
 
@@ -57,9 +65,15 @@ class DesignBatch:
     derived: tuple[str, ...] = ()
 
     @classmethod
-    def from_case(cls, base: SolarArray, varied: Mapping[str, Any] | None = None, *,
-                  solar_angle: float | None = None, damping_ratio: float | None = None,
-                  preload: str | None = None) -> DesignBatch:
+    def from_case(
+        cls,
+        base: SolarArray,
+        varied: Mapping[str, Any] | None = None,
+        *,
+        solar_angle: float | None = None,
+        damping_ratio: float | None = None,
+        preload: str | None = None,
+    ) -> DesignBatch:
         """Designs that take ``base``'s values except for the ``varied`` arrays.
 
         Parameters
@@ -83,8 +97,9 @@ class DesignBatch:
         arrays = [np.atleast_1d(np.asarray(value, dtype=float)) for value in varied.values()]
         for name, array in zip(varied, arrays):
             if array.ndim != 1:
-                raise InputError(f"{name}: must be a one-dimensional array of designs, got shape {array.shape}",
-                                 field=name)
+                raise InputError(
+                    f"{name}: must be a one-dimensional array of designs, got shape {array.shape}", field=name
+                )
         try:
             size = int(np.broadcast_shapes(*(a.shape for a in arrays))[0]) if arrays else 1
         except ValueError:
@@ -99,8 +114,10 @@ class DesignBatch:
         derived: tuple[str, ...] = ()
         if preload == "equilibrium":
             if "truss.axial_load" in varied:
-                raise InputError("truss.axial_load: cannot be varied with preload = 'equilibrium' (P = 2 b F_x)",
-                                 field="truss.axial_load")
+                raise InputError(
+                    "truss.axial_load: cannot be varied with preload = 'equilibrium' (P = 2 b F_x)",
+                    field="truss.axial_load",
+                )
             values["truss.axial_load"] = 2.0 * values["blanket.width"] * values["blanket.tension_x"]
             derived = ("truss.axial_load",)
         elif preload != "stated":
@@ -121,8 +138,9 @@ class DesignBatch:
         try:
             return self.values[name]
         except KeyError:
-            raise InputError(f"{name}: not set in this batch (give it in the base or as a varied parameter)",
-                             field=name) from None
+            raise InputError(
+                f"{name}: not set in this batch (give it in the base or as a varied parameter)", field=name
+            ) from None
 
     def __contains__(self, name: str) -> bool:
         return name in self.values
@@ -139,8 +157,9 @@ class DesignBatch:
     def verdicts(self) -> validation.Verdicts:
         """Each design's first failed check (the case's, then the analysis parameters')."""
         checks = case_checks(self.derived)
-        checks += validation.field_checks({name: meta for name, meta in ANALYSIS_PARAMETERS.items()
-                                           if name in self.values})
+        checks += validation.field_checks(
+            {name: meta for name, meta in ANALYSIS_PARAMETERS.items() if name in self.values}
+        )
         return validation.verdicts(checks, self.values, self.size)
 
     def array(self, index: int, base: SolarArray) -> SolarArray:

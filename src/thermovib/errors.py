@@ -18,8 +18,9 @@ class InputError(ValueError):
     ``allowed`` the part of the message that says what is allowed.
     """
 
-    def __init__(self, message: str, *, field: str | None = None, value: Any = None,
-                 allowed: str | None = None) -> None:
+    def __init__(
+        self, message: str, *, field: str | None = None, value: Any = None, allowed: str | None = None
+    ) -> None:
         super().__init__(message)
         self.field = field
         self.value = value

@@ -25,7 +25,10 @@ from thermovib.parallel_member.stability import flutter_groups
 from thermovib.structure.modes import MAX_MODES, flexural_roots, torsional_roots
 
 OUTPUTS: dict[str, dict[str, str]] = {
-    "shadow_factor": {"unit": "", "description": "width-averaged SHAD of the shadowed longeron, aligned sun (Eqs. 2-4)"},
+    "shadow_factor": {
+        "unit": "",
+        "description": "width-averaged SHAD of the shadowed longeron, aligned sun (Eqs. 2-4)",
+    },
     "flexural_hz": {"unit": "Hz", "description": "flexural natural frequency (Eqs. 15-16)"},
     "torsional_hz": {"unit": "Hz", "description": "torsional natural frequency (Eqs. 17-18)"},
     "stiffness": {"unit": "N/m", "description": "SDOF stiffness K (Eq. 31b)"},
@@ -42,8 +45,20 @@ OUTPUTS: dict[str, dict[str, str]] = {
 """Quantities :func:`evaluate_designs` can return; ``flexural_hz`` and ``torsional_hz`` give one
 column per mode, ``flexural_1_hz`` ... ``flexural_N_hz``."""
 
-FLUTTER_OUTPUTS = frozenset({"stiffness", "mass", "omega0", "radiation_temperature", "thermal_time_constant",
-                             "kappa", "eta", "eta_critical", "flutter_margin", "stable"})
+FLUTTER_OUTPUTS = frozenset(
+    {
+        "stiffness",
+        "mass",
+        "omega0",
+        "radiation_temperature",
+        "thermal_time_constant",
+        "kappa",
+        "eta",
+        "eta_critical",
+        "flutter_margin",
+        "stable",
+    }
+)
 """The outputs that need the analysis parameters ``solar_angle`` and ``damping_ratio``."""
 
 STATUSES = ("ok", "invalid", "failed")
@@ -69,8 +84,9 @@ def output_columns(outputs: Iterable[str], modes: int = 1) -> dict[str, dict[str
     return columns
 
 
-def evaluate_designs(batch: DesignBatch, outputs: Iterable[str] = tuple(OUTPUTS), *,
-                     modes: int = 1) -> dict[str, np.ndarray]:
+def evaluate_designs(
+    batch: DesignBatch, outputs: Iterable[str] = tuple(OUTPUTS), *, modes: int = 1
+) -> dict[str, np.ndarray]:
     """Every requested output of every design, with a ``status`` and a ``reason`` per design.
 
     Parameters
@@ -101,8 +117,10 @@ def evaluate_designs(batch: DesignBatch, outputs: Iterable[str] = tuple(OUTPUTS)
     if FLUTTER_OUTPUTS & wanted:
         for name in ("solar_angle", "damping_ratio"):
             if name not in batch:
-                raise InputError(f"{name}: needed for the flutter outputs "
-                                 f"({', '.join(sorted(FLUTTER_OUTPUTS & wanted))})", field=name)
+                raise InputError(
+                    f"{name}: needed for the flutter outputs ({', '.join(sorted(FLUTTER_OUTPUTS & wanted))})",
+                    field=name,
+                )
     result = {name: np.full(batch.size, np.nan) for name in columns}
     if "stable" in result:
         result["stable"] = np.zeros(batch.size, dtype=bool)
@@ -111,7 +129,7 @@ def evaluate_designs(batch: DesignBatch, outputs: Iterable[str] = tuple(OUTPUTS)
     status = np.where(verdicts.invalid, "invalid", "ok").astype(object)
     valid = np.flatnonzero(~verdicts.invalid)
     for start in range(0, valid.size, BLOCK):
-        where = valid[start:start + BLOCK]
+        where = valid[start : start + BLOCK]
         block, failure = _evaluate_valid(batch.take(where) if where.size != batch.size else batch, wanted, modes)
         for name, values in block.items():
             result[name][where] = values
@@ -164,15 +182,23 @@ def _evaluate_valid(batch: DesignBatch, outputs: set[str], modes: int) -> tuple[
             reduction = reductions(batch, np.where(ok, first, 1.0))
             groups = flutter_groups(batch, reduction, shadow_factor=shadow)
         values = {
-            "stiffness": reduction.stiffness, "mass": reduction.mass, "omega0": reduction.omega0_rad_s,
+            "stiffness": reduction.stiffness,
+            "mass": reduction.mass,
+            "omega0": reduction.omega0_rad_s,
             "radiation_temperature": groups.radiation_temperature,
-            "thermal_time_constant": groups.thermal_time_constant, "kappa": groups.kappa, "eta": groups.eta,
-            "eta_critical": groups.eta_critical, "flutter_margin": groups.margin, "stable": groups.stable,
+            "thermal_time_constant": groups.thermal_time_constant,
+            "kappa": groups.kappa,
+            "eta": groups.eta,
+            "eta_critical": groups.eta_critical,
+            "flutter_margin": groups.margin,
+            "stable": groups.stable,
         }
         bad_reduction = ok & ~(reduction.stiffness > 0)
-        for index in np.flatnonzero(bad_reduction & (failure == None)):  # noqa: E711
-            failure[index] = (f"SDOF stiffness K = {reduction.stiffness[index]:.6g} N/m of Eq. (31b) is not > 0; "
-                              f"omega_0 and the flutter quantities are undefined")
+        for design in np.flatnonzero(bad_reduction & (failure == None)):  # noqa: E711
+            failure[design] = (
+                f"SDOF stiffness K = {reduction.stiffness[design]:.6g} N/m of Eq. (31b) is not > 0; "
+                f"omega_0 and the flutter quantities are undefined"
+            )
         for name in outputs & FLUTTER_OUTPUTS:
             column = np.array(values[name], copy=True)
             if name == "stable":

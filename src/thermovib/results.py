@@ -66,10 +66,10 @@ class Table:
     """
 
     columns: tuple[Column, ...]
-    data: tuple[Sequence[Any], ...]
+    data: tuple[Any, ...]
 
     @classmethod
-    def of(cls, columns: Sequence[tuple[str, str, str]], data: Sequence[Sequence[Any]]) -> Table:
+    def of(cls, columns: Sequence[tuple[str, str, str]], data: Sequence[Any]) -> Table:
         """A table from (name, unit, description) triples and one sequence per column."""
         if len(columns) != len(data):
             raise ValueError("a table needs one data sequence per column")

@@ -84,8 +84,9 @@ def number(value: Any, name: str) -> float:
     try:
         result = float(value)
     except OverflowError:
-        raise InputError(f"{name} = {value!r}: must be a finite number", field=name, value=value,
-                         allowed="must be a finite number") from None
+        raise InputError(
+            f"{name} = {value!r}: must be a finite number", field=name, value=value, allowed="must be a finite number"
+        ) from None
     if not math.isfinite(result):
         raise InputError(f"{name} = {value}: must be finite", field=name, value=result, allowed="must be finite")
     return result
@@ -94,11 +95,19 @@ def number(value: Any, name: str) -> float:
 def integer(value: Any, name: str, minimum: int, maximum: int | None = None) -> int:
     """A count or size: an integer (not bool) >= ``minimum`` and, if given, <= ``maximum``."""
     allowed = f">= {minimum}" if maximum is None else f"in [{minimum}, {maximum}]"
-    if (isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < minimum
-            or (maximum is not None and value > maximum)):
+    if (
+        isinstance(value, bool)
+        or not isinstance(value, (int, np.integer))
+        or value < minimum
+        or (maximum is not None and value > maximum)
+    ):
         shown = repr(value) if not isinstance(value, int) or abs(value) < 10**20 else f"{value:.3e}"
-        raise InputError(f"{name} = {shown}: must be an integer {allowed}", field=name, value=value,
-                         allowed=f"must be an integer {allowed}")
+        raise InputError(
+            f"{name} = {shown}: must be an integer {allowed}",
+            field=name,
+            value=value,
+            allowed=f"must be an integer {allowed}",
+        )
     return int(value)
 
 
@@ -106,8 +115,12 @@ def checked(value: Any, name: str, rule: str, unit: str = "") -> float:
     """``value`` as a float after the finite-number check and ``rule``; InputError naming ``name``."""
     result = number(value, name)
     if not bool(RULES[rule].allows(result)):
-        raise InputError(f"{name} = {format_value(result, unit)}: {RULES[rule].allowed}", field=name, value=result,
-                         allowed=RULES[rule].allowed)
+        raise InputError(
+            f"{name} = {format_value(result, unit)}: {RULES[rule].allowed}",
+            field=name,
+            value=result,
+            allowed=RULES[rule].allowed,
+        )
     return result
 
 
@@ -168,8 +181,9 @@ def first_violation(checks: Iterable[Check], values: Values) -> None:
     for check in checks:
         if _fails(check, values):
             reason = _reason(check, values, None)
-            raise InputError(reason, field=check.field, value=values.get(check.field),
-                             allowed=reason.split(": ", 1)[-1])
+            raise InputError(
+                reason, field=check.field, value=values.get(check.field), allowed=reason.split(": ", 1)[-1]
+            )
 
 
 def _fails(check: Check, values: Values) -> Any:

@@ -1,4 +1,5 @@
 """``thermovib frf`` and ``thermovib cross-shadow``: JSON output and bad input."""
+
 import json
 import os
 import subprocess
@@ -42,10 +43,22 @@ def test_cross_shadow_json(capsys, rotation):
     code, out, err = run(capsys, "cross-shadow", "--json", "--rotation", rotation)
     assert code == 0 and err == ""
     data = json.loads(out)
-    for key in ("excitation_frequency_hz", "period_s", "tip_elastic_amplification", "modes_used", "rotation",
-                "max_shadowed_length_fraction", "innermost_shadowed_x_over_l", "longest_section_shadow_s",
-                "tip_shadow_s", "initial_temperature_k", "max_temperature_drop_k", "frames", "conclusion",
-                "thermal_moment_n_m"):
+    for key in (
+        "excitation_frequency_hz",
+        "period_s",
+        "tip_elastic_amplification",
+        "modes_used",
+        "rotation",
+        "max_shadowed_length_fraction",
+        "innermost_shadowed_x_over_l",
+        "longest_section_shadow_s",
+        "tip_shadow_s",
+        "initial_temperature_k",
+        "max_temperature_drop_k",
+        "frames",
+        "conclusion",
+        "thermal_moment_n_m",
+    ):
         assert key in data
     assert data["rotation"] == rotation
     assert len(data["frames"]) == 20
@@ -57,35 +70,41 @@ def test_cross_shadow_text(capsys):
     assert code == 0 and "cross-member shadowing" in out and "shadowed x/L" in out
 
 
-@pytest.mark.parametrize("argv, message", [
-    (["frf", "--damping", "0"], "--damping = 0: must be in (0, 1)"),
-    (["frf", "--damping", "1"], "--damping = 1: must be in (0, 1)"),
-    (["frf", "--damping", "-0.1"], "--damping = -0.1: must be in (0, 1)"),
-    (["frf", "--from", "-0.1"], "--from = -0.1 Hz: must be > 0"),
-    (["frf", "--from", "0.3", "--to", "0.2"], "--to = 0.2 Hz: must be > --from = 0.3 Hz"),
-    (["cross-shadow", "--theta0-deg", "0"], "--theta0-deg = 0: must be > 0"),
-    (["cross-shadow", "--theta0-deg", "-5"], "--theta0-deg = -5: must be > 0"),
-    (["cross-shadow", "--damping", "0"], "--damping = 0: must be in (0, 1)"),
-    (["cross-shadow", "--damping", "1.5"], "--damping = 1.5: must be in (0, 1)"),
-    (["cross-shadow", "--frequency-ratio", "0"], "--frequency-ratio = 0: must be > 0"),
-    (["cross-shadow", "--frequency-ratio", "-0.95"], "--frequency-ratio = -0.95: must be > 0"),
-    (["cross-shadow", "--tolerance-deg", "0"], "--tolerance-deg = 0: must be > 0 and < the cant angle 10 deg"),
-    (["cross-shadow", "--tolerance-deg", "-1"], "--tolerance-deg = -1: must be > 0 and < the cant angle 10 deg"),
-    (["cross-shadow", "--tolerance-deg", "10"], "--tolerance-deg = 10: must be > 0 and < the cant angle 10 deg"),
-    (["cross-shadow", "--tolerance-deg", "12"], "--tolerance-deg = 12: must be > 0 and < the cant angle 10 deg"),
-])
+@pytest.mark.parametrize(
+    "argv, message",
+    [
+        (["frf", "--damping", "0"], "--damping = 0: must be in (0, 1)"),
+        (["frf", "--damping", "1"], "--damping = 1: must be in (0, 1)"),
+        (["frf", "--damping", "-0.1"], "--damping = -0.1: must be in (0, 1)"),
+        (["frf", "--from", "-0.1"], "--from = -0.1 Hz: must be > 0"),
+        (["frf", "--from", "0.3", "--to", "0.2"], "--to = 0.2 Hz: must be > --from = 0.3 Hz"),
+        (["cross-shadow", "--theta0-deg", "0"], "--theta0-deg = 0: must be > 0"),
+        (["cross-shadow", "--theta0-deg", "-5"], "--theta0-deg = -5: must be > 0"),
+        (["cross-shadow", "--damping", "0"], "--damping = 0: must be in (0, 1)"),
+        (["cross-shadow", "--damping", "1.5"], "--damping = 1.5: must be in (0, 1)"),
+        (["cross-shadow", "--frequency-ratio", "0"], "--frequency-ratio = 0: must be > 0"),
+        (["cross-shadow", "--frequency-ratio", "-0.95"], "--frequency-ratio = -0.95: must be > 0"),
+        (["cross-shadow", "--tolerance-deg", "0"], "--tolerance-deg = 0: must be > 0 and < the cant angle 10 deg"),
+        (["cross-shadow", "--tolerance-deg", "-1"], "--tolerance-deg = -1: must be > 0 and < the cant angle 10 deg"),
+        (["cross-shadow", "--tolerance-deg", "10"], "--tolerance-deg = 10: must be > 0 and < the cant angle 10 deg"),
+        (["cross-shadow", "--tolerance-deg", "12"], "--tolerance-deg = 12: must be > 0 and < the cant angle 10 deg"),
+    ],
+)
 def test_bad_input_is_one_line_exit_2(capsys, argv, message):
     code, out, err = run(capsys, *argv)
     assert code == 2 and out == ""
     assert err == f"thermovib: error: {message}\n"
 
 
-@pytest.mark.parametrize("argv", [
-    ["cross-shadow", "--rotation", "relative"],
-    ["cross-shadow", "--theta0-deg", "five"],
-    ["cross-shadow", "--damping", "nan"],
-    ["frf", "--to", "inf"],
-])
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["cross-shadow", "--rotation", "relative"],
+        ["cross-shadow", "--theta0-deg", "five"],
+        ["cross-shadow", "--damping", "nan"],
+        ["frf", "--to", "inf"],
+    ],
+)
 def test_malformed_options_are_one_line_exit_2(capsys, argv):
     with pytest.raises(SystemExit) as exit_info:
         main(argv)
@@ -97,7 +116,10 @@ def test_malformed_options_are_one_line_exit_2(capsys, argv):
 def test_console_script_reports_bad_input_without_traceback():
     process = subprocess.run(
         [sys.executable, "-c", "from thermovib.cli import run; run()", "cross-shadow", "--damping", "2"],
-        capture_output=True, text=True, check=False)
+        capture_output=True,
+        text=True,
+        check=False,
+    )
     assert process.returncode == 2
     assert process.stderr == "thermovib: error: --damping = 2: must be in (0, 1)\n"
     assert "Traceback" not in process.stderr and process.stdout == ""

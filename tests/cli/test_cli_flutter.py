@@ -1,4 +1,5 @@
 """CLI ``thermovib flutter`` and ``thermovib respond``: outputs, files, and bad input (exit 2)."""
+
 import csv
 import json
 import math
@@ -31,8 +32,18 @@ def test_flutter_defaults_reproduce_fig12(capsys):
     code, out, _ = run(["flutter", "--json"], capsys)
     assert code == 0
     data = json.loads(out)
-    assert {"stiffness_n_per_m", "mass_kg", "omega0_rad_s", "first_flexural_hz", "radiation_temperature_k",
-            "thermal_time_constant_s", "kappa", "points", "case", "thermovib_version"} <= set(data)
+    assert {
+        "stiffness_n_per_m",
+        "mass_kg",
+        "omega0_rad_s",
+        "first_flexural_hz",
+        "radiation_temperature_k",
+        "thermal_time_constant_s",
+        "kappa",
+        "points",
+        "case",
+        "thermovib_version",
+    } <= set(data)
     assert data["cant_angle_deg"] == 0.0
     pairs = [(p["solar_angle_deg"], p["damping_ratio"]) for p in data["points"]]
     expected = [(t, z) for t in (5, 10, 20, 30, 40, 50, 60, 70, 80) for z in (0.02, 0.002, 0.0002)]
@@ -90,8 +101,13 @@ def test_respond_default_runs_and_decays(capsys):
     assert data["model"] == "linear" and data["solar_angle_deg"] == 80 and data["stable"] is True
     assert data["fitted_rate_per_s"] < 0
     assert data["fitted_rate_per_s"] == pytest.approx(data["predicted_rate_per_s"], rel=1e-2)
-    assert set(data["history"]) == {"time_s", "tip_displacement_m", "quasi_static_m", "vibratory_m",
-                                    "temperature_difference_k"}
+    assert set(data["history"]) == {
+        "time_s",
+        "tip_displacement_m",
+        "quasi_static_m",
+        "vibratory_m",
+        "temperature_difference_k",
+    }
     code, out, _ = run(["respond", "--duration", "100"], capsys)
     assert code == 0 and "fitted rate" in out and "stable" in out
 
@@ -106,8 +122,21 @@ def test_respond_writes_csv(tmp_path, capsys):
 
 
 def test_respond_radiation_with_initial_temperature(capsys):
-    code, out, _ = run(["respond", "--model", "radiation", "--duration", "60", "--initial-temperature-k", "200",
-                        "--theta-s-deg", "30", "--json"], capsys)
+    code, out, _ = run(
+        [
+            "respond",
+            "--model",
+            "radiation",
+            "--duration",
+            "60",
+            "--initial-temperature-k",
+            "200",
+            "--theta-s-deg",
+            "30",
+            "--json",
+        ],
+        capsys,
+    )
     assert code == 0
     data = json.loads(out)
     assert data["initial_temperature_k"] == 200.0 and data["final_temperature_difference_k"] > 0
@@ -135,7 +164,8 @@ def test_respond_bad_input_writes_nothing(tmp_path, args, fragment, capsys):
 
 
 def test_subprocess_error_has_no_traceback():
-    process = subprocess.run([sys.executable, "-m", "thermovib", "respond", "--damping", "2"],
-                             capture_output=True, text=True)
+    process = subprocess.run(
+        [sys.executable, "-m", "thermovib", "respond", "--damping", "2"], capture_output=True, text=True
+    )
     assert process.returncode == 2
     assert process.stderr.strip() == "thermovib: error: --damping = 2: must be in (0, 1)"

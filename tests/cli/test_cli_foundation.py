@@ -1,4 +1,5 @@
 """CLI of the foundation commands: case, shadow, modes; error paths exit 2 with one line."""
+
 import json
 import os
 import subprocess
@@ -86,7 +87,7 @@ def _case_with(tmp_path, edit):
         (lambda t: t.replace("[spreader_bar]", "[spreader_bar]\ncolour = 3.0"), "spreader_bar.colour: unknown key"),
         (lambda t: t.replace("axial_load = 667.2", "axial_load = 5e4"), "below the Euler buckling load"),
         (lambda t: t.replace("emissivity = 0.8", "emissivity = 1.2"), "longeron.emissivity = 1.2: must be in (0, 1]"),
-        (lambda t: t.replace("mass = 76.35", "mass = \"heavy\""), "spreader_bar.mass = 'heavy': must be a number"),
+        (lambda t: t.replace("mass = 76.35", 'mass = "heavy"'), "spreader_bar.mass = 'heavy': must be a number"),
         (lambda t: t.replace("width = 4.394", ""), "blanket.width: missing key"),
         (lambda t: t.replace("[truss]", "[truss"), "malformed TOML"),
         (lambda t: t.replace("radius = 695700000.0", "radius = 2e11"), "sun.radius = 2e+11 m: must be < sun.distance"),
@@ -94,8 +95,12 @@ def _case_with(tmp_path, edit):
         (lambda t: t.replace("cant_angle_deg = 10.0", "cant_angle_deg = 95.0"), "truss.cant_angle = 95 deg"),
         # P below the Euler load but far above the blankets' pull 2 b F_x: the cantilevered truss
         # buckles statically (beyond pi^2 EI / 4 L^2 = 10 976 N with almost no blanket restoring force).
-        (lambda t: t.replace("tension_x = 75.92", "tension_x = 1.0").replace("axial_load = 667.2", "axial_load = 12000.0"),
-         "truss.axial_load = 12000 N: the truss buckles statically against the blankets' pull 2 b F_x = 8.788 N"),
+        (
+            lambda t: t.replace("tension_x = 75.92", "tension_x = 1.0").replace(
+                "axial_load = 667.2", "axial_load = 12000.0"
+            ),
+            "truss.axial_load = 12000 N: the truss buckles statically against the blankets' pull 2 b F_x = 8.788 N",
+        ),
     ],
 )
 def test_bad_case_file_one_line_exit_2(tmp_path, capsys, edit, fragment):
@@ -121,13 +126,13 @@ def test_bad_case_file_one_line_exit_2(tmp_path, capsys, edit, fragment):
     ],
 )
 def test_bad_options_one_line_exit_2(capsys, args, fragment):
-    code, out, err = None, None, None
+    code, err = None, None
     try:
-        code, out, err = run(args, capsys)
+        code, _, err = run(args, capsys)
     except SystemExit as exit_:  # argparse usage errors exit through SystemExit
         code = exit_.code
         captured = capsys.readouterr()
-        out, err = captured.out, captured.err
+        err = captured.err
     assert code == 2
     assert fragment in err
     assert err.count("\n") == 1 and "Traceback" not in err
@@ -136,8 +141,9 @@ def test_bad_options_one_line_exit_2(capsys, args, fragment):
 def test_installed_command_exit_code(tmp_path):
     # The console script, as a user runs it: bad input gives exit code 2 and no traceback.
     path = _case_with(tmp_path, lambda t: t.replace("tension_x = 75.92", "tension_x = -1.0"))
-    result = subprocess.run([sys.executable, "-m", "thermovib", "modes", "--case", str(path)],
-                            capture_output=True, text=True)
+    result = subprocess.run(
+        [sys.executable, "-m", "thermovib", "modes", "--case", str(path)], capture_output=True, text=True
+    )
     assert result.returncode == 2
     assert result.stdout == "" and result.stderr.startswith("thermovib: error: ") and "Traceback" not in result.stderr
 

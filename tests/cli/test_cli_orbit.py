@@ -1,4 +1,5 @@
 """``thermovib orbit``: JSON output and bad input."""
+
 import json
 
 from thermovib.cli import main

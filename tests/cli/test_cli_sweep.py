@@ -1,4 +1,5 @@
 """CLI of ``thermovib sweep``: the example spec, progress bar, JSON summary, one-line exit-2 errors."""
+
 import json
 import os
 import subprocess
@@ -45,8 +46,12 @@ def tiny(tmp_path):
 def test_example_spec_runs_with_a_progress_bar(tmp_path):
     """The shipped example, as a user runs it: a subprocess, the bar on stderr, a Parquet file."""
     out = tmp_path / "example.parquet"
-    result = subprocess.run([sys.executable, "-m", "thermovib", "sweep", str(EXAMPLES / "sweep-ssf.toml"),
-                             "--out", str(out)], capture_output=True, text=True, timeout=300)
+    result = subprocess.run(
+        [sys.executable, "-m", "thermovib", "sweep", str(EXAMPLES / "sweep-ssf.toml"), "--out", str(out)],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     assert result.returncode == 0, result.stderr
     assert "design/s" in result.stderr and "100%" in result.stderr  # tqdm: rate and completion
     assert "designs" in result.stdout and "Traceback" not in result.stderr
@@ -76,34 +81,45 @@ def test_case_option_overrides_the_spec_base(tiny, tmp_path, capsys):
     case = tmp_path / "heavy.toml"
     code, text, _ = run(["case", "show", "ssf"], capsys)
     case.write_text(text.replace("mass = 76.35", "mass = 300.0"))
-    code, _, _ = run(["sweep", str(tiny), "--case", str(case), "--out", str(tmp_path / "h.parquet"),
-                      "--no-progress"], capsys)
+    code, _, _ = run(
+        ["sweep", str(tiny), "--case", str(case), "--out", str(tmp_path / "h.parquet"), "--no-progress"], capsys
+    )
     assert code == 0
     code, _, _ = run(["sweep", str(tiny), "--out", str(tmp_path / "s.parquet"), "--no-progress"], capsys)
-    heavy, ssf = (pq.read_table(tmp_path / name).column("flexural_1_hz").to_pylist() for name in ("h.parquet", "s.parquet"))
+    heavy, ssf = (
+        pq.read_table(tmp_path / name).column("flexural_1_hz").to_pylist() for name in ("h.parquet", "s.parquet")
+    )
     assert all(h < s for h, s in zip(heavy, ssf))
 
 
 @pytest.mark.slow
 def test_workers_give_the_serial_result(tiny, tmp_path, capsys):
     code, _, _ = run(["sweep", str(tiny), "--out", str(tmp_path / "serial.parquet"), "--no-progress"], capsys)
-    code, _, err = run(["sweep", str(tiny), "--out", str(tmp_path / "dask.parquet"), "--workers", "2",
-                        "--no-progress"], capsys)
+    code, _, err = run(
+        ["sweep", str(tiny), "--out", str(tmp_path / "dask.parquet"), "--workers", "2", "--no-progress"], capsys
+    )
     assert code == 0, err
     assert (tmp_path / "serial.parquet").read_bytes() == (tmp_path / "dask.parquet").read_bytes()
 
 
-@pytest.mark.parametrize("spec, extra, message", [
-    ("[sweep]\nmodes = 0\n", [], "sweep.modes = 0: must be an integer >= 1"),
-    ('[sweep]\noutputs = ["flexural_hz"]\n[grid]\n"truss.lenght" = [1.0]\n', [], "grid.truss.lenght: unknown parameter"),
-    ("[sweep\n", [], "malformed TOML"),
-    (TINY, ["--workers", "0"], "--workers = 0: must be an integer >= 1"),
-    (TINY, ["--workers", "2", "--scheduler", "tcp://127.0.0.1:1"], "not allowed with argument"),
-    (TINY, ["--format", "xlsx"], "invalid choice: 'xlsx'"),
-    (TINY, ["--out", "result.txt"], "--out = 'result.txt': must end in .parquet"),
-    (TINY, ["--format", "csv", "--out", "result.parquet"], "must end in .csv for format csv"),
-    (TINY, ["--case", "nonesuch"], "case = 'nonesuch': no such preset or file"),
-])
+@pytest.mark.parametrize(
+    "spec, extra, message",
+    [
+        ("[sweep]\nmodes = 0\n", [], "sweep.modes = 0: must be an integer >= 1"),
+        (
+            '[sweep]\noutputs = ["flexural_hz"]\n[grid]\n"truss.lenght" = [1.0]\n',
+            [],
+            "grid.truss.lenght: unknown parameter",
+        ),
+        ("[sweep\n", [], "malformed TOML"),
+        (TINY, ["--workers", "0"], "--workers = 0: must be an integer >= 1"),
+        (TINY, ["--workers", "2", "--scheduler", "tcp://127.0.0.1:1"], "not allowed with argument"),
+        (TINY, ["--format", "xlsx"], "invalid choice: 'xlsx'"),
+        (TINY, ["--out", "result.txt"], "--out = 'result.txt': must end in .parquet"),
+        (TINY, ["--format", "csv", "--out", "result.parquet"], "must end in .csv for format csv"),
+        (TINY, ["--case", "nonesuch"], "case = 'nonesuch': no such preset or file"),
+    ],
+)
 def test_bad_input_is_one_line_exit_2_and_writes_nothing(tmp_path, capsys, monkeypatch, spec, extra, message):
     monkeypatch.chdir(tmp_path)
     path = tmp_path / "bad.toml"
@@ -140,8 +156,9 @@ def test_unreachable_scheduler_is_exit_2_and_writes_nothing(tiny, tmp_path, caps
 def test_fig12_example_spec_is_stable_everywhere(tmp_path, capsys):
     """Fig. 12: the SSF points for gamma = 0, theta_s = 5-80 deg lie below every boundary."""
     out = tmp_path / "fig12.csv"
-    code, _, err = run(["sweep", str(EXAMPLES / "sweep-fig12.toml"), "--format", "csv", "--out", str(out),
-                        "--no-progress"], capsys)
+    code, _, err = run(
+        ["sweep", str(EXAMPLES / "sweep-fig12.toml"), "--format", "csv", "--out", str(out), "--no-progress"], capsys
+    )
     assert code == 0, err
     from thermovib.sweep.runner import read_results
 

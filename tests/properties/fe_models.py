@@ -20,6 +20,7 @@ and halving the elements gives nested spaces, so the discrete eigenvalues decrea
 monotonically under that refinement. The string slope at the tip is its own degree of freedom
 (the blanket and the truss meet with different slopes).
 """
+
 from __future__ import annotations
 
 import math
@@ -34,18 +35,37 @@ def _hermite_matrices(h: float):
 
     Returns int N''N'', int N'N' and int N N (the bending, string/geometric and mass kernels).
     """
-    bending = np.array(
-        [[12, 6 * h, -12, 6 * h], [6 * h, 4 * h * h, -6 * h, 2 * h * h],
-         [-12, -6 * h, 12, -6 * h], [6 * h, 2 * h * h, -6 * h, 4 * h * h]]
-    ) / h**3
+    bending = (
+        np.array(
+            [
+                [12, 6 * h, -12, 6 * h],
+                [6 * h, 4 * h * h, -6 * h, 2 * h * h],
+                [-12, -6 * h, 12, -6 * h],
+                [6 * h, 2 * h * h, -6 * h, 4 * h * h],
+            ]
+        )
+        / h**3
+    )
     stretching = np.array(
-        [[36, 3 * h, -36, 3 * h], [3 * h, 4 * h * h, -3 * h, -h * h],
-         [-36, -3 * h, 36, -3 * h], [3 * h, -h * h, -3 * h, 4 * h * h]]
+        [
+            [36, 3 * h, -36, 3 * h],
+            [3 * h, 4 * h * h, -3 * h, -h * h],
+            [-36, -3 * h, 36, -3 * h],
+            [3 * h, -h * h, -3 * h, 4 * h * h],
+        ]
     ) / (30.0 * h)
-    mass = np.array(
-        [[156, 22 * h, 54, -13 * h], [22 * h, 4 * h * h, 13 * h, -3 * h * h],
-         [54, 13 * h, 156, -22 * h], [-13 * h, -3 * h * h, -22 * h, 4 * h * h]]
-    ) * h / 420.0
+    mass = (
+        np.array(
+            [
+                [156, 22 * h, 54, -13 * h],
+                [22 * h, 4 * h * h, 13 * h, -3 * h * h],
+                [54, 13 * h, 156, -22 * h],
+                [-13 * h, -3 * h * h, -22 * h, 4 * h * h],
+            ]
+        )
+        * h
+        / 420.0
+    )
     return bending, stretching, mass
 
 
@@ -133,10 +153,16 @@ class FiniteElementModel:
 def flexural_model(array, truss_elements: int, string_elements: int) -> FiniteElementModel:
     """FE model of the flexural family (beam with preload, blanket string, spreader-bar mass)."""
     truss, blanket = array.truss, array.blanket
-    beam_k, beam_m = _line(truss_elements, truss.length, truss.flexural_stiffness,
-                           -truss.axial_load, truss.mass_per_length)
-    string = _line(string_elements, truss.length, 0.0, 2.0 * blanket.width * blanket.tension_x,
-                   2.0 * blanket.width * blanket.mass_per_area)
+    beam_k, beam_m = _line(
+        truss_elements, truss.length, truss.flexural_stiffness, -truss.axial_load, truss.mass_per_length
+    )
+    string = _line(
+        string_elements,
+        truss.length,
+        0.0,
+        2.0 * blanket.width * blanket.tension_x,
+        2.0 * blanket.width * blanket.mass_per_area,
+    )
     stiffness, mass, tip = _couple((beam_k, beam_m, {0, 1}), string, array.spreader_bar.mass)
     return FiniteElementModel(stiffness, mass, tip)
 
@@ -145,10 +171,14 @@ def torsional_model(array, rod_elements: int, string_elements: int) -> FiniteEle
     """FE model of the torsional family (torsion rod, rotational blanket string, tip inertia)."""
     truss, blanket = array.truss, array.blanket
     span = (blanket.width + blanket.separation) ** 3 - blanket.separation**3
-    rod_k, rod_m = _line(rod_elements, truss.length, 0.0, truss.torsional_stiffness,
-                         truss.torsional_inertia_per_length)
-    string = _line(string_elements, truss.length, 0.0, 2.0 / 3.0 * blanket.tension_x * span,
-                   2.0 / 3.0 * blanket.mass_per_area * span)
+    rod_k, rod_m = _line(rod_elements, truss.length, 0.0, truss.torsional_stiffness, truss.torsional_inertia_per_length)
+    string = _line(
+        string_elements,
+        truss.length,
+        0.0,
+        2.0 / 3.0 * blanket.tension_x * span,
+        2.0 / 3.0 * blanket.mass_per_area * span,
+    )
     stiffness, mass, tip = _couple((rod_k, rod_m, {0}), string, array.spreader_bar.inertia)
     return FiniteElementModel(stiffness, mass, tip)
 
@@ -163,7 +193,9 @@ def flexural_mesh(array, omega_max: float, scale: float = 1.0) -> tuple[int, int
     truss, blanket = array.truss, array.blanket
     # Largest beam wavenumber at omega_max: root of EI r^4 - P r^2 - m omega^2 = 0.
     load, stiffness = truss.axial_load, truss.flexural_stiffness
-    beam = math.sqrt((load + math.sqrt(load**2 + 4 * stiffness * truss.mass_per_length * omega_max**2)) / (2 * stiffness))
+    beam = math.sqrt(
+        (load + math.sqrt(load**2 + 4 * stiffness * truss.mass_per_length * omega_max**2)) / (2 * stiffness)
+    )
     string = math.sqrt(blanket.mass_per_area / blanket.tension_x) * omega_max
     return (int(scale * elements_for(beam * truss.length)), int(scale * elements_for(string * truss.length)))
 

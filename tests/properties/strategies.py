@@ -8,6 +8,7 @@ the cantilever can buckle below the Euler load of Eq. (14) (the string's restori
 no longer balances the preload), which the library reports as a ConvergenceError and which
 ``tests/unit/test_modes.py`` checks separately.
 """
+
 from __future__ import annotations
 
 import math
@@ -40,21 +41,23 @@ def solar_arrays(draw, *, equilibrium_only: bool = False):
         ratio = draw(st.sampled_from([1.0, 0.0]) | st.floats(0.0, 1.0))
     euler = math.pi**2 * flexural_stiffness / length**2
     axial_load = ratio * min(pull, 0.95 * euler)
-    return SSF.replace(**{
-        "truss.length": length,
-        "truss.axial_load": axial_load,
-        "truss.mass_per_length": draw(log_uniform(0.3, 50.0)),
-        "truss.torsional_inertia_per_length": draw(log_uniform(0.01, 20.0)),
-        "truss.flexural_stiffness": flexural_stiffness,
-        "truss.torsional_stiffness": draw(log_uniform(1e3, 1e7)),
-        "blanket.separation": draw(st.floats(0.0, 3.0)),
-        "blanket.width": width,
-        "blanket.tension_x": tension_x,
-        "blanket.tension_y": draw(log_uniform(0.01, 1.0)),
-        "blanket.mass_per_area": draw(log_uniform(0.1, 5.0)),
-        "spreader_bar.mass": draw(log_uniform(1.0, 500.0)),
-        "spreader_bar.inertia": draw(log_uniform(1.0, 5000.0)),
-    })
+    return SSF.replace(
+        **{
+            "truss.length": length,
+            "truss.axial_load": axial_load,
+            "truss.mass_per_length": draw(log_uniform(0.3, 50.0)),
+            "truss.torsional_inertia_per_length": draw(log_uniform(0.01, 20.0)),
+            "truss.flexural_stiffness": flexural_stiffness,
+            "truss.torsional_stiffness": draw(log_uniform(1e3, 1e7)),
+            "blanket.separation": draw(st.floats(0.0, 3.0)),
+            "blanket.width": width,
+            "blanket.tension_x": tension_x,
+            "blanket.tension_y": draw(log_uniform(0.01, 1.0)),
+            "blanket.mass_per_area": draw(log_uniform(0.1, 5.0)),
+            "spreader_bar.mass": draw(log_uniform(1.0, 500.0)),
+            "spreader_bar.inertia": draw(log_uniform(1.0, 5000.0)),
+        }
+    )
 
 
 spacing_ratios = st.floats(2.0, 200.0)

@@ -13,8 +13,8 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from numpy.testing import assert_allclose
-
 from strategies import solar_arrays
+
 from thermovib.designs import DesignBatch
 from thermovib.errors import ConvergenceError
 from thermovib.evaluation import OUTPUTS, evaluate_designs
@@ -38,9 +38,12 @@ def _same(column_many, column_one):
 
 
 @settings(max_examples=25, deadline=None)
-@given(st.lists(solar_arrays(), min_size=2, max_size=6), st.floats(-80.0, 80.0), st.floats(1e-4, 0.2),
-       st.lists(st.sampled_from(["truss.length", "truss.axial_load", "longeron.emissivity", "damping_ratio"]),
-                max_size=2))
+@given(
+    st.lists(solar_arrays(), min_size=2, max_size=6),
+    st.floats(-80.0, 80.0),
+    st.floats(1e-4, 0.2),
+    st.lists(st.sampled_from(["truss.length", "truss.axial_load", "longeron.emissivity", "damping_ratio"]), max_size=2),
+)
 def test_a_batch_of_n_equals_n_batches_of_one(arrays, solar_angle_deg, damping_ratio, broken):
     batch = batch_of(arrays, solar_angle=math.radians(solar_angle_deg), damping_ratio=damping_ratio)
     for name in broken:  # make some designs invalid on purpose
@@ -49,7 +52,7 @@ def test_a_batch_of_n_equals_n_batches_of_one(arrays, solar_angle_deg, damping_r
     for index in range(batch.size):
         alone = evaluate_designs(batch.take(np.array([index])), modes=3)
         for name, values in together.items():
-            _same(values[index:index + 1], alone[name])
+            _same(values[index : index + 1], alone[name])
     assert set(together["status"]) <= {"ok", "invalid", "failed"}
     if broken:
         assert together["status"][0] == "invalid"
@@ -75,8 +78,9 @@ def test_batch_frequencies_are_the_single_array_modes_or_both_fail(arrays):
 
 
 @settings(max_examples=20, deadline=None)
-@given(st.lists(solar_arrays(equilibrium_only=True), min_size=1, max_size=5),
-       st.floats(-80.0, 80.0), st.floats(1e-4, 0.2))
+@given(
+    st.lists(solar_arrays(equilibrium_only=True), min_size=1, max_size=5), st.floats(-80.0, 80.0), st.floats(1e-4, 0.2)
+)
 def test_flutter_outputs_are_consistent(arrays, solar_angle_deg, damping_ratio):
     batch = batch_of(arrays, solar_angle=math.radians(solar_angle_deg), damping_ratio=damping_ratio)
     result = evaluate_designs(batch, list(OUTPUTS))

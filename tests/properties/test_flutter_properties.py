@@ -1,8 +1,10 @@
 """Invariants of the flutter criterion and the thermal groups (hypothesis)."""
+
 import math
 
 import pytest
-from hypothesis import assume, given, settings, strategies as st
+from hypothesis import assume, given, settings
+from hypothesis import strategies as st
 
 from thermovib.parallel_member.reduction import sdof_reduction
 from thermovib.parallel_member.stability import characteristic_roots, flutter_point
@@ -27,8 +29,9 @@ def _variant(ssf, scale):
 @settings(max_examples=200, deadline=None)
 @given(theta=angles, zeta=dampings, gamma=cants, scale=expansion_scales)
 def test_criterion_agrees_with_the_roots(ssf, reduction, theta, zeta, gamma, scale):
-    point = flutter_point(_variant(ssf, scale), solar_angle=theta, damping_ratio=zeta, cant_angle=gamma,
-                          reduction=reduction)
+    point = flutter_point(
+        _variant(ssf, scale), solar_angle=theta, damping_ratio=zeta, cant_angle=gamma, reduction=reduction
+    )
     assume(abs(point.eta / point.eta_critical - 1) > 1e-6)  # off the boundary itself
     oscillatory = point.oscillatory_root
     if oscillatory is not None:
@@ -43,8 +46,9 @@ def test_criterion_agrees_with_the_roots(ssf, reduction, theta, zeta, gamma, sca
 @settings(max_examples=200, deadline=None)
 @given(theta=angles, zeta=dampings, scale=expansion_scales)
 def test_roots_are_roots(ssf, reduction, theta, zeta, scale):
-    point = flutter_point(_variant(ssf, scale), solar_angle=theta, damping_ratio=zeta, cant_angle=0.0,
-                          reduction=reduction)
+    point = flutter_point(
+        _variant(ssf, scale), solar_angle=theta, damping_ratio=zeta, cant_angle=0.0, reduction=reduction
+    )
     _, a2, a1, a0 = point.coefficients
     size = max(abs(root) for root in point.roots)
     for root in point.roots:

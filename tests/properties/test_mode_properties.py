@@ -26,17 +26,18 @@ Tolerances
   (min-max, no resolution needed). Closer pairs are built on purpose in the adversarial tests
   at the end, with FE meshes fine enough to resolve them.
 """
+
 from __future__ import annotations
 
 import math
 
 import numpy as np
 import pytest
+from fe_models import flexural_mesh, flexural_model, torsional_mesh, torsional_model
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
-
-from fe_models import flexural_mesh, flexural_model, torsional_mesh, torsional_model
 from strategies import SSF, solar_arrays
+
 from thermovib.structure.modes import (
     beam_wavenumbers,
     flexural_eigenvalue_count,
@@ -54,7 +55,13 @@ RESIDUAL = 1e-8
 
 FAMILIES = {
     "flexural": (flexural_modes, flexural_eigenvalue_count, flexural_frequency_function, flexural_model, flexural_mesh),
-    "torsional": (torsional_modes, torsional_eigenvalue_count, torsional_frequency_function, torsional_model, torsional_mesh),
+    "torsional": (
+        torsional_modes,
+        torsional_eigenvalue_count,
+        torsional_frequency_function,
+        torsional_model,
+        torsional_mesh,
+    ),
 }
 
 
@@ -67,6 +74,7 @@ def _blanket_phase(array, omega):
 # Roots are zeros of the frequency equations, and not poles
 # ------------------------------------------------------------------------------------------
 
+
 def _printed_eq16_terms(mode):
     """Terms of Eq. (16), EI phi'''(L) + P phi'(L) - 2 b F_x psi'(L) + M_s omega^2 phi(L).
 
@@ -74,22 +82,26 @@ def _printed_eq16_terms(mode):
     2 b F_x (equal to P in equilibrium), which is the one the library and the FE model use.
     """
     array, length = mode.array, mode.array.truss.length
-    return np.array([
-        array.truss.flexural_stiffness * float(mode.truss_shape(length, 3)),
-        array.truss.axial_load * float(mode.truss_shape(length, 1)),
-        -array.blanket.total_tension * float(mode.blanket_shape(length, 1)),
-        array.spreader_bar.mass * mode.omega_rad_s**2 * float(mode.truss_shape(length, 0)),
-    ])
+    return np.array(
+        [
+            array.truss.flexural_stiffness * float(mode.truss_shape(length, 3)),
+            array.truss.axial_load * float(mode.truss_shape(length, 1)),
+            -array.blanket.total_tension * float(mode.blanket_shape(length, 1)),
+            array.spreader_bar.mass * mode.omega_rad_s**2 * float(mode.truss_shape(length, 0)),
+        ]
+    )
 
 
 def _printed_eq18_terms(mode):
     """Terms of Eq. (18), GJ Gamma'(L) + F_I Lambda'(L) - I_s Gamma(L) omega^2."""
     array, length = mode.array, mode.array.truss.length
-    return np.array([
-        array.truss.torsional_stiffness * float(mode.truss_shape(length, 1)),
-        array.blanket.torsional_tension * float(mode.blanket_shape(length, 1)),
-        -array.spreader_bar.inertia * float(mode.truss_shape(length, 0)) * mode.omega_rad_s**2,
-    ])
+    return np.array(
+        [
+            array.truss.torsional_stiffness * float(mode.truss_shape(length, 1)),
+            array.blanket.torsional_tension * float(mode.blanket_shape(length, 1)),
+            -array.spreader_bar.inertia * float(mode.truss_shape(length, 0)) * mode.omega_rad_s**2,
+        ]
+    )
 
 
 def _assert_printed_residual_small(mode, printed):
@@ -105,7 +117,9 @@ def _assert_printed_residual_small(mode, printed):
     # Secant step for the slope: smaller than the distance to the nearest pole, not across it.
     phase = _blanket_phase(mode.array, mode.omega_rad_s)
     step = min(1e-7, 0.1 * abs(phase - math.pi * round(phase / math.pi)) / phase)
-    shifted = [printed(type(mode)(mode.array, mode.omega_rad_s * (1 + sign * step), mode.index)).sum() for sign in (-1, 1)]
+    shifted = [
+        printed(type(mode)(mode.array, mode.omega_rad_s * (1 + sign * step), mode.index)).sum() for sign in (-1, 1)
+    ]
     condition = abs(shifted[1] - shifted[0]) / (2 * step) / scale
     assert abs(terms.sum()) <= (RESIDUAL + 1e-12 * condition) * scale
 
@@ -138,12 +152,14 @@ def test_eq16_as_printed_with_p_holds_when_the_array_is_in_equilibrium(array):
 
     def literal(mode):
         length, load = mode.array.truss.length, mode.array.truss.axial_load
-        return np.array([
-            mode.array.truss.flexural_stiffness * float(mode.truss_shape(length, 3)),
-            load * float(mode.truss_shape(length, 1)),
-            -load * float(mode.blanket_shape(length, 1)),
-            mode.array.spreader_bar.mass * mode.omega_rad_s**2 * float(mode.truss_shape(length, 0)),
-        ])
+        return np.array(
+            [
+                mode.array.truss.flexural_stiffness * float(mode.truss_shape(length, 3)),
+                load * float(mode.truss_shape(length, 1)),
+                -load * float(mode.blanket_shape(length, 1)),
+                mode.array.spreader_bar.mass * mode.omega_rad_s**2 * float(mode.truss_shape(length, 0)),
+            ]
+        )
 
     for mode in flexural_modes(array, count=MODES):
         _assert_printed_residual_small(mode, literal)
@@ -152,6 +168,7 @@ def test_eq16_as_printed_with_p_holds_when_the_array_is_in_equilibrium(array):
 # ------------------------------------------------------------------------------------------
 # Mode shapes satisfy the field equations and the boundary/continuity conditions
 # ------------------------------------------------------------------------------------------
+
 
 def _finite_difference(function, x, step):
     return (function(x + step) - function(x - step)) / (2.0 * step)
@@ -166,7 +183,7 @@ def test_flexural_shapes_satisfy_eq5_eq8_and_boundary_conditions(array):
         # Eq. (15d): delta^2 and -epsilon^2 are the roots of EI r^2 - P r - m_x omega^2 = 0 in r = kappa^2.
         delta, epsilon = (float(v) for v in beam_wavenumbers(array, mode.omega_rad_s))
         inertia = truss.mass_per_length * mode.omega_rad_s**2
-        for value in (delta**2, -epsilon**2):
+        for value in (delta**2, -(epsilon**2)):
             terms = [truss.flexural_stiffness * value**2, -truss.axial_load * value, -inertia]
             assert abs(sum(terms)) <= 1e-12 * max(abs(t) for t in terms)
         x = np.linspace(0.0, length, 41)
@@ -181,8 +198,12 @@ def test_flexural_shapes_satisfy_eq5_eq8_and_boundary_conditions(array):
         # so allow 50 eps times the condition number sum|term| / |sum| of that sum.
         d1 = delta**2 * math.cos(delta * length) + epsilon**2 * math.cosh(epsilon * length)  # Eq. (15c)
         d2 = delta**2 * math.sin(delta * length) + delta * epsilon * math.sinh(epsilon * length)
-        tip_terms = [d1 / d2 * math.sin(delta * length), -math.cos(delta * length),
-                     -d1 / d2 * delta / epsilon * math.sinh(epsilon * length), math.cosh(epsilon * length)]
+        tip_terms = [
+            d1 / d2 * math.sin(delta * length),
+            -math.cos(delta * length),
+            -d1 / d2 * delta / epsilon * math.sinh(epsilon * length),
+            math.cosh(epsilon * length),
+        ]
         rounding = 50 * np.finfo(float).eps * sum(map(abs, tip_terms)) / abs(sum(tip_terms)) + 1e-13
         assert float(mode.truss_shape(length, 0)) == pytest.approx(1.0, rel=rounding)
         # Eq. (12): psi(0) = 0 and psi(L) = phi(L).
@@ -193,8 +214,11 @@ def test_flexural_shapes_satisfy_eq5_eq8_and_boundary_conditions(array):
         step = 1e-4 / max(delta, epsilon, 1.0 / length)
         interior = x[1:-1]
         fourth = _finite_difference(lambda at: mode.truss_shape(at, 3), interior, step)
-        residual = (truss.flexural_stiffness * fourth + truss.axial_load * mode.truss_shape(interior, 2)
-                    - inertia * mode.truss_shape(interior, 0))
+        residual = (
+            truss.flexural_stiffness * fourth
+            + truss.axial_load * mode.truss_shape(interior, 2)
+            - inertia * mode.truss_shape(interior, 0)
+        )
         assert np.max(np.abs(residual)) <= 1e-6 * truss.flexural_stiffness * scales[3] * max(delta, epsilon)
         # The derivative orders are consistent with one another.
         for order in range(3):
@@ -231,6 +255,7 @@ def test_torsional_shapes_satisfy_eq7_eq8_and_boundary_conditions(array):
 # ------------------------------------------------------------------------------------------
 # Counts and frequencies agree with the independent finite-element model
 # ------------------------------------------------------------------------------------------
+
 
 def _fe_pair(array, family, omega_max, scale=2):
     """(coarse, fine) FE omegas and the rounding floor of the fine ones (relative, per mode)."""
@@ -279,7 +304,7 @@ def test_mode_shapes_agree_with_finite_element_eigenvectors(array, family):
     exact = np.array([mode.omega_rad_s for mode in modes])
     _, _, _, model_fn, mesh_fn = FAMILIES[family]
     mesh = mesh_fn(array, 1.2 * exact[-1], 4)
-    omegas, vectors = model_fn(array, *mesh).modes()
+    _, vectors = model_fn(array, *mesh).modes()
     nodes = np.linspace(0.0, array.truss.length, mesh[0] + 1)
     # Truss DOFs: flexure keeps [w1, w1', w2, ...] (w(0), w'(0) clamped); torsion keeps
     # [theta0', theta1, theta1', ...] (only theta(0) fixed).
@@ -288,14 +313,19 @@ def test_mode_shapes_agree_with_finite_element_eigenvectors(array, family):
         gaps = np.abs(np.delete(exact, position) - mode.omega_rad_s) / mode.omega_rad_s
         if gaps.size and gaps.min() < 1e-2:
             continue  # near-degenerate pairs mix in the FE eigenvectors
-        fe_values = vectors[first_value: first_value + 2 * mesh[0]: stride, position]
-        library = mode.truss_shape(nodes[1:], 0) / float(mode.truss_shape(array.truss.length, 0))
-        assert np.max(np.abs(fe_values - library)) <= 1e-4 * max(1.0, np.max(np.abs(library)))
+        fe_values = vectors[first_value : first_value + 2 * mesh[0] : stride, position]
+        library = mode.truss_shape(nodes[1:], 0)
+        # Both scaled to their largest value: a tip normalisation would amplify the FE error by
+        # max|phi| / |phi(L)|, large for a mode whose tip barely moves (one next to a blanket pole).
+        fe_values = fe_values / fe_values[np.argmax(np.abs(fe_values))]
+        library = library / library[np.argmax(np.abs(library))]
+        assert np.max(np.abs(fe_values - library)) <= 1e-4
 
 
 # ------------------------------------------------------------------------------------------
 # Count monotonicity and consistency of the selections
 # ------------------------------------------------------------------------------------------
+
 
 @PROPERTY
 @given(solar_arrays(), st.sampled_from(sorted(FAMILIES)), st.lists(st.floats(1e-3, 1.0), min_size=2, max_size=6))
@@ -320,6 +350,7 @@ def test_count_is_monotone_and_equals_the_number_of_modes_below(array, family, f
 # Adversarial root finding: roots at, next to, and straddling the blanket poles
 # ------------------------------------------------------------------------------------------
 
+
 def _string_pole(array, order=1):
     """Fixed-fixed blanket string frequency n pi / (L sqrt(sigma_sb / F_x)) [rad/s]: a pole of Eqs. 16/18."""
     return order * math.pi / (array.truss.length * math.sqrt(array.blanket.mass_per_area / array.blanket.tension_x))
@@ -327,8 +358,12 @@ def _string_pole(array, order=1):
 
 def _weaken_blankets(array, factor):
     """Scale F_x and sigma_sb together: the poles stay put, the coupling to the truss shrinks."""
-    return array.replace(**{"blanket.tension_x": array.blanket.tension_x * factor,
-                            "blanket.mass_per_area": array.blanket.mass_per_area * factor})
+    return array.replace(
+        **{
+            "blanket.tension_x": array.blanket.tension_x * factor,
+            "blanket.mass_per_area": array.blanket.mass_per_area * factor,
+        }
+    )
 
 
 def _fe_counts(array, family, omegas, scale=4):
@@ -381,7 +416,9 @@ def test_nearly_coincident_roots_straddling_a_pole_are_both_found(array, family)
         tuned, pole = _straddling_pair(SSF, family)
     modes_fn, count_fn, cleared_fn, _, _ = FAMILIES[family]
     window = 1e-4
-    near = [m for m in modes_fn(tuned, below_hz=pole * (1 + window) / (2 * math.pi)) if m.omega_rad_s > pole * (1 - window)]
+    near = [
+        m for m in modes_fn(tuned, below_hz=pole * (1 + window) / (2 * math.pi)) if m.omega_rad_s > pole * (1 - window)
+    ]
     assert len(near) == 2
     low, high = sorted(m.omega_rad_s for m in near)
     assert low < pole < high  # neither is the pole, one on each side
@@ -422,8 +459,13 @@ def test_torsional_eigenvalues_exactly_at_the_poles_when_wave_speeds_match(ssf):
     """I_x / GJ = sigma_sb / F_x: rod and rotational string have one wave speed, and at every
     sin(kL) = 0 the two twist in opposition with the spreader bar at rest. These eigenvalues
     lie exactly on the poles of Eq. (18) and must be returned (once each), not filtered out."""
-    array = ssf.replace(**{"truss.torsional_inertia_per_length":
-                           ssf.truss.torsional_stiffness * ssf.blanket.mass_per_area / ssf.blanket.tension_x})
+    array = ssf.replace(
+        **{
+            "truss.torsional_inertia_per_length": ssf.truss.torsional_stiffness
+            * ssf.blanket.mass_per_area
+            / ssf.blanket.tension_x
+        }
+    )
     poles = [_string_pole(array, order) for order in (1, 2, 3)]
     modes = torsional_modes(array, below_hz=1.1 * poles[-1] / (2 * math.pi))
     for pole in poles:
@@ -440,9 +482,12 @@ def test_flexural_eigenvalue_exactly_at_a_pole_when_the_clamped_pinned_beam_matc
     spreader bar at rest, an eigenvalue on the pole of Eq. (16)."""
     array = ssf.replace(**{"truss.axial_load": 0.0})
     truss = array.truss
-    clamped_pinned = (3.926602312047919 / truss.length) ** 2 * math.sqrt(truss.flexural_stiffness / truss.mass_per_length)
-    array = array.replace(**{"blanket.mass_per_area":
-                             array.blanket.tension_x * (math.pi / (truss.length * clamped_pinned)) ** 2})
+    clamped_pinned = (3.926602312047919 / truss.length) ** 2 * math.sqrt(
+        truss.flexural_stiffness / truss.mass_per_length
+    )
+    array = array.replace(
+        **{"blanket.mass_per_area": array.blanket.tension_x * (math.pi / (truss.length * clamped_pinned)) ** 2}
+    )
     modes = flexural_modes(array, below_hz=1.5 * clamped_pinned / (2 * math.pi))
     near = [m for m in modes if abs(m.omega_rad_s / clamped_pinned - 1) < 1e-6]
     assert len(near) == 1

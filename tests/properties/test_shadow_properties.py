@@ -6,10 +6,11 @@ Eq. 3b): with rho = D/d, alpha = asin(R_s/S) (Eq. 3c) and p = s/R_s = (S/R_s)/rh
     upper(y) = 1 + (atan(y/rho) - gamma) / alpha          (Eqs. 3b, 3d)
     lower(y) = upper(y) - p                                (Eq. 3e)
 
-and SHAD = 1 - (area of the disk inside [lower, upper]) / pi (Eq. 4, NOTES.md reading). The
+and SHAD = 1 - (area of the disk inside [lower, upper]) / pi (Eq. 4, docs/paper-readings.md reading). The
 covered area is that of the strip clipped to the disk, so SHAD depends only on p and on the
 offset c(y) = (upper + lower)/2 - 1 of the strip's centre from the disk's centre.
 """
+
 from __future__ import annotations
 
 import math
@@ -18,8 +19,8 @@ import numpy as np
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 from scipy.integrate import quad
-
 from strategies import cant_angles, position_ratios, spacing_ratios, suns
+
 from thermovib.geometry.shadow import shadow_factor, width_averaged_shadow_factor
 
 PROPERTY = settings(max_examples=60, deadline=None)
@@ -111,8 +112,11 @@ def test_shad_is_symmetric_across_the_member_up_to_the_atan_nonlinearity(sun, sp
     # Next orders: the u^5/5 of atan (times 1/alpha <= S/R_s), the -x/6 of 1/asin(x) times the
     # cubic term, and the -17 x^3/360 of 1/asin(x) (x = R_s/S), each with some margin.
     inverse_ratio = 1.0 / ratio
-    next_orders = (0.25 * ratio / spacing_ratio**5 + inverse_ratio / (6 * spacing_ratio**3)
-                   + 0.06 * inverse_ratio**3 / spacing_ratio)
+    next_orders = (
+        0.25 * ratio / spacing_ratio**5
+        + inverse_ratio / (6 * spacing_ratio**3)
+        + 0.06 * inverse_ratio**3 / spacing_ratio
+    )
     assert abs(defect - leading) <= next_orders + 1e-12 * (1 + abs(leading))
     values = shadow_factor(np.array([position, 1.0 - position]), spacing_ratio, 0.0, sun=sun)
     assert abs(values[0] - values[1]) <= 2.0 / math.pi * abs(defect) + 1e-13
@@ -185,8 +189,15 @@ def test_width_average_agrees_with_adaptive_quadrature(geometry):
     # quad with the rim-crossing breakpoints resolves the (y - y0)^(3/2) kinks to ~1e-13.
     sun, spacing_ratio, cant_angle = geometry
     integrand = lambda y: float(shadow_factor(y, spacing_ratio, cant_angle, sun=sun))
-    reference, _ = quad(integrand, 0.0, 1.0, points=_independent_breakpoints(spacing_ratio, cant_angle, sun) or None,
-                        epsabs=1e-13, epsrel=1e-13, limit=400)
+    reference, _ = quad(
+        integrand,
+        0.0,
+        1.0,
+        points=_independent_breakpoints(spacing_ratio, cant_angle, sun) or None,
+        epsabs=1e-13,
+        epsrel=1e-13,
+        limit=400,
+    )
     library = float(width_averaged_shadow_factor(spacing_ratio, cant_angle, sun=sun))
     assert abs(library - reference) <= 1e-10
 

@@ -1,4 +1,5 @@
 """``thermovib report`` on the SSF case: files, numbers, self-containment, browser rendering, atomicity."""
+
 import json
 import os
 import re
@@ -13,14 +14,23 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from thermovib.report.build import ReportError, Section, build_report
+from thermovib.report.build import ReportError, build_report
 
 
 @pytest.fixture(scope="module")
-def report(tmp_path_factory, ssf):
+def report_run(tmp_path_factory):
+    """The report of the SSF case, written once by the command a user runs (``thermovib report``)."""
     folder = tmp_path_factory.mktemp("report") / "thermovib-report"
-    build_report(ssf, folder, quiet=True)
-    return folder
+    result = subprocess.run(
+        [sys.executable, "-m", "thermovib", "report", "--out", str(folder)], capture_output=True, text=True, timeout=900
+    )
+    assert result.returncode == 0, result.stderr
+    return folder, result
+
+
+@pytest.fixture(scope="module")
+def report(report_run):
+    return report_run[0]
 
 
 @pytest.fixture(scope="module")
@@ -50,10 +60,10 @@ def test_results_equal_library_values(results, ssf):
 def test_later_analyses_equal_library_values(results, ssf):
     import math
 
-    from thermovib.parallel_member.stability import stability_map
-    from thermovib.cross_member.tracking import cross_member_shadow_history
-    from thermovib.structure.forced import frequency_response
     from thermovib.cross_member.segment import shadowed_segment_temperature
+    from thermovib.cross_member.tracking import cross_member_shadow_history
+    from thermovib.parallel_member.stability import stability_map
+    from thermovib.structure.forced import frequency_response
 
     angles = [math.radians(a) for a in (5, 10, 20, 30, 40, 50, 60, 70, 80)]
     fig12 = stability_map(ssf, solar_angles=angles, damping_ratios=[0.02, 0.002, 0.0002], cant_angle=0.0)
@@ -61,7 +71,9 @@ def test_later_analyses_equal_library_values(results, ssf):
     assert [p["eta"] for p in results["flutter"]["points"]] == [p.eta for p in fig12.points]
     assert results["flutter"]["all_stable"] is True
     history = cross_member_shadow_history(ssf, rotation="elastic")
-    assert results["cross_shadow"]["elastic"]["longest_section_shadow_s"] == history.to_dict()["longest_section_shadow_s"]
+    assert (
+        results["cross_shadow"]["elastic"]["longest_section_shadow_s"] == history.to_dict()["longest_section_shadow_s"]
+    )
     drop = shadowed_segment_temperature(history).to_dict()["max_temperature_drop_k"]
     assert results["cross_shadow"]["elastic"]["thermal"]["max_temperature_drop_k"] == drop
     peaks = frequency_response(ssf, damping_ratio=0.001).to_dict()["peaks"]
@@ -92,9 +104,17 @@ def test_every_figure_file_is_valid(report, results):
     import matplotlib.image
 
     figures = results["report"]["figures"]
-    assert set(figures) >= {"fig03_shad", "fig07_flexural_modes", "fig08_torsional_modes", "fig09_blanket_modes",
-                            "fig10_frequency_response", "fig11_cross_shadow", "eq24_segment_temperature",
-                            "fig12_stability", "response_night_to_day"}
+    assert set(figures) >= {
+        "fig03_shad",
+        "fig07_flexural_modes",
+        "fig08_torsional_modes",
+        "fig09_blanket_modes",
+        "fig10_frequency_response",
+        "fig11_cross_shadow",
+        "eq24_segment_temperature",
+        "fig12_stability",
+        "response_night_to_day",
+    }
     for name, files in figures.items():
         png, svg, data = (report / files[kind] for kind in ("png", "svg", "csv"))
         assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n", name
@@ -130,20 +150,34 @@ def _chromium():
 def test_page_renders_in_headless_chromium(report, results, tmp_path):
     browser = _chromium()
     assert browser, "CI must install the Debian chromium package"
-    flags = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-             "--disable-background-networking", "--disable-component-update", "--disable-sync",
-             "--hide-scrollbars", f"--user-data-dir={tmp_path / 'profile'}"]
+    flags = [
+        "--headless",
+        "--no-sandbox",
+        "--disable-gpu",
+        "--disable-quic",
+        "--no-first-run",
+        "--disable-background-networking",
+        "--disable-component-update",
+        "--disable-sync",
+        "--hide-scrollbars",
+        f"--user-data-dir={tmp_path / 'profile'}",
+    ]
     url = (report / "index.html").as_uri()
     shot = tmp_path / "page.png"
-    subprocess.run([browser, *flags, "--window-size=1200,2000", f"--screenshot={shot}", url],
-                   check=True, capture_output=True, timeout=120)
+    subprocess.run(
+        [browser, *flags, "--window-size=1200,2000", f"--screenshot={shot}", url],
+        check=True,
+        capture_output=True,
+        timeout=120,
+    )
     import matplotlib.image
 
     pixels = matplotlib.image.imread(shot)
     assert pixels.shape[0] >= 1000
     assert np.std(pixels[..., :3]) > 0.05, "screenshot is blank"
-    dom = subprocess.run([browser, *flags, "--dump-dom", url], check=True, capture_output=True,
-                         text=True, timeout=120).stdout
+    dom = subprocess.run(
+        [browser, *flags, "--dump-dom", url], check=True, capture_output=True, text=True, timeout=120
+    ).stdout
     for name in results["report"]["figures"]:
         assert f'data-figure="{name}"' in dom
     # Every embedded image decoded: the DOM keeps them, and none is a broken reference.
@@ -151,8 +185,8 @@ def test_page_renders_in_headless_chromium(report, results, tmp_path):
 
 
 def test_failed_step_keeps_previous_report(tmp_path, ssf):
-    from thermovib.report.steps import inputs_step
     from thermovib.errors import ConvergenceError
+    from thermovib.report.steps import inputs_step
 
     target = tmp_path / "out"
     build_report(ssf, target, quiet=True, steps=[("inputs", "case inputs", inputs_step)])
@@ -162,15 +196,23 @@ def test_failed_step_keeps_previous_report(tmp_path, ssf):
         raise ConvergenceError("series did not converge")
 
     with pytest.raises(ReportError, match="step 'broken analysis' failed: ConvergenceError: series did not converge"):
-        build_report(ssf, target, quiet=True, steps=[("inputs", "case inputs", inputs_step),
-                                                     ("broken", "broken analysis", failing)])
+        build_report(
+            ssf,
+            target,
+            quiet=True,
+            steps=[("inputs", "case inputs", inputs_step), ("broken", "broken analysis", failing)],
+        )
     assert (target / "index.html").read_text() == before
     assert [p.name for p in tmp_path.iterdir()] == ["out"]
 
 
 def _start_report(target: Path):
-    return subprocess.Popen([sys.executable, "-m", "thermovib", "report", "--out", str(target)],
-                            stderr=subprocess.PIPE, stdout=subprocess.PIPE, text=True)
+    return subprocess.Popen(
+        [sys.executable, "-m", "thermovib", "report", "--out", str(target)],
+        stderr=subprocess.PIPE,
+        stdout=subprocess.PIPE,
+        text=True,
+    )
 
 
 def _wait_for_workspace(process, parent: Path, timeout: float = 60.0):
@@ -210,21 +252,38 @@ def test_killed_report_leaves_previous_and_next_run_cleans_up(tmp_path, ssf):
     assert [p.name for p in tmp_path.iterdir()] == ["out"]  # the stale workspace is gone
 
 
-def test_report_cli_prints_location_and_progress(tmp_path):
-    target = tmp_path / "r"
-    result = subprocess.run([sys.executable, "-m", "thermovib", "report", "--out", str(target)],
-                            capture_output=True, text=True, timeout=600)
-    assert result.returncode == 0, result.stderr
-    assert result.stdout.strip() == str(target.resolve() / "index.html")
+def test_report_cli_prints_location_and_progress(report_run):
+    folder, result = report_run
+    assert result.stdout.strip() == str(folder.resolve() / "index.html")
     assert re.search(r"\[1/\d+\] case inputs: \d+\.\d\d s \(elapsed", result.stderr)
-    quiet = subprocess.run([sys.executable, "-m", "thermovib", "report", "--quiet", "--out", str(target)],
-                           capture_output=True, text=True, timeout=600)
-    assert quiet.returncode == 0 and quiet.stderr == ""
+
+
+def test_report_cli_quiet_prints_only_the_location(tmp_path, monkeypatch, capsys):
+    from thermovib.cli import main
+    from thermovib.report import build
+    from thermovib.report.steps import inputs_step
+
+    monkeypatch.setattr(build, "STEPS", [("inputs", "case inputs", inputs_step)])
+    assert main(["report", "--quiet", "--out", str(tmp_path / "r")]) == 0
+    captured = capsys.readouterr()
+    assert captured.err == "" and captured.out.strip() == str((tmp_path / "r").resolve() / "index.html")
 
 
 def test_report_bad_case_exit_2_writes_nothing(tmp_path):
-    result = subprocess.run([sys.executable, "-m", "thermovib", "report", "--case", str(tmp_path / "none.toml"),
-                             "--out", str(tmp_path / "r")], capture_output=True, text=True)
+    result = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "thermovib",
+            "report",
+            "--case",
+            str(tmp_path / "none.toml"),
+            "--out",
+            str(tmp_path / "r"),
+        ],
+        capture_output=True,
+        text=True,
+    )
     assert result.returncode == 2
     assert result.stderr.count("\n") == 1 and "Traceback" not in result.stderr
     assert list(tmp_path.iterdir()) == []

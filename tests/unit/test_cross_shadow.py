@@ -1,4 +1,5 @@
 """Cross-member shadow tracking (Fig. 11): exact crossing times, instantaneous intervals, summaries."""
+
 import math
 
 import numpy as np
@@ -77,9 +78,20 @@ def test_frames_are_the_paper_twentieths(history):
 
 def test_summary_keys_and_consistency(history):
     data = history.to_dict()
-    for key in ("excitation_frequency_hz", "period_s", "tip_elastic_amplification", "modes_used", "rotation",
-                "max_shadowed_length_fraction", "innermost_shadowed_x_over_l", "longest_section_shadow_s",
-                "tip_shadow_s", "frames", "case", "thermovib_version"):
+    for key in (
+        "excitation_frequency_hz",
+        "period_s",
+        "tip_elastic_amplification",
+        "modes_used",
+        "rotation",
+        "max_shadowed_length_fraction",
+        "innermost_shadowed_x_over_l",
+        "longest_section_shadow_s",
+        "tip_shadow_s",
+        "frames",
+        "case",
+        "thermovib_version",
+    ):
         assert key in data
     assert data["peak_shadowed_length_fraction"] <= data["max_shadowed_length_fraction"] * (1 + 1e-9)
     assert data["tip_shadow_s"] <= data["longest_section_shadow_s"]
@@ -107,17 +119,20 @@ def test_negative_cant_angle_mirrors_the_band(ssf):
     assert_allclose(sorted(shifted), sorted(mirrored), atol=1e-9)
 
 
-@pytest.mark.parametrize("arguments, message", [
-    ({"amplitude": 0.0}, "amplitude = 0 deg: must be > 0"),
-    ({"amplitude": -0.1}, "amplitude = -5.72958 deg: must be > 0"),
-    ({"damping_ratio": 0.0}, r"damping_ratio = 0: must be in \(0, 1\)"),
-    ({"damping_ratio": 1.2}, r"damping_ratio = 1.2: must be in \(0, 1\)"),
-    ({"frequency_ratio": 0.0}, "frequency_ratio = 0: must be > 0"),
-    ({"frequency_ratio": -1.0}, "frequency_ratio = -1: must be > 0"),
-    ({"tolerance_angle": 0.0}, "tolerance_angle = 0 deg: must be > 0 and < the cant angle"),
-    ({"tolerance_angle": 10 * DEG}, "tolerance_angle = 10 deg: must be > 0 and < the cant angle"),
-    ({"rotation": "relative"}, "rotation = 'relative': must be one of total, elastic"),
-])
+@pytest.mark.parametrize(
+    "arguments, message",
+    [
+        ({"amplitude": 0.0}, "amplitude = 0 deg: must be > 0"),
+        ({"amplitude": -0.1}, "amplitude = -5.72958 deg: must be > 0"),
+        ({"damping_ratio": 0.0}, r"damping_ratio = 0: must be in \(0, 1\)"),
+        ({"damping_ratio": 1.2}, r"damping_ratio = 1.2: must be in \(0, 1\)"),
+        ({"frequency_ratio": 0.0}, "frequency_ratio = 0: must be > 0"),
+        ({"frequency_ratio": -1.0}, "frequency_ratio = -1: must be > 0"),
+        ({"tolerance_angle": 0.0}, "tolerance_angle = 0 deg: must be > 0 and < the cant angle"),
+        ({"tolerance_angle": 10 * DEG}, "tolerance_angle = 10 deg: must be > 0 and < the cant angle"),
+        ({"rotation": "relative"}, "rotation = 'relative': must be one of total, elastic"),
+    ],
+)
 def test_bad_input_is_refused(ssf, arguments, message):
     with pytest.raises(InputError, match=message):
         cross_member_shadow_history(ssf, **arguments)

@@ -14,7 +14,7 @@ from numpy.testing import assert_allclose
 from scipy.integrate import quad
 
 from thermovib.designs import DesignBatch
-from thermovib.errors import ConvergenceError, InputError
+from thermovib.errors import InputError
 from thermovib.evaluation import OUTPUTS, evaluate_designs, output_columns
 from thermovib.parallel_member.reduction import quadrature_order, reductions
 from thermovib.parallel_member.stability import flutter_groups
@@ -50,8 +50,13 @@ def random_designs(ssf, size, seed, *, equilibrium=True):
         "spreader_bar.mass": rng.uniform(5.0, 400.0, size),
         "spreader_bar.inertia": rng.uniform(50.0, 4000.0, size),
     }
-    batch = DesignBatch.from_case(ssf, varied, solar_angle=math.radians(30.0), damping_ratio=0.002,
-                                  preload="equilibrium" if equilibrium else "stated")
+    batch = DesignBatch.from_case(
+        ssf,
+        varied,
+        solar_angle=math.radians(30.0),
+        damping_ratio=0.002,
+        preload="equilibrium" if equilibrium else "stated",
+    )
     return batch.take(np.flatnonzero(~batch.verdicts().invalid))
 
 
@@ -74,15 +79,21 @@ def test_reduction_integrals_against_adaptive_quadrature(ssf):
             return lambda x: float(mode.blanket_shape(x, k))
 
         load = array.truss.axial_load
-        stiffness = (array.truss.flexural_stiffness * integral(lambda x: beam(2)(x) ** 2)
-                     - load * integral(lambda x: beam(1)(x) ** 2) + load * integral(lambda x: blanket(1)(x) ** 2))
-        mass = (array.truss.mass_per_length * integral(lambda x: beam(0)(x) ** 2)
-                + 2 * array.blanket.width * array.blanket.mass_per_area * integral(lambda x: blanket(0)(x) ** 2)
-                + array.spreader_bar.mass)
+        stiffness = (
+            array.truss.flexural_stiffness * integral(lambda x: beam(2)(x) ** 2)
+            - load * integral(lambda x: beam(1)(x) ** 2)
+            + load * integral(lambda x: blanket(1)(x) ** 2)
+        )
+        mass = (
+            array.truss.mass_per_length * integral(lambda x: beam(0)(x) ** 2)
+            + 2 * array.blanket.width * array.blanket.mass_per_area * integral(lambda x: blanket(0)(x) ** 2)
+            + array.spreader_bar.mass
+        )
         assert_allclose(reduction.stiffness[index], stiffness, rtol=1e-9)
         assert_allclose(reduction.mass[index], mass, rtol=1e-10)
-        assert_allclose(reduction.slope_curvature_integral[index],
-                        integral(lambda x: beam(1)(x) * beam(2)(x)), rtol=1e-10)
+        assert_allclose(
+            reduction.slope_curvature_integral[index], integral(lambda x: beam(1)(x) * beam(2)(x)), rtol=1e-10
+        )
         assert reduction.first_flexural_omega_rad_s[index] == mode.omega_rad_s
 
 
@@ -108,10 +119,18 @@ def test_flutter_groups_follow_eqs_35_37(ssf):
     # C = E alpha_T D A cos(gamma) / 4 * alpha (1 - SHAD) q_s / (rho c d) (Eq. 32c).
     area = 4 * batch["truss.longeron_width"] ** 2
     modulus = batch["truss.flexural_stiffness"] / (area * batch["truss.longeron_spacing"] ** 2 / 4)
-    coefficient = (modulus * batch["longeron.thermal_expansion"] * batch["truss.longeron_spacing"] * area
-                   * np.cos(batch["truss.cant_angle"]) / 4
-                   * batch["longeron.absorptivity"] * (1 - groups.shadow_factor) * batch["sun.flux"]
-                   / (batch["longeron.density"] * batch["longeron.specific_heat"] * batch["truss.longeron_width"]))
+    coefficient = (
+        modulus
+        * batch["longeron.thermal_expansion"]
+        * batch["truss.longeron_spacing"]
+        * area
+        * np.cos(batch["truss.cant_angle"])
+        / 4
+        * batch["longeron.absorptivity"]
+        * (1 - groups.shadow_factor)
+        * batch["sun.flux"]
+        / (batch["longeron.density"] * batch["longeron.specific_heat"] * batch["truss.longeron_width"])
+    )
     left = 2 * batch["damping_ratio"] * reduction.omega0_rad_s**3
     right = coefficient * np.sin(batch["solar_angle"]) * reduction.slope_curvature_integral / reduction.mass
     assert_allclose(groups.eta_critical / groups.eta, left / right, rtol=1e-12)
@@ -144,8 +163,11 @@ def test_verdicts_give_the_dataclass_messages(ssf):
         assert verdicts.reason[0] == str(error.value)
         assert verdicts.field[0] == error.value.field
     batch = DesignBatch.from_case(ssf, {"damping_ratio": [0.5, 1.0, np.nan]})
-    assert list(batch.verdicts().reason) == [None, "damping_ratio = 1: must be in (0, 1)",
-                                             "damping_ratio = nan: must be finite"]
+    assert list(batch.verdicts().reason) == [
+        None,
+        "damping_ratio = 1: must be in (0, 1)",
+        "damping_ratio = nan: must be finite",
+    ]
 
 
 def test_a_design_with_several_faults_gets_the_reason_a_single_array_raises_first(ssf):
@@ -156,14 +178,19 @@ def test_a_design_with_several_faults_gets_the_reason_a_single_array_raises_firs
 
 
 def test_evaluate_designs_statuses_and_reasons(ssf):
-    batch = DesignBatch.from_case(ssf, {
-        # valid; above buckling; P above the blanket pull 2 b F_x with a long soft truss: the
-        # clamped-free column buckles statically (negative static tip stiffness), refused at input.
-        "truss.axial_load": [667.2, 5e4, 667.2],
-        "blanket.tension_x": [75.92, 75.92, 45.2],
-        "truss.length": [32.92, 32.92, 70.5],
-        "truss.flexural_stiffness": [4.821e6, 4.821e6, 6.6e5],
-    }, solar_angle=0.5, damping_ratio=0.002)
+    batch = DesignBatch.from_case(
+        ssf,
+        {
+            # valid; above buckling; P above the blanket pull 2 b F_x with a long soft truss: the
+            # clamped-free column buckles statically (negative static tip stiffness), refused at input.
+            "truss.axial_load": [667.2, 5e4, 667.2],
+            "blanket.tension_x": [75.92, 75.92, 45.2],
+            "truss.length": [32.92, 32.92, 70.5],
+            "truss.flexural_stiffness": [4.821e6, 4.821e6, 6.6e5],
+        },
+        solar_angle=0.5,
+        damping_ratio=0.002,
+    )
     result = evaluate_designs(batch, modes=2)
     assert list(result["status"]) == ["ok", "invalid", "invalid"]
     assert result["reason"][0] == ""
@@ -241,8 +268,12 @@ def test_torsional_mode_next_to_a_blanket_pole_is_not_missed(ssf):
     """Tune F_x so the first blanket string frequency sits just above or below the first torsional mode."""
     first = torsional_modes(ssf, count=1)[0].omega_rad_s
     # Eq. (15b): sin(kL) = 0 at omega = (pi / L) sqrt(F_x / sigma_sb).
-    tensions = np.array([ssf.blanket.mass_per_area * (first * (1 + offset) * ssf.truss.length / math.pi) ** 2
-                         for offset in (1e-3, 1e-5, -1e-5, -1e-3)])
+    tensions = np.array(
+        [
+            ssf.blanket.mass_per_area * (first * (1 + offset) * ssf.truss.length / math.pi) ** 2
+            for offset in (1e-3, 1e-5, -1e-5, -1e-3)
+        ]
+    )
     batch = DesignBatch.from_case(ssf, {"blanket.tension_x": tensions}, preload="equilibrium")
     omega = 2 * math.pi * torsional_frequencies_hz(batch, 3)
     for index in range(batch.size):

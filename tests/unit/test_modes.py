@@ -1,4 +1,5 @@
 """Unit tests of thermovib.structure.modes: argument checks, counts at poles, degenerate cases."""
+
 from __future__ import annotations
 
 import math
@@ -28,17 +29,20 @@ def _pole(array, order=1):
 
 
 @pytest.mark.parametrize("function", SELECTORS[:3])
-@pytest.mark.parametrize("selection, message", [
-    ({"count": 0}, "count = 0: must be an integer in [1, 100000]"),
-    ({"count": 2.0}, "count = 2.0: must be an integer in [1, 100000]"),
-    ({"count": True}, "count = True: must be an integer in [1, 100000]"),
-    ({"below_hz": -0.1}, "below_hz = -0.1: must be a finite frequency > 0 Hz"),
-    ({"below_hz": 0.0}, "below_hz = 0.0: must be a finite frequency > 0 Hz"),
-    ({"below_hz": math.inf}, "below_hz = inf"),
-    ({"below_hz": math.nan}, "below_hz = nan"),
-    ({}, "give exactly one of count"),
-    ({"count": 3, "below_hz": 0.3}, "give exactly one of count"),
-])
+@pytest.mark.parametrize(
+    "selection, message",
+    [
+        ({"count": 0}, "count = 0: must be an integer in [1, 100000]"),
+        ({"count": 2.0}, "count = 2.0: must be an integer in [1, 100000]"),
+        ({"count": True}, "count = True: must be an integer in [1, 100000]"),
+        ({"below_hz": -0.1}, "below_hz = -0.1: must be a finite frequency > 0 Hz"),
+        ({"below_hz": 0.0}, "below_hz = 0.0: must be a finite frequency > 0 Hz"),
+        ({"below_hz": math.inf}, "below_hz = inf"),
+        ({"below_hz": math.nan}, "below_hz = nan"),
+        ({}, "give exactly one of count"),
+        ({"count": 3, "below_hz": 0.3}, "give exactly one of count"),
+    ],
+)
 def test_bad_selection_is_an_input_error(ssf, function, selection, message):
     with pytest.raises(InputError, match=re.escape(message)):
         function(ssf, **selection)
@@ -76,11 +80,19 @@ def test_count_is_zero_at_and_below_zero_frequency(ssf):
 # search's starting guess is then exactly the first blanket pole, so its doublings land exactly
 # on poles 2, 4, ...; at 4 omega_p the clamped-pinned beam frequency is also within 0.1 %.
 POLE_CASE = {
-    "truss.length": 18.0, "truss.axial_load": 0.0, "truss.mass_per_length": 10.0,
-    "truss.torsional_inertia_per_length": 1.0, "truss.flexural_stiffness": 1e4,
-    "truss.torsional_stiffness": 1e3, "blanket.separation": 0.0, "blanket.width": 2.0,
-    "blanket.tension_x": 10**1.6875, "blanket.tension_y": 1.0, "blanket.mass_per_area": 1.0,
-    "spreader_bar.mass": 1.0, "spreader_bar.inertia": 1.0,
+    "truss.length": 18.0,
+    "truss.axial_load": 0.0,
+    "truss.mass_per_length": 10.0,
+    "truss.torsional_inertia_per_length": 1.0,
+    "truss.flexural_stiffness": 1e4,
+    "truss.torsional_stiffness": 1e3,
+    "blanket.separation": 0.0,
+    "blanket.width": 2.0,
+    "blanket.tension_x": 10**1.6875,
+    "blanket.tension_y": 1.0,
+    "blanket.mass_per_area": 1.0,
+    "spreader_bar.mass": 1.0,
+    "spreader_bar.inertia": 1.0,
 }
 
 
@@ -143,17 +155,27 @@ def test_cleared_flexural_equation_vanishes_at_the_ssf_roots(ssf):
 def test_free_vibration_defaults_to_three_modes_per_family(ssf):
     result = free_vibration(ssf)
     assert (len(result.flexural), len(result.torsional), len(result.blanket)) == (3, 3, 3)
-    assert [mode.omega_rad_s for mode in result.sorted_modes()] == sorted(mode.omega_rad_s for mode in result.sorted_modes())
+    assert [mode.omega_rad_s for mode in result.sorted_modes()] == sorted(
+        mode.omega_rad_s for mode in result.sorted_modes()
+    )
 
 
 # A long, flexible truss (found by a hypothesis campaign): at its 8th flexural mode
 # epsilon L = 23, so cosh(eps L) = 5e9 and the hyperbolic terms of Eq. (15a) cancel.
 SLENDER_CASE = {
-    "truss.length": 54.0, "truss.axial_load": 0.0, "truss.mass_per_length": 10**1.5,
-    "truss.torsional_inertia_per_length": 1.0, "truss.flexural_stiffness": 1e4,
-    "truss.torsional_stiffness": 1e4, "blanket.separation": 0.0, "blanket.width": 1.0,
-    "blanket.tension_x": 10**2.5, "blanket.tension_y": 1.0, "blanket.mass_per_area": 0.1,
-    "spreader_bar.mass": 1.0, "spreader_bar.inertia": 1.0,
+    "truss.length": 54.0,
+    "truss.axial_load": 0.0,
+    "truss.mass_per_length": 10**1.5,
+    "truss.torsional_inertia_per_length": 1.0,
+    "truss.flexural_stiffness": 1e4,
+    "truss.torsional_stiffness": 1e4,
+    "blanket.separation": 0.0,
+    "blanket.width": 1.0,
+    "blanket.tension_x": 10**2.5,
+    "blanket.tension_y": 1.0,
+    "blanket.mass_per_area": 0.1,
+    "spreader_bar.mass": 1.0,
+    "spreader_bar.inertia": 1.0,
 }
 
 

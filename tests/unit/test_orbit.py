@@ -1,5 +1,7 @@
 """Orbital heating of a longeron (environment.orbit): geometry, energy balance, limits, bad input."""
+
 import math
+import re
 
 import numpy as np
 import pytest
@@ -43,9 +45,11 @@ def test_periodic_cycle_balances_energy(ssf):
     assert result.temperature[0] == pytest.approx(result.temperature[-1], abs=1e-5)
     orbit, longeron = result.orbit, ssf.longeron
     angle = 2 * math.pi * result.time / orbit.period
-    absorbed = (longeron.absorptivity * ssf.sun.flux * result.sunlit
-                + orbit.view_factor * longeron.emissivity * orbit.earth_infrared_flux
-                + orbit.view_factor * longeron.absorptivity * orbit.albedo * ssf.sun.flux * np.maximum(np.cos(angle), 0))
+    absorbed = (
+        longeron.absorptivity * ssf.sun.flux * result.sunlit
+        + orbit.view_factor * longeron.emissivity * orbit.earth_infrared_flux
+        + orbit.view_factor * longeron.absorptivity * orbit.albedo * ssf.sun.flux * np.maximum(np.cos(angle), 0)
+    )
     emitted = 4 * STEFAN_BOLTZMANN * longeron.emissivity * result.temperature**4
     # Trapezoid over the sampled period; the eclipse edges are resolved to one sample (2001 points).
     mismatch = np.trapezoid(absorbed - emitted, result.time) / np.trapezoid(absorbed, result.time)
@@ -81,5 +85,5 @@ def test_bad_orbit(changes, fragment):
 
 
 def test_bad_shadow_factor(ssf):
-    with pytest.raises(InputError, match="shadow_factor = 1.5: must be in"):
+    with pytest.raises(InputError, match=re.escape("shadow_factor = 1.5: must be in")):
         orbit_temperature(ssf, shadow_factor=1.5)

@@ -1,12 +1,13 @@
 """Single-degree-of-freedom reduction (Eqs. 30-31): integrals, convergence, admissibility."""
+
 import math
 
 import numpy as np
 import pytest
 from scipy.integrate import quad
 
-from thermovib.parallel_member.reduction import USER_QUADRATURE_ORDER, sdof_reduction
 from thermovib.errors import InputError
+from thermovib.parallel_member.reduction import USER_QUADRATURE_ORDER, sdof_reduction
 from thermovib.structure.modes import flexural_modes
 
 
@@ -38,12 +39,16 @@ def test_integrals_against_adaptive_quadrature(ssf, reduction):
     mode = flexural_modes(ssf, count=1)[0]
     length, truss, blanket = ssf.truss.length, ssf.truss, ssf.blanket
     integral = lambda f: quad(f, 0.0, length, epsabs=0, epsrel=1e-13, limit=200)[0]
-    stiffness = (truss.flexural_stiffness * integral(lambda x: mode.truss_shape(x, 2) ** 2)
-                 - truss.axial_load * integral(lambda x: mode.truss_shape(x, 1) ** 2)
-                 + truss.axial_load * integral(lambda x: mode.blanket_shape(x, 1) ** 2))  # Eq. (31b)
-    mass = (truss.mass_per_length * integral(lambda x: mode.truss_shape(x) ** 2)
-            + 2 * blanket.width * blanket.mass_per_area * integral(lambda x: mode.blanket_shape(x) ** 2)
-            + ssf.spreader_bar.mass)  # Eq. (31c), N_b(L) = 1
+    stiffness = (
+        truss.flexural_stiffness * integral(lambda x: mode.truss_shape(x, 2) ** 2)
+        - truss.axial_load * integral(lambda x: mode.truss_shape(x, 1) ** 2)
+        + truss.axial_load * integral(lambda x: mode.blanket_shape(x, 1) ** 2)
+    )  # Eq. (31b)
+    mass = (
+        truss.mass_per_length * integral(lambda x: mode.truss_shape(x) ** 2)
+        + 2 * blanket.width * blanket.mass_per_area * integral(lambda x: mode.blanket_shape(x) ** 2)
+        + ssf.spreader_bar.mass
+    )  # Eq. (31c), N_b(L) = 1
     assert reduction.stiffness == pytest.approx(stiffness, rel=1e-12)
     assert reduction.mass == pytest.approx(mass, rel=1e-12)
     assert reduction.omega0_rad_s == pytest.approx(math.sqrt(stiffness / mass), rel=1e-12)
@@ -63,7 +68,7 @@ def test_omega0_is_exact_when_preload_balances_blankets(balanced):
 
 
 def test_table1_preload_shifts_omega0_by_the_rounding_of_p(ssf, reduction):
-    # Only the blanket term P int N_sb'^2 of Eq. (31b) sees P - 2 b F_x (NOTES.md).
+    # Only the blanket term P int N_sb'^2 of Eq. (31b) sees P - 2 b F_x (docs/paper-readings.md).
     excess = ssf.truss.axial_load - ssf.blanket.total_tension
     blanket_term = reduction.stiffness_terms[2] / ssf.truss.axial_load
     expected = math.sqrt(1 + excess * blanket_term / (reduction.first_flexural_omega_rad_s**2 * reduction.mass)) - 1
@@ -72,10 +77,12 @@ def test_table1_preload_shifts_omega0_by_the_rounding_of_p(ssf, reduction):
 
 def _polynomial_shapes(length):
     """Static cantilever tip-load shape for the truss, a straight line for the blanket."""
+
     def truss_shape(x, derivative=0):
         xi = np.asarray(x) / length
-        return [(3 * xi**2 - xi**3) / 2, (6 * xi - 3 * xi**2) / (2 * length),
-                (6 - 6 * xi) / (2 * length**2)][derivative]
+        return [(3 * xi**2 - xi**3) / 2, (6 * xi - 3 * xi**2) / (2 * length), (6 - 6 * xi) / (2 * length**2)][
+            derivative
+        ]
 
     def blanket_shape(x, derivative=0):
         xi = np.asarray(x) / length
@@ -87,9 +94,14 @@ def _polynomial_shapes(length):
 def test_user_shapes_closed_form_and_rayleigh_bound(ssf, balanced):
     length, truss, blanket = ssf.truss.length, ssf.truss, ssf.blanket
     user = sdof_reduction(ssf, _polynomial_shapes(length))
-    stiffness = 3 * truss.flexural_stiffness / length**3 - 6 * truss.axial_load / (5 * length) + truss.axial_load / length
-    mass = (33 * truss.mass_per_length * length / 140 + 2 * blanket.width * blanket.mass_per_area * length / 3
-            + ssf.spreader_bar.mass)
+    stiffness = (
+        3 * truss.flexural_stiffness / length**3 - 6 * truss.axial_load / (5 * length) + truss.axial_load / length
+    )
+    mass = (
+        33 * truss.mass_per_length * length / 140
+        + 2 * blanket.width * blanket.mass_per_area * length / 3
+        + ssf.spreader_bar.mass
+    )
     assert user.stiffness == pytest.approx(stiffness, rel=1e-12)
     assert user.mass == pytest.approx(mass, rel=1e-12)
     assert user.shape_name == "user"
@@ -106,12 +118,16 @@ def test_mode_object_as_shape_matches_default(ssf, reduction):
 @pytest.mark.parametrize(
     "broken, message",
     [
-        (lambda t, b, L: (lambda x, d=0: t(x, d) + (0.01 if d == 0 else 0.0) * (1 - np.asarray(x) / L), b),
-         r"N_b\(0\)"),
+        (
+            lambda t, b, L: (lambda x, d=0: t(x, d) + (0.01 if d == 0 else 0.0) * (1 - np.asarray(x) / L), b),
+            r"N_b\(0\)",
+        ),
         (lambda t, b, L: (lambda x, d=0: t(x, d) * 1.5, b), r"N_b\(L\) = 1.5"),
         (lambda t, b, L: (t, lambda x, d=0: b(x, d) * 0.5), r"N_sb\(L\) - N_b\(L\)"),
-        (lambda t, b, L: (t, lambda x, d=0: b(x, d) + (0.1 if d == 0 else 0.0) * (1 - np.asarray(x) / L)),
-         r"N_sb\(0\)"),
+        (
+            lambda t, b, L: (t, lambda x, d=0: b(x, d) + (0.1 if d == 0 else 0.0) * (1 - np.asarray(x) / L)),
+            r"N_sb\(0\)",
+        ),
     ],
 )
 def test_inadmissible_shapes_are_refused(ssf, broken, message):
@@ -146,7 +162,8 @@ def test_quadrature_order_validated(ssf, order):
 
 def test_to_dict(reduction):
     data = reduction.to_dict()
-    assert {"stiffness_n_per_m", "mass_kg", "omega0_rad_s", "first_flexural_hz", "thermovib_version",
-            "case"} <= set(data)
+    assert {"stiffness_n_per_m", "mass_kg", "omega0_rad_s", "first_flexural_hz", "thermovib_version", "case"} <= set(
+        data
+    )
     assert data["stiffness_n_per_m"] == reduction.stiffness
     assert sum(data["mass_terms_kg"]) == pytest.approx(reduction.mass, rel=1e-14)

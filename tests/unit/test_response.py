@@ -1,14 +1,15 @@
 """Time-domain response after sunrise: models, decomposition, fitted rates, convergence."""
+
 import math
 
 import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
+from thermovib.errors import ConvergenceError, InputError
 from thermovib.parallel_member.reduction import sdof_reduction
 from thermovib.parallel_member.response import envelope_rate, thermal_response
 from thermovib.parallel_member.stability import flutter_point, thermal_coupling_coefficient
-from thermovib.errors import ConvergenceError, InputError
 from thermovib.parallel_member.thermal import temperature_difference_without_radiation
 
 DEG = math.pi / 180
@@ -63,8 +64,15 @@ def test_stable_ssf_radiation_rate_matches_the_cubic(ssf, reduction):
 
 
 def test_unstable_variant_grows_at_the_cubic_rate(unstable, reduction):
-    response = thermal_response(unstable, solar_angle=80 * DEG, damping_ratio=1e-5, cant_angle=0.0,
-                                duration=3000.0, model="linear", reduction=reduction)
+    response = thermal_response(
+        unstable,
+        solar_angle=80 * DEG,
+        damping_ratio=1e-5,
+        cant_angle=0.0,
+        duration=3000.0,
+        model="linear",
+        reduction=reduction,
+    )
     assert not response.flutter.stable and response.flutter.eta > response.flutter.eta_critical
     assert response.predicted_rate > 0
     assert response.fitted_rate == pytest.approx(response.predicted_rate, rel=1e-2)
@@ -75,8 +83,17 @@ def test_unstable_variant_grows_at_the_cubic_rate(unstable, reduction):
 def test_unstable_variant_also_flutters_without_linearising(unstable, reduction):
     # By the time the growth is visible the quasi-static slope is O(cot theta_s) (about 0.3 rad
     # here), so the un-linearised rate differs from Eq. (34) by about 1 %; it still grows.
-    response = thermal_response(unstable, solar_angle=80 * DEG, damping_ratio=1e-5, cant_angle=0.0,
-                                duration=3000.0, model="nonlinear", nodes=8, rtol=1e-9, reduction=reduction)
+    response = thermal_response(
+        unstable,
+        solar_angle=80 * DEG,
+        damping_ratio=1e-5,
+        cant_angle=0.0,
+        duration=3000.0,
+        model="nonlinear",
+        nodes=8,
+        rtol=1e-9,
+        reduction=reduction,
+    )
     assert response.fitted_rate > 0
     assert response.fitted_rate == pytest.approx(response.predicted_rate, rel=5e-2)
 
@@ -87,8 +104,12 @@ def test_unstable_variant_also_flutters_without_linearising(unstable, reduction)
 def test_linear_propagation_against_an_independent_integration(ssf, reduction):
     response = thermal_response(ssf, duration=300.0, model="linear", reduction=reduction, **STABLE)
     _, damping, omega_squared, constant = response.flutter.coefficients
-    forcing = (thermal_coupling_coefficient(ssf, cant_angle=0.0) * math.cos(STABLE["solar_angle"])
-               * reduction.curvature_integral / reduction.mass)
+    forcing = (
+        thermal_coupling_coefficient(ssf, cant_angle=0.0)
+        * math.cos(STABLE["solar_angle"])
+        * reduction.curvature_integral
+        / reduction.mass
+    )
 
     def eq33(t, y):  # y = (int U, U, U')
         return [y[1], y[2], -damping * y[2] - omega_squared * y[1] - constant * y[0] - forcing * t]
@@ -101,8 +122,12 @@ def test_linear_propagation_against_an_independent_integration(ssf, reduction):
 def test_linear_quasi_static_part_is_the_inertia_free_solution(ssf, reduction):
     response = thermal_response(ssf, duration=300.0, model="linear", reduction=reduction, **STABLE)
     _, _, omega_squared, constant = response.flutter.coefficients
-    forcing = (thermal_coupling_coefficient(ssf, cant_angle=0.0) * math.cos(STABLE["solar_angle"])
-               * reduction.curvature_integral / reduction.mass)
+    forcing = (
+        thermal_coupling_coefficient(ssf, cant_angle=0.0)
+        * math.cos(STABLE["solar_angle"])
+        * reduction.curvature_integral
+        / reduction.mass
+    )
     # omega_0^2 U_qs + c_0 int U_qs = -b_0 t, differentiated: omega_0^2 U_qs' + c_0 U_qs = -b_0.
     derivative = np.gradient(response.quasi_static, response.time, edge_order=2)
     np.testing.assert_allclose(omega_squared * derivative + constant * response.quasi_static, -forcing, rtol=1e-8)
@@ -113,8 +138,9 @@ def test_linear_and_unlinearised_agree_for_small_slopes(ssf, reduction):
     for scale in (1.0, 10.0):
         variant = ssf.replace(**{"longeron.thermal_expansion": scale * ssf.longeron.thermal_expansion})
         linear = thermal_response(variant, duration=300.0, model="linear", reduction=reduction, **STABLE)
-        nonlinear = thermal_response(variant, duration=300.0, model="nonlinear", rtol=1e-12, reduction=reduction,
-                                     **STABLE)
+        nonlinear = thermal_response(
+            variant, duration=300.0, model="nonlinear", rtol=1e-12, reduction=reduction, **STABLE
+        )
         disagreement.append(_relative(nonlinear.tip_displacement, linear.tip_displacement))
         if scale == 1.0:
             assert disagreement[0] < 1e-8
@@ -141,9 +167,18 @@ def test_integrator_tolerance_converges(ssf, reduction, model):
 def test_gauss_nodes_converge(ssf, reduction, model):
     reference = thermal_response(ssf, duration=100.0, model=model, rtol=1e-12, nodes=16, reduction=reduction, **STABLE)
     amplitude = np.max(np.abs(reference.vibratory))
-    errors = [np.max(np.abs(thermal_response(ssf, duration=100.0, model=model, rtol=1e-12, nodes=n,
-                                             reduction=reduction, **STABLE).tip_displacement
-                            - reference.tip_displacement)) / amplitude for n in (2, 4, 8)]
+    errors = [
+        np.max(
+            np.abs(
+                thermal_response(
+                    ssf, duration=100.0, model=model, rtol=1e-12, nodes=n, reduction=reduction, **STABLE
+                ).tip_displacement
+                - reference.tip_displacement
+            )
+        )
+        / amplitude
+        for n in (2, 4, 8)
+    ]
     assert errors[0] > errors[1] > errors[2]
     assert errors[2] < 1e-8
 
@@ -154,8 +189,9 @@ def test_radiation_model_temperature_difference(ssf, reduction):
     assert response.temperature_difference[0] == 0.0
     assert np.all(response.temperature_difference[1:] < without[1:])
     np.testing.assert_allclose(response.temperature_difference[1:50], without[1:50], rtol=1e-2)
-    colder = thermal_response(ssf, duration=600.0, model="radiation", nodes=8, initial_temperature=150.0,
-                              reduction=reduction, **STABLE)
+    colder = thermal_response(
+        ssf, duration=600.0, model="radiation", nodes=8, initial_temperature=150.0, reduction=reduction, **STABLE
+    )
     assert colder.initial_temperature == 150.0
     # A colder truss radiates less, so the difference grows faster.
     assert colder.temperature_difference[-1] > response.temperature_difference[-1]

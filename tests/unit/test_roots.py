@@ -8,6 +8,7 @@ that must fail, so the per-design statuses are checked too.
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
 
 import numpy as np
@@ -72,6 +73,7 @@ def test_a_cluster_below_the_resolution_is_one_repeated_eigenvalue():
 
 def _mixed(equation, count=_count):
     """A batch of a well-posed design and the broken one: only the broken one fails."""
+
     def combined_count(p, omega):
         return np.where(p.roots[:, 0] < 0, count(p, omega), _count(p, omega))
 
@@ -95,7 +97,9 @@ def test_a_pole_in_the_equation_is_refused_not_returned():
     assert list(found.status) == [Status.OK, Status.NO_SIGN_CHANGE]
     assert "no sign change" in found.message(1)
     np.testing.assert_allclose(found.omega_rad_s[0], [0.5, 1.5], rtol=1e-13)
-    with pytest.raises(ConvergenceError, match="of design 1 .1 failed.: frequency equation has no sign change"):
+    with pytest.raises(
+        ConvergenceError, match=re.escape("of design 1 (1 failed): frequency equation has no sign change")
+    ):
         found.raise_failures("mixed")
 
 

@@ -1,4 +1,5 @@
 """Unit tests of thermovib.geometry.shadow against closed-form cases of Eqs. (2)-(4)."""
+
 from __future__ import annotations
 
 import math
@@ -56,7 +57,7 @@ def test_half_disk_covered_when_the_strip_ends_at_the_centre():
 
 def test_ssf_centre_of_the_rear_longeron_is_in_full_shadow(ssf):
     # Fig. 3 text: "near the center of the longeron at y_p/d equal to 0.5, the attenuation
-    # factor is zero" (SSF D/d = 60, true solar radius, see NOTES.md).
+    # factor is zero" (SSF D/d = 60, true solar radius, see docs/paper-readings.md).
     spacing_ratio = ssf.truss.longeron_spacing / ssf.truss.longeron_width
     assert float(shadow_factor(0.5, spacing_ratio, 0.0, sun=ssf.sun)) == 0.0
 
@@ -95,7 +96,7 @@ def test_profile_points_below_two_is_an_input_error(ssf):
 
 
 def test_family_refuses_overlapping_longerons(ssf):
-    with pytest.raises(InputError, match="spacing ratio D/d = 1.0: must be > 1"):
+    with pytest.raises(InputError, match=re.escape("spacing ratio D/d = 1.0: must be > 1")):
         shadow_family(ssf, [60.0, 1.0])
 
 
@@ -103,7 +104,9 @@ def test_member_shadow_factor_is_the_profile_width_average(ssf):
     profile = shadow_profile(ssf, points=401)
     assert member_shadow_factor(ssf) == profile.width_averaged
     # The trapezoidal mean of 401 samples agrees to its own error, O(h^1.5) at the kinks.
-    assert np.trapezoid(profile.shadow_factor, profile.position_ratio) == pytest.approx(profile.width_averaged, abs=1e-3)
+    assert np.trapezoid(profile.shadow_factor, profile.position_ratio) == pytest.approx(
+        profile.width_averaged, abs=1e-3
+    )
 
 
 def test_profile_to_dict_carries_the_case(ssf):

@@ -1,14 +1,13 @@
 """Shadowed-segment temperature (Eq. 24) and its thermal moment (Eq. 28)."""
+
 import math
+import re
 
 import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from thermovib.report.prose import cross_member_conclusion
 from thermovib import STEFAN_BOLTZMANN, ConvergenceError, InputError
-from thermovib.cross_member.tracking import cross_member_shadow_history
-from thermovib.geometry.shadow import member_shadow_factor
 from thermovib.cross_member import segment as shadowed_segment
 from thermovib.cross_member.segment import (
     parallel_member_temperature_difference,
@@ -16,6 +15,9 @@ from thermovib.cross_member.segment import (
     shadowed_segment_temperature,
     unshadowed_temperature,
 )
+from thermovib.cross_member.tracking import cross_member_shadow_history
+from thermovib.geometry.shadow import member_shadow_factor
+from thermovib.report.prose import cross_member_conclusion
 
 
 def _capacity(array):
@@ -79,7 +81,7 @@ def test_integrator_failure_raises_convergence_error(ssf, monkeypatch):
         success, message = False, "step size too small"
 
     monkeypatch.setattr(shadowed_segment, "solve_ivp", lambda *a, **k: Failed())
-    with pytest.raises(ConvergenceError, match="Eq. \\(24\\) integration failed: step size too small"):
+    with pytest.raises(ConvergenceError, match=re.escape("Eq. (24) integration failed: step size too small")):
         segment_temperature(ssf, [(1.0, 2.0)], 9.2)
 
 
@@ -90,12 +92,20 @@ def result(ssf):
 
 def test_thermal_moment_is_eq_28(ssf, result):
     truss = ssf.truss
-    expected = (truss.longeron_modulus * ssf.longeron.thermal_expansion * truss.longeron_spacing
-                * truss.longeron_area * math.cos(truss.cant_angle) * result.max_temperature_drop / 4)
+    expected = (
+        truss.longeron_modulus
+        * ssf.longeron.thermal_expansion
+        * truss.longeron_spacing
+        * truss.longeron_area
+        * math.cos(truss.cant_angle)
+        * result.max_temperature_drop
+        / 4
+    )
     assert_allclose(result.thermal_moment, expected, rtol=1e-12)
     parallel = parallel_member_temperature_difference(ssf)
-    assert_allclose(result.parallel_member_moment / result.thermal_moment, parallel / result.max_temperature_drop,
-                    rtol=1e-12)
+    assert_allclose(
+        result.parallel_member_moment / result.thermal_moment, parallel / result.max_temperature_drop, rtol=1e-12
+    )
 
 
 def test_worst_section_has_the_largest_drop(result):
@@ -113,8 +123,17 @@ def test_verdict_is_computed_from_the_threshold(ssf, result):
 
 def test_result_dict_and_plot(result):
     data = result.to_dict()
-    for key in ("initial_temperature_k", "max_temperature_drop_k", "thermal_moment_n_m", "parallel_member_moment_n_m",
-                "moment_ratio", "can_drive_vibrations", "periodic_mean_drop_k", "periodic_swing_k", "case"):
+    for key in (
+        "initial_temperature_k",
+        "max_temperature_drop_k",
+        "thermal_moment_n_m",
+        "parallel_member_moment_n_m",
+        "moment_ratio",
+        "can_drive_vibrations",
+        "periodic_mean_drop_k",
+        "periodic_swing_k",
+        "case",
+    ):
         assert key in data
     assert result.plot().ax.get_ylabel() == "$T - T_0$ [mK]"
 

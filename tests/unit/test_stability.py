@@ -1,4 +1,5 @@
 """Thermal groups (Eqs. 26-28, 36) and the flutter criterion (Eqs. 34-37)."""
+
 import json
 import math
 
@@ -6,6 +7,8 @@ import numpy as np
 import pytest
 
 from thermovib.config import STEFAN_BOLTZMANN
+from thermovib.errors import InputError
+from thermovib.geometry.shadow import member_shadow_factor
 from thermovib.parallel_member.reduction import sdof_reduction
 from thermovib.parallel_member.stability import (
     characteristic_coefficients,
@@ -16,9 +19,6 @@ from thermovib.parallel_member.stability import (
     thermal_coupling_coefficient,
     time_constant_ratio,
 )
-from thermovib.errors import InputError
-from thermovib.geometry.shadow import member_shadow_factor
-from thermovib.results import to_json
 from thermovib.parallel_member.thermal import (
     end_of_eclipse_temperature,
     heating_rate_difference,
@@ -29,6 +29,7 @@ from thermovib.parallel_member.thermal import (
     thermal_moment,
     thermal_time_constant,
 )
+from thermovib.results import to_json
 
 DEG = math.pi / 180
 
@@ -53,7 +54,8 @@ def test_time_constant_and_heating_rate(ssf):
     capacity = longeron.density * longeron.specific_heat * ssf.truss.longeron_width
     temperature = radiation_temperature(ssf)
     assert thermal_time_constant(ssf) == pytest.approx(
-        capacity / (4 * STEFAN_BOLTZMANN * longeron.emissivity * temperature**3), rel=1e-14)  # Eq. (36a)
+        capacity / (4 * STEFAN_BOLTZMANN * longeron.emissivity * temperature**3), rel=1e-14
+    )  # Eq. (36a)
     # alpha (1 - SHAD) q_s / (rho c d) = T_R / tau.
     assert heating_rate_difference(ssf) == pytest.approx(temperature / thermal_time_constant(ssf), rel=1e-13)
 
@@ -69,11 +71,21 @@ def test_explicit_shadow_factor(ssf):
 def test_thermal_moment_eq28(ssf):
     truss = ssf.truss
     moment = thermal_moment(ssf, 2.0, cant_angle=30 * DEG)
-    assert moment == pytest.approx(truss.longeron_modulus * ssf.longeron.thermal_expansion * truss.longeron_spacing
-                                   * truss.longeron_area * math.cos(30 * DEG) * 2.0 / 4, rel=1e-14)
+    assert moment == pytest.approx(
+        truss.longeron_modulus
+        * ssf.longeron.thermal_expansion
+        * truss.longeron_spacing
+        * truss.longeron_area
+        * math.cos(30 * DEG)
+        * 2.0
+        / 4,
+        rel=1e-14,
+    )
     # E A D / 4 = EI / D with I = A D^2 / 4.
-    assert moment == pytest.approx(truss.flexural_stiffness * ssf.longeron.thermal_expansion
-                                   * math.cos(30 * DEG) * 2.0 / truss.longeron_spacing, rel=1e-13)
+    assert moment == pytest.approx(
+        truss.flexural_stiffness * ssf.longeron.thermal_expansion * math.cos(30 * DEG) * 2.0 / truss.longeron_spacing,
+        rel=1e-13,
+    )
     assert thermal_moment(ssf, 1.0) == pytest.approx(thermal_moment(ssf, 1.0, truss.cant_angle), rel=1e-15)
     np.testing.assert_allclose(thermal_moment(ssf, [1.0, 2.0], 0.0), np.array([0.5, 1.0]) * moment / math.cos(30 * DEG))
     with pytest.raises(InputError, match="cant_angle"):
@@ -91,10 +103,12 @@ def test_eq27_is_linear_in_time(ssf):
 
 def _implicit_time(temperature, start, equilibrium, emission):
     """t(T) of dT/dt = emission (T_eq^4 - T^4), exact: [atanh + atan](T / T_eq) / (2 emission T_eq^3)."""
+
     def primitive(value):
         ratio = value / equilibrium
         hyperbolic = math.atanh(ratio) if ratio < 1 else math.atanh(1 / ratio)
         return (hyperbolic + math.atan(ratio)) / (2 * emission * equilibrium**3)
+
     return primitive(temperature) - primitive(start)
 
 
@@ -102,8 +116,12 @@ def test_eq26_members_match_the_closed_form(ssf):
     times = np.array([30.0, 300.0, 3000.0, 20000.0])
     history = longeron_temperatures(ssf, times, solar_angle=0.0)
     longeron = ssf.longeron
-    emission = 4 * STEFAN_BOLTZMANN * longeron.emissivity / (
-        longeron.density * longeron.specific_heat * ssf.truss.longeron_width)
+    emission = (
+        4
+        * STEFAN_BOLTZMANN
+        * longeron.emissivity
+        / (longeron.density * longeron.specific_heat * ssf.truss.longeron_width)
+    )
     front_equilibrium = sunlit_equilibrium_temperature(ssf)
     rear_equilibrium = sunlit_equilibrium_temperature(ssf, shadow_factor=history.shadow_factor)
     start = history.initial_temperature
@@ -134,15 +152,21 @@ def test_end_of_eclipse_temperature(ssf):
 def test_constant_term_is_eta_omega0_squared_over_tau(ssf, reduction, theta_deg, gamma_deg):
     theta, gamma = theta_deg * DEG, gamma_deg * DEG
     _, damping, stiffness_term, constant = characteristic_coefficients(
-        ssf, solar_angle=theta, damping_ratio=0.01, cant_angle=gamma, reduction=reduction)
+        ssf, solar_angle=theta, damping_ratio=0.01, cant_angle=gamma, reduction=reduction
+    )
     eta = stability_parameter(ssf, solar_angle=theta, cant_angle=gamma, reduction=reduction)
     tau = thermal_time_constant(ssf)
     assert constant == pytest.approx(eta * reduction.omega0_rad_s**2 / tau, rel=1e-13)
     assert damping == pytest.approx(0.02 * reduction.omega0_rad_s, rel=1e-15)
     assert stiffness_term == pytest.approx(reduction.stiffness / reduction.mass, rel=1e-14)
     # C of Eq. (32c) = EI alpha_T cos(gamma) T_R / (D tau).
-    expected = (ssf.truss.flexural_stiffness * ssf.longeron.thermal_expansion * math.cos(gamma)
-                * radiation_temperature(ssf) / (ssf.truss.longeron_spacing * tau))
+    expected = (
+        ssf.truss.flexural_stiffness
+        * ssf.longeron.thermal_expansion
+        * math.cos(gamma)
+        * radiation_temperature(ssf)
+        / (ssf.truss.longeron_spacing * tau)
+    )
     assert thermal_coupling_coefficient(ssf, cant_angle=gamma) == pytest.approx(expected, rel=1e-13)
 
 
@@ -170,7 +194,8 @@ def test_roots_satisfy_the_cubic(ssf, reduction):
     # First order in the small groups: thermal root -eta / tau, pair -zeta omega_0 + eta / (2 tau).
     assert point.thermal_root == pytest.approx(-point.eta / point.thermal_time_constant, rel=1e-3)
     assert point.growth_rate == pytest.approx(
-        -2e-4 * point.omega0_rad_s + point.eta / (2 * point.thermal_time_constant), rel=1e-6)
+        -2e-4 * point.omega0_rad_s + point.eta / (2 * point.thermal_time_constant), rel=1e-6
+    )
 
 
 def test_three_real_roots_are_ordered():
@@ -221,7 +246,9 @@ def test_reduction_of_another_structure_is_refused(ssf, reduction):
 
 
 def test_kappa(ssf, reduction):
-    assert time_constant_ratio(ssf) == pytest.approx(1 / (reduction.omega0_rad_s * thermal_time_constant(ssf)), rel=1e-15)
+    assert time_constant_ratio(ssf) == pytest.approx(
+        1 / (reduction.omega0_rad_s * thermal_time_constant(ssf)), rel=1e-15
+    )
 
 
 def test_stability_map_structure_and_plot(ssf, reduction):
@@ -234,10 +261,22 @@ def test_stability_map_structure_and_plot(ssf, reduction):
     assert result.boundary_kappa[0] < result.kappa < result.boundary_kappa[-1]
     assert result.all_stable
     data = json.loads(to_json(result.to_dict()))
-    assert {"stiffness_n_per_m", "mass_kg", "omega0_rad_s", "first_flexural_hz", "radiation_temperature_k",
-            "thermal_time_constant_s", "kappa", "points", "boundaries", "case", "thermovib_version"} <= set(data)
+    assert {
+        "stiffness_n_per_m",
+        "mass_kg",
+        "omega0_rad_s",
+        "first_flexural_hz",
+        "radiation_temperature_k",
+        "thermal_time_constant_s",
+        "kappa",
+        "points",
+        "boundaries",
+        "case",
+        "thermovib_version",
+    } <= set(data)
     assert {"solar_angle_deg", "damping_ratio", "eta", "eta_critical", "margin", "stable", "roots"} <= set(
-        data["points"][0])
+        data["points"][0]
+    )
     ax = result.plot().ax
     assert ax.get_xscale() == "log" and ax.get_yscale() == "log"
     assert len(ax.get_lines()) >= 3

@@ -1,4 +1,5 @@
 """Sweep runs: results, output formats, resumption after Ctrl-C and kill -9, and Dask."""
+
 import json
 import multiprocessing
 import os
@@ -15,8 +16,8 @@ import pytest
 from numpy.testing import assert_array_equal
 
 from thermovib.errors import InputError
-from thermovib.sweep import runner
 from thermovib.evaluation import evaluate_designs
+from thermovib.sweep import runner
 from thermovib.sweep.runner import parts_folder, read_results, run_sweep
 from thermovib.sweep.spec import load_spec, spec_from_mapping
 
@@ -64,8 +65,9 @@ def test_rows_equal_the_batch_engine_with_units_and_statuses(tmp_path):
     assert table.column("status").to_pylist() == list(expected["status"])
     # The negative tension makes 100 designs invalid, with the reason, not a crash or a bare NaN.
     assert summary.statuses == {"ok": 200, "invalid": 100, "failed": 0}
-    reasons = set(table.filter(table.column("status").to_numpy(zero_copy_only=False) == "invalid")
-                  .column("reason").to_pylist())
+    reasons = set(
+        table.filter(table.column("status").to_numpy(zero_copy_only=False) == "invalid").column("reason").to_pylist()
+    )
     assert reasons == {"blanket.tension_x = -5 N/m: must be > 0"}
     units = {field.name: field.metadata[b"unit"].decode() for field in table.schema}
     assert units["truss.length"] == "m" and units["flexural_1_hz"] == "Hz" and units["truss.axial_load"] == "N"
@@ -161,8 +163,12 @@ samples = 2000
 
 
 def _start(spec_path: Path, out: Path):
-    return subprocess.Popen([sys.executable, "-m", "thermovib", "sweep", str(spec_path), "--out", str(out)],
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    return subprocess.Popen(
+        [sys.executable, "-m", "thermovib", "sweep", str(spec_path), "--out", str(out)],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
 
 
 def _wait_for_parts(out: Path, count: int, process, timeout: float = 60.0) -> None:

@@ -1,4 +1,5 @@
 """Sweep specs: parsing, refusal of bad specs, and lazy deterministic design generation."""
+
 import math
 import tomllib
 
@@ -20,13 +21,16 @@ def parse(text: str, **options):
 
 
 def test_grid_forms_and_order():
-    spec = parse(BASE + """
+    spec = parse(
+        BASE
+        + """
 [grid]
 "truss.length" = { start = 20.0, stop = 30.0, count = 3 }
 "blanket.tension_x" = { start = 50.0, stop = 70.0, step = 10.0 }
 "truss.cant_angle_deg" = [0.0, 10.0]
 "truss.flexural_stiffness" = { start = 1e6, stop = 1e8, count = 3, spacing = "log" }
-""")
+"""
+    )
     assert spec.grid_shape == (3, 3, 2, 3) and spec.size == 54 and spec.samples == 1
     assert_allclose(spec.grid[1].values, [50.0, 60.0, 70.0])  # step: stop included
     assert_allclose(spec.grid[3].values, [1e6, 1e7, 1e8])
@@ -47,14 +51,20 @@ def test_step_ranges_tolerate_rounding():
 
 
 def test_unquoted_dotted_keys_mean_the_same():
-    quoted = parse(BASE + '[grid]\n"truss.length" = [20.0, 30.0]\n[monte_carlo]\nseed = 1\nsamples = 3\n'
-                          '"blanket.tension_x" = { distribution = "uniform", low = 50.0, high = 60.0 }\n')
-    dotted = parse(BASE + '[grid]\ntruss.length = [20.0, 30.0]\n[monte_carlo]\nseed = 1\nsamples = 3\n'
-                          'blanket.tension_x = { distribution = "uniform", low = 50.0, high = 60.0 }\n')
+    quoted = parse(
+        BASE + '[grid]\n"truss.length" = [20.0, 30.0]\n[monte_carlo]\nseed = 1\nsamples = 3\n'
+        '"blanket.tension_x" = { distribution = "uniform", low = 50.0, high = 60.0 }\n'
+    )
+    dotted = parse(
+        BASE + "[grid]\ntruss.length = [20.0, 30.0]\n[monte_carlo]\nseed = 1\nsamples = 3\n"
+        'blanket.tension_x = { distribution = "uniform", low = 50.0, high = 60.0 }\n'
+    )
     assert quoted.digest() == dotted.digest()
 
 
-MONTE_CARLO = BASE + """
+MONTE_CARLO = (
+    BASE
+    + """
 [grid]
 "truss.length" = [20.0, 30.0]
 [monte_carlo]
@@ -64,6 +74,7 @@ samples = 10000
 "damping_ratio" = { distribution = "lognormal", median = 0.002, sigma = 0.5 }
 "blanket.tension_x" = { distribution = "uniform", low = 50.0, high = 100.0 }
 """
+)
 
 
 def test_monte_carlo_statistics_and_common_random_numbers():
@@ -109,7 +120,9 @@ def test_samples_do_not_depend_on_chunk_size_and_follow_the_seed():
 
 
 def test_huge_sweeps_are_generated_lazily():
-    spec = parse(BASE + """
+    spec = parse(
+        BASE
+        + """
 [grid]
 "truss.length" = { start = 10.0, stop = 90.0, count = 10000 }
 "blanket.tension_x" = { start = 10.0, stop = 300.0, count = 100000 }
@@ -117,7 +130,8 @@ def test_huge_sweeps_are_generated_lazily():
 seed = 1
 samples = 1000000
 "damping_ratio" = { distribution = "uniform", low = 0.001, high = 0.01 }
-""")
+"""
+    )
     assert spec.size == 10**15
     inputs = spec.inputs(spec.size - 5, spec.size)
     assert_allclose(inputs["truss.length"], 90.0) and len(inputs["damping_ratio"]) == 5
@@ -165,54 +179,98 @@ def test_every_angle_parameter_is_given_in_degrees():
     assert "solar_angle_deg" in SPEC_PARAMETERS and "damping_ratio" in SPEC_PARAMETERS
 
 
-@pytest.mark.parametrize("text, message", [
-    ("[sweeps]\n", r"\[sweeps\]: unknown table"),
-    ("[sweep]\ncolour = 1\n", "sweep.colour: unknown key"),
-    ('[sweep]\noutputs = ["frequency"]\n', "sweep.outputs: 'frequency': unknown output"),
-    ("[sweep]\noutputs = []\n", "sweep.outputs = \\[\\]: must be a non-empty list"),
-    ('[sweep]\noutputs = ["flexural_hz"]\nmodes = 0\n', "sweep.modes = 0: must be an integer >= 1"),
-    ('[sweep]\noutputs = ["flexural_hz"]\nchunk_size = 2.5\n', "sweep.chunk_size = 2.5: must be an integer"),
-    ('[sweep]\noutputs = ["flexural_hz"]\nformat = "xlsx"\n', "sweep.format = 'xlsx'"),
-    ('[sweep]\noutputs = ["flexural_hz"]\naxial_load = "free"\n', "sweep.axial_load = 'free'"),
-    ('[sweep]\ncase = "nonesuch"\n', "case = '.*nonesuch': no such preset or file"),
-    (BASE + '[grid]\n"truss.lenght" = [1.0]\n', "grid.truss.lenght: unknown parameter"),
-    (BASE + '[grid]\n"truss.cant_angle" = [1.0]\n', "grid.truss.cant_angle: unknown parameter \\(angles are given in degrees"),
-    (BASE + '[grid]\n"truss.length" = { start = 1.0, stop = 2.0 }\n', "grid.truss.length: give exactly one of count and step"),
-    (BASE + '[grid]\n"truss.length" = { start = 1.0, count = 2 }\n', "grid.truss.length.stop: missing"),
-    (BASE + '[grid]\n"truss.length" = { start = 1.0, stop = 2.0, count = 0 }\n', "grid.truss.length.count = 0"),
-    (BASE + '[grid]\n"truss.length" = { start = 1.0, stop = 2.0, step = -1.0 }\n', "grid.truss.length.step = -1"),
-    (BASE + '[grid]\n"truss.length" = { start = 1.0, stop = 2.0, count = 3, by = 1 }\n', "grid.truss.length.by: unknown key"),
-    (BASE + '[grid]\n"truss.length" = { start = -1.0, stop = 2.0, count = 3, spacing = "log" }\n', "log range needs"),
-    (BASE + '[grid]\n"truss.length" = []\n', "grid.truss.length.values = \\[\\]: must be a non-empty list"),
-    (BASE + '[grid]\n"truss.length" = ["long"]\n', "grid.truss.length.values = 'long': must be a number"),
-    (BASE + '[grid]\n"truss.length" = 30.0\n', "grid.truss.length = 30.0: must be a list"),
-    (BASE + '[monte_carlo]\nseed = 1\nsamples = 2\n"truss.length" = { distribution = "beta" }\n',
-     "monte_carlo.truss.length.distribution = 'beta'"),
-    (BASE + '[monte_carlo]\nseed = 1\nsamples = 2\n"truss.length" = { distribution = "normal", mean = 30.0 }\n',
-     "monte_carlo.truss.length.std: missing"),
-    (BASE + '[monte_carlo]\nseed = 1\nsamples = 2\n"truss.length" = { distribution = "normal", mean = 30.0, std = 0.0 }\n',
-     "monte_carlo.truss.length.std = 0: must be > 0"),
-    (BASE + '[monte_carlo]\nseed = 1\nsamples = 2\n"truss.length" = { distribution = "uniform", low = 3.0, high = 2.0 }\n',
-     "low = 3 must be < high = 2"),
-    (BASE + '[monte_carlo]\nseed = 1\nsamples = 2\n"truss.length" = { distribution = "lognormal", median = -1.0, sigma = 1.0 }\n',
-     "median = -1: must be > 0"),
-    (BASE + '[monte_carlo]\nsamples = 2\n"truss.length" = { distribution = "uniform", low = 1.0, high = 2.0 }\n',
-     "monte_carlo.seed: missing"),
-    (BASE + '[monte_carlo]\nseed = -1\nsamples = 2\n"truss.length" = { distribution = "uniform", low = 1.0, high = 2.0 }\n',
-     "monte_carlo.seed = -1"),
-    (BASE + '[monte_carlo]\nseed = 1\nsamples = 0\n"truss.length" = { distribution = "uniform", low = 1.0, high = 2.0 }\n',
-     "monte_carlo.samples = 0"),
-    (BASE + "[monte_carlo]\nseed = 1\n", "monte_carlo.seed: given without any random parameter"),
-    (BASE + '[grid]\n"truss.length" = [1.0]\n[monte_carlo]\nseed = 1\nsamples = 2\n'
-            '"truss.length" = { distribution = "uniform", low = 1.0, high = 2.0 }\n', "truss.length: varied twice"),
-    ('[sweep]\naxial_load = "equilibrium"\noutputs = ["flexural_hz"]\n[grid]\n"truss.axial_load" = [1.0]\n',
-     "truss.axial_load: cannot be varied"),
-    ("[sweep]\n", "analysis.solar_angle_deg: missing \\(needed for the outputs"),
-    ('[sweep]\noutputs = ["eta"]\n[analysis]\nsolar_angle_deg = 30.0\n', "analysis.damping_ratio: missing"),
-    ('[sweep]\noutputs = ["flexural_hz"]\n[analysis]\nsun_angle = 3.0\n', "analysis.sun_angle: unknown key"),
-    ('[sweep]\noutputs = ["eta"]\n[analysis]\nsolar_angle_deg = 30.0\ndamping_ratio = 0.01\n[grid]\n'
-     '"damping_ratio" = [0.1]\n', "analysis.damping_ratio: also varied"),
-])
+@pytest.mark.parametrize(
+    "text, message",
+    [
+        ("[sweeps]\n", r"\[sweeps\]: unknown table"),
+        ("[sweep]\ncolour = 1\n", "sweep.colour: unknown key"),
+        ('[sweep]\noutputs = ["frequency"]\n', "sweep.outputs: 'frequency': unknown output"),
+        ("[sweep]\noutputs = []\n", "sweep.outputs = \\[\\]: must be a non-empty list"),
+        ('[sweep]\noutputs = ["flexural_hz"]\nmodes = 0\n', "sweep.modes = 0: must be an integer >= 1"),
+        ('[sweep]\noutputs = ["flexural_hz"]\nchunk_size = 2.5\n', "sweep.chunk_size = 2.5: must be an integer"),
+        ('[sweep]\noutputs = ["flexural_hz"]\nformat = "xlsx"\n', "sweep.format = 'xlsx'"),
+        ('[sweep]\noutputs = ["flexural_hz"]\naxial_load = "free"\n', "sweep.axial_load = 'free'"),
+        ('[sweep]\ncase = "nonesuch"\n', "case = '.*nonesuch': no such preset or file"),
+        (BASE + '[grid]\n"truss.lenght" = [1.0]\n', "grid.truss.lenght: unknown parameter"),
+        (
+            BASE + '[grid]\n"truss.cant_angle" = [1.0]\n',
+            "grid.truss.cant_angle: unknown parameter \\(angles are given in degrees",
+        ),
+        (
+            BASE + '[grid]\n"truss.length" = { start = 1.0, stop = 2.0 }\n',
+            "grid.truss.length: give exactly one of count and step",
+        ),
+        (BASE + '[grid]\n"truss.length" = { start = 1.0, count = 2 }\n', "grid.truss.length.stop: missing"),
+        (BASE + '[grid]\n"truss.length" = { start = 1.0, stop = 2.0, count = 0 }\n', "grid.truss.length.count = 0"),
+        (BASE + '[grid]\n"truss.length" = { start = 1.0, stop = 2.0, step = -1.0 }\n', "grid.truss.length.step = -1"),
+        (
+            BASE + '[grid]\n"truss.length" = { start = 1.0, stop = 2.0, count = 3, by = 1 }\n',
+            "grid.truss.length.by: unknown key",
+        ),
+        (
+            BASE + '[grid]\n"truss.length" = { start = -1.0, stop = 2.0, count = 3, spacing = "log" }\n',
+            "log range needs",
+        ),
+        (BASE + '[grid]\n"truss.length" = []\n', "grid.truss.length.values = \\[\\]: must be a non-empty list"),
+        (BASE + '[grid]\n"truss.length" = ["long"]\n', "grid.truss.length.values = 'long': must be a number"),
+        (BASE + '[grid]\n"truss.length" = 30.0\n', "grid.truss.length = 30.0: must be a list"),
+        (
+            BASE + '[monte_carlo]\nseed = 1\nsamples = 2\n"truss.length" = { distribution = "beta" }\n',
+            "monte_carlo.truss.length.distribution = 'beta'",
+        ),
+        (
+            BASE + '[monte_carlo]\nseed = 1\nsamples = 2\n"truss.length" = { distribution = "normal", mean = 30.0 }\n',
+            "monte_carlo.truss.length.std: missing",
+        ),
+        (
+            BASE
+            + '[monte_carlo]\nseed = 1\nsamples = 2\n"truss.length" = { distribution = "normal", mean = 30.0, std = 0.0 }\n',
+            "monte_carlo.truss.length.std = 0: must be > 0",
+        ),
+        (
+            BASE
+            + '[monte_carlo]\nseed = 1\nsamples = 2\n"truss.length" = { distribution = "uniform", low = 3.0, high = 2.0 }\n',
+            "low = 3 must be < high = 2",
+        ),
+        (
+            BASE
+            + '[monte_carlo]\nseed = 1\nsamples = 2\n"truss.length" = { distribution = "lognormal", median = -1.0, sigma = 1.0 }\n',
+            "median = -1: must be > 0",
+        ),
+        (
+            BASE + '[monte_carlo]\nsamples = 2\n"truss.length" = { distribution = "uniform", low = 1.0, high = 2.0 }\n',
+            "monte_carlo.seed: missing",
+        ),
+        (
+            BASE
+            + '[monte_carlo]\nseed = -1\nsamples = 2\n"truss.length" = { distribution = "uniform", low = 1.0, high = 2.0 }\n',
+            "monte_carlo.seed = -1",
+        ),
+        (
+            BASE
+            + '[monte_carlo]\nseed = 1\nsamples = 0\n"truss.length" = { distribution = "uniform", low = 1.0, high = 2.0 }\n',
+            "monte_carlo.samples = 0",
+        ),
+        (BASE + "[monte_carlo]\nseed = 1\n", "monte_carlo.seed: given without any random parameter"),
+        (
+            BASE + '[grid]\n"truss.length" = [1.0]\n[monte_carlo]\nseed = 1\nsamples = 2\n'
+            '"truss.length" = { distribution = "uniform", low = 1.0, high = 2.0 }\n',
+            "truss.length: varied twice",
+        ),
+        (
+            '[sweep]\naxial_load = "equilibrium"\noutputs = ["flexural_hz"]\n[grid]\n"truss.axial_load" = [1.0]\n',
+            "truss.axial_load: cannot be varied",
+        ),
+        ("[sweep]\n", "analysis.solar_angle_deg: missing \\(needed for the outputs"),
+        ('[sweep]\noutputs = ["eta"]\n[analysis]\nsolar_angle_deg = 30.0\n', "analysis.damping_ratio: missing"),
+        ('[sweep]\noutputs = ["flexural_hz"]\n[analysis]\nsun_angle = 3.0\n', "analysis.sun_angle: unknown key"),
+        (
+            '[sweep]\noutputs = ["eta"]\n[analysis]\nsolar_angle_deg = 30.0\ndamping_ratio = 0.01\n[grid]\n'
+            '"damping_ratio" = [0.1]\n',
+            "analysis.damping_ratio: also varied",
+        ),
+    ],
+)
 def test_bad_specs_name_the_key(text, message):
     with pytest.raises(InputError, match=message) as error:
         parse(text)
@@ -235,7 +293,7 @@ def test_the_documented_example_parses():
     import thermovib.sweep.spec as module
 
     doc = module.__doc__
-    block = doc[doc.index("    [sweep]"):doc.index("Parameter names are")]
+    block = doc[doc.index("    [sweep]") : doc.index("Parameter names are")]
     spec = parse(textwrap.dedent(block))
     assert spec.grid_shape == (11, 5, 3) and spec.samples == 100 and spec.axial_load == "equilibrium"
     assert spec.outputs == ("flexural_hz", "torsional_hz", "flutter_margin") and spec.modes == 3

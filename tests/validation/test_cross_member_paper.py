@@ -1,8 +1,8 @@
-"""Cross-member shadowing against Johnston & Thornton, "Cross-Member Shadowing" (Figs. 10-11, Eq. 24).
+"""Cross-member shadowing against Thornton, Chini & Gulik (1995), "Cross-Member Shadowing" (Figs. 10-11, Eq. 24).
 
 Case: SSF (Table 1), theta_0 = 5 deg, q_1 = 0.95 f_1, zeta = 0.1 %, gamma = 10 +- 0.5 deg.
 
-Which rotation decides shadowing is not stated in the paper (NOTES.md); every statement is
+Which rotation decides shadowing is not stated in the paper (docs/paper-readings.md); every statement is
 checked in both readings: "total" (rotation in inertial space) and "elastic" (relative to the
 base). Tolerances come from the printed precision: "0.109 Hz" -> [0.1085, 0.1095); "9.2 s" ->
 [9.15, 9.25); "about 10 %" (one significant figure) -> [5 %, 15 %); "about 4/20" (one digit in
@@ -18,15 +18,15 @@ near x = L; the total reading gives 6/20 and puts it at 0.43 L.
 import numpy as np
 import pytest
 
-from thermovib.cross_member.tracking import cross_member_shadow_history
-from thermovib.structure.forced import frequency_response
-from thermovib.structure.modes import torsional_modes
 from thermovib.cross_member.segment import (
     DEFAULT_SIGNIFICANCE,
     parallel_member_temperature_difference,
     segment_temperature,
     shadowed_segment_temperature,
 )
+from thermovib.cross_member.tracking import cross_member_shadow_history
+from thermovib.structure.forced import frequency_response
+from thermovib.structure.modes import torsional_modes
 
 READINGS = ["total", "elastic"]
 
@@ -51,6 +51,7 @@ def literal_xfail(reason):
 
 # ---- Fig. 11 caption: "q_1 = 0.109 Hz, T_q = 9.2 s" with q_1 = 0.95 f_1 -------------------------
 
+
 def test_first_torsional_frequency_fig8(ssf):
     # Fig. 8a: f_1 = 0.114 Hz.
     assert within(torsional_modes(ssf, count=1).frequencies_hz[0], 0.1135, 0.1145)
@@ -68,6 +69,7 @@ def test_excitation_period_fig11_caption(summaries):
 
 # ---- Fig. 10: "large elastic deformations occur near the resonant frequencies" -------------------
 
+
 def test_frequency_response_peaks_at_the_torsional_modes(ssf):
     # Fig. 10 with zeta = 0.1 %; its peaks sit at the Fig. 8 frequencies 0.114 and 0.224 Hz.
     response = frequency_response(ssf, damping_ratio=0.001, points=61)
@@ -76,19 +78,24 @@ def test_frequency_response_peaks_at_the_torsional_modes(ssf):
     assert within(peaks[1], 0.2235, 0.2245)
     # "large": each peak is over ten times the response midway to its neighbouring peaks.
     for left, right in zip(response.peaks[:-1], response.peaks[1:]):
-        middle = np.interp(0.5 * (left["frequency_hz"] + right["frequency_hz"]), response.frequencies_hz,
-                           response.tip_amplification)
+        middle = np.interp(
+            0.5 * (left["frequency_hz"] + right["frequency_hz"]), response.frequencies_hz, response.tip_amplification
+        )
         assert min(left["amplification"], right["amplification"]) > 10 * middle
 
 
 # ---- "shadowed segments ... typically about 10 % L" ---------------------------------------------
 
+
 @pytest.mark.parametrize("rotation", READINGS)
 def test_typical_segment_is_about_ten_percent(histories, rotation):
     # Median over the T_q/20 frames that show a shadow.
     history = histories[rotation]
-    lengths = [sum(end - start for start, end in frame["intervals"]) / history.length
-               for frame in history.frames if frame["intervals"]]
+    lengths = [
+        sum(end - start for start, end in frame["intervals"]) / history.length
+        for frame in history.frames
+        if frame["intervals"]
+    ]
     assert within(float(np.median(lengths)), 0.05, 0.15)
 
 
@@ -100,6 +107,7 @@ def test_largest_segment_is_about_ten_percent(summaries, rotation):
 
 # ---- "A section near x = L comes into alignment first ... moves inward ... to some minimum
 # ---- position as the vibration approaches its peak amplitude. Then ... back towards x = L" --------
+
 
 @pytest.mark.parametrize("rotation", READINGS)
 def test_shadow_enters_at_the_tip_and_turns_at_the_peak(histories, rotation):
@@ -114,51 +122,68 @@ def test_shadow_enters_at_the_tip_and_turns_at_the_peak(histories, rotation):
 
 # ---- "the segment ... near x = L is shadowed at most for about 4/20 of the period T_q, or about 1.8 s"
 
-NO_SECTION = ("no section stays in the 9.5-10.5 deg band for 4/20 T_q: the longest single stay of any sinusoid "
-              "is (pi - 2 asin(9.5/10.5)) / Omega = 2.8/20 T_q = 1.29 s")
+NO_SECTION = (
+    "no section stays in the 9.5-10.5 deg band for 4/20 T_q: the longest single stay of any sinusoid "
+    "is (pi - 2 asin(9.5/10.5)) / Omega = 2.8/20 T_q = 1.29 s"
+)
 
 
-@pytest.mark.parametrize("rotation", [
-    pytest.param("total", marks=literal_xfail("total reading: the tip is shadowed 0.10 s per pass")),
-    pytest.param("elastic", marks=literal_xfail("elastic reading: the tip is shadowed 0.18 s per pass")),
-])
+@pytest.mark.parametrize(
+    "rotation",
+    [
+        pytest.param("total", marks=literal_xfail("total reading: the tip is shadowed 0.10 s per pass")),
+        pytest.param("elastic", marks=literal_xfail("elastic reading: the tip is shadowed 0.18 s per pass")),
+    ],
+)
 def test_tip_shadowed_for_four_twentieths_literal(summaries, rotation):
     summary = summaries[rotation]
     assert within(summary["tip_shadow_s"] / summary["period_s"], 3.5 / 20, 4.5 / 20)
 
 
-@pytest.mark.parametrize("rotation", [
-    pytest.param("total", marks=literal_xfail(NO_SECTION)),
-    pytest.param("elastic", marks=literal_xfail(NO_SECTION)),
-])
+@pytest.mark.parametrize(
+    "rotation",
+    [
+        pytest.param("total", marks=literal_xfail(NO_SECTION)),
+        pytest.param("elastic", marks=literal_xfail(NO_SECTION)),
+    ],
+)
 def test_some_section_shadowed_for_four_twentieths(summaries, rotation):
     summary = summaries[rotation]
     assert within(summary["longest_section_shadow_s"] / summary["period_s"], 3.5 / 20, 4.5 / 20)
 
 
-@pytest.mark.parametrize("rotation", [
-    pytest.param("total", marks=literal_xfail("total reading: frames 2-8 show a shadow, a span of 6/20 T_q")),
-    "elastic",
-])
+@pytest.mark.parametrize(
+    "rotation",
+    [
+        pytest.param("total", marks=literal_xfail("total reading: frames 2-8 show a shadow, a span of 6/20 T_q")),
+        "elastic",
+    ],
+)
 def test_frame_span_of_the_shadow_is_four_twentieths(summaries, rotation):
     # Read as the span from the first to the last T_q/20 frame showing a shadow (Fig. 11 is drawn
     # from such frames): elastic frames 3-7.
     assert within(summaries[rotation]["frame_span_periods"], 3.5 / 20, 4.5 / 20)
 
 
-@pytest.mark.parametrize("rotation", [
-    pytest.param("total", marks=literal_xfail("total reading: the frame span is 6/20 T_q = 2.8 s")),
-    "elastic",
-])
+@pytest.mark.parametrize(
+    "rotation",
+    [
+        pytest.param("total", marks=literal_xfail("total reading: the frame span is 6/20 T_q = 2.8 s")),
+        "elastic",
+    ],
+)
 def test_frame_span_is_about_one_point_eight_seconds(summaries, rotation):
     summary = summaries[rotation]
     assert within(summary["frame_span_periods"] * summary["period_s"], 1.75, 1.85)
 
 
-@pytest.mark.parametrize("rotation", [
-    pytest.param("total", marks=literal_xfail("total reading: the longest-shadowed section is at 0.43 L")),
-    "elastic",
-])
+@pytest.mark.parametrize(
+    "rotation",
+    [
+        pytest.param("total", marks=literal_xfail("total reading: the longest-shadowed section is at 0.43 L")),
+        "elastic",
+    ],
+)
 def test_longest_shadowed_section_is_near_the_tip(summaries, rotation):
     # "near x = L" read as the outer quarter of the array (no number in the text).
     assert summaries[rotation]["longest_section_shadow_x_over_l"] >= 0.75
@@ -166,6 +191,7 @@ def test_longest_shadowed_section_is_near_the_tip(summaries, rotation):
 
 # ---- Eq. (24): "the temperature decrease is quite small ... little possibility that a thermal
 # ---- moment will be created by cross-member shadowing" ------------------------------------------
+
 
 @pytest.mark.parametrize("rotation", READINGS)
 def test_temperature_drop_cannot_drive_vibrations(histories, rotation):

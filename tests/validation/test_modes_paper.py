@@ -1,9 +1,10 @@
-"""Natural frequencies against Figs. 7-9 and the text of Johnston & Thornton (SSF, Table 1).
+"""Natural frequencies against Figs. 7-9 and the text of Thornton, Chini & Gulik (1995) (SSF, Table 1).
 
 The figure captions print three significant figures, so each value must fall in the half-unit
 interval of its last printed digit (e.g. 0.115 Hz -> [0.1145, 0.1155)). Disagreements are strict
 xfails that state our value.
 """
+
 import math
 
 import pytest
@@ -25,10 +26,15 @@ def ssf_modes(ssf):
     "index, printed",
     [
         (1, 0.115),  # Fig. 7a
-        pytest.param(2, 0.222, marks=pytest.mark.xfail(
-            strict=True,
-            reason="Fig. 7b prints 0.222 Hz; Eq. 16 gives 0.22147 Hz, 3e-5 Hz below the rounding "
-                   "interval [0.2215, 0.2225) whichever of P or 2bF_x is used for the blanket force")),
+        pytest.param(
+            2,
+            0.222,
+            marks=pytest.mark.xfail(
+                strict=True,
+                reason="Fig. 7b prints 0.222 Hz; Eq. 16 gives 0.22147 Hz, 3e-5 Hz below the rounding "
+                "interval [0.2215, 0.2225) whichever of P or 2bF_x is used for the blanket force",
+            ),
+        ),
         (3, 0.303),  # Fig. 7c
     ],
 )
@@ -42,7 +48,7 @@ def test_fig8_torsional_frequencies(ssf_modes, index, printed):
 
 
 def test_fig8c_third_torsional_reading_of_damaged_caption(ssf, ssf_modes):
-    # The Fig. 8c caption survives only as "d mode, j3 0.521 112" (NOTES.md: compute it).
+    # The Fig. 8c caption survives only as "d mode, j3 0.521 112" (docs/paper-readings.md: compute it).
     # Eq. 18 gives 0.3209 Hz, which the OCR fragment matches with '3' misread as '5'; no
     # torsional mode at all rounds to 0.521 Hz, so the literal reading is impossible.
     assert _rounds_to(ssf_modes.torsional[2].frequency_hz, 0.321)
@@ -65,8 +71,11 @@ def test_fig9_second_blanket_mode_is_m1_n2(ssf):
     assert _rounds_to(modes[1].frequency_hz, 0.126)
 
 
-@pytest.mark.xfail(strict=True, reason="Fig. 9c prints 0.152 Hz, but no (m, n) of Eq. 20 is in "
-                   "[0.1515, 0.1525): the nearest is (1, 3) at 0.1551 Hz")
+@pytest.mark.xfail(
+    strict=True,
+    reason="Fig. 9c prints 0.152 Hz, but no (m, n) of Eq. 20 is in "
+    "[0.1515, 0.1525): the nearest is (1, 3) at 0.1551 Hz",
+)
 def test_fig9_third_blanket_mode(ssf):
     assert any(_rounds_to(f, 0.152) for f in blanket_modes(ssf, below_hz=0.2).frequencies_hz)
 
@@ -81,9 +90,12 @@ def test_nine_modes_between_point_one_and_point_three_hz(ssf, ssf_modes):
     assert all(0.05 <= mode.frequency_hz < 0.35 for mode in shown)
 
 
-@pytest.mark.xfail(strict=True, reason="read literally (every one below 0.3 Hz) the statement fails: "
-                   "the third flexural (0.3025 Hz, Fig. 7c's own 0.303) and third torsional "
-                   "(0.3209 Hz) modes lie above 0.3 Hz")
+@pytest.mark.xfail(
+    strict=True,
+    reason="read literally (every one below 0.3 Hz) the statement fails: "
+    "the third flexural (0.3025 Hz, Fig. 7c's own 0.303) and third torsional "
+    "(0.3209 Hz) modes lie above 0.3 Hz",
+)
 def test_nine_modes_literally_below_point_three_hz(ssf_modes):
     assert all(mode.frequency_hz < 0.3 for mode in [*ssf_modes.flexural, *ssf_modes.torsional])
 
@@ -96,7 +108,7 @@ def test_first_flexural_and_torsional_nearly_identical(ssf_modes):
 
 
 def test_blanket_string_poles_at_paper_values(ssf):
-    # NOTES.md: poles of Eqs. 16/18 at 0.1223, 0.2447, ... Hz, i.e. n/(2L) sqrt(F_x/sigma_sb).
+    # docs/paper-readings.md: poles of Eqs. 16/18 at 0.1223, 0.2447, ... Hz, i.e. n/(2L) sqrt(F_x/sigma_sb).
     base = math.sqrt(ssf.blanket.tension_x / ssf.blanket.mass_per_area) / (2 * ssf.truss.length)
     assert _rounds_to(base, 0.1223, 4) and _rounds_to(2 * base, 0.2447, 4)
     for mode in [*flexural_modes(ssf, below_hz=1.0), *torsional_modes(ssf, below_hz=1.0)]:
@@ -111,5 +123,5 @@ def test_eq14_buckling_load_small_fraction(ssf):
 
 
 def test_axial_load_is_blanket_tension_rounded(ssf):
-    # NOTES.md: P = 667.2 N is 2 b F_x = 667.185 N rounded (four significant figures).
+    # docs/paper-readings.md: P = 667.2 N is 2 b F_x = 667.185 N rounded (four significant figures).
     assert round(ssf.blanket.total_tension, 1) == ssf.truss.axial_load

@@ -1,10 +1,11 @@
-"""Parallel-member shadowing against Johnston & Thornton (Eqs. 30-37, Fig. 12 and its text).
+"""Parallel-member shadowing against Thornton, Chini & Gulik (1995) (Eqs. 30-37, Fig. 12 and its text).
 
 The paper prints no numbers for Fig. 12 other than its conclusion: every SSF design point
 (gamma = 0, theta_s = 5 ... 80 deg) lies below the boundaries for zeta = 0.02, 0.002 and 0.0002,
 i.e. the vibrations are stable and decay. The structural numbers come from Fig. 7a (three
-significant figures) and NOTES.md (the rounding of P in Table 1).
+significant figures) and docs/paper-readings.md (the rounding of P in Table 1).
 """
+
 import math
 
 import pytest
@@ -20,8 +21,12 @@ FIG12_DAMPING_RATIOS = [0.02, 0.002, 0.0002]  # "zeta = 0.02, 0.002, and 0.0002"
 
 @pytest.fixture(scope="module")
 def fig12(ssf):
-    return stability_map(ssf, solar_angles=[angle * DEG for angle in FIG12_SOLAR_ANGLES],
-                         damping_ratios=FIG12_DAMPING_RATIOS, cant_angle=0.0)
+    return stability_map(
+        ssf,
+        solar_angles=[angle * DEG for angle in FIG12_SOLAR_ANGLES],
+        damping_ratios=FIG12_DAMPING_RATIOS,
+        cant_angle=0.0,
+    )
 
 
 @pytest.mark.parametrize("theta_deg", FIG12_SOLAR_ANGLES)
@@ -37,8 +42,12 @@ def test_fig12_every_ssf_point_is_stable_and_decays(fig12, theta_deg, zeta):
 def test_fig12_normal_operations_at_ten_degrees_cant_are_stable(ssf):
     # "the central truss is oriented with a 10-deg cant angle ... thermally induced vibrations are
     # highly unlikely": with parallel shadowing at gamma = 10 deg every point is stable too.
-    result = stability_map(ssf, solar_angles=[a * DEG for a in FIG12_SOLAR_ANGLES],
-                           damping_ratios=FIG12_DAMPING_RATIOS, cant_angle=ssf.truss.cant_angle)
+    result = stability_map(
+        ssf,
+        solar_angles=[a * DEG for a in FIG12_SOLAR_ANGLES],
+        damping_ratios=FIG12_DAMPING_RATIOS,
+        cant_angle=ssf.truss.cant_angle,
+    )
     assert result.all_stable
 
 
@@ -50,7 +59,7 @@ def test_fig7a_omega0_is_the_first_flexural_frequency(ssf):
 
 
 def test_notes_omega0_differs_from_exact_f1_in_the_fifth_digit(ssf):
-    # NOTES.md: P = 667.2 N is 2 b F_x = 667.185 N rounded, so omega_0 of Eq. (31) differs from the
+    # docs/paper-readings.md: P = 667.2 N is 2 b F_x = 667.185 N rounded, so omega_0 of Eq. (31) differs from the
     # exact first flexural frequency in the fifth digit, and equals it when P = 2 b F_x.
     reduction = sdof_reduction(ssf)
     assert 1e-6 < reduction.frequency_error < 1e-4
@@ -67,10 +76,12 @@ def test_eta_proportional_to_sin_theta_and_cos_gamma(ssf, theta_deg, gamma_deg):
     # Text after Fig. 12: "eta is proportional to ... the cosine of the cant angle gamma, and the
     # sine of the angle theta_s".
     reduction = sdof_reduction(ssf)
-    reference = flutter_point(ssf, solar_angle=90 * DEG - 1e-9, damping_ratio=0.01, cant_angle=0.0,
-                              reduction=reduction).eta
-    point = flutter_point(ssf, solar_angle=theta_deg * DEG, damping_ratio=0.01, cant_angle=gamma_deg * DEG,
-                          reduction=reduction)
+    reference = flutter_point(
+        ssf, solar_angle=90 * DEG - 1e-9, damping_ratio=0.01, cant_angle=0.0, reduction=reduction
+    ).eta
+    point = flutter_point(
+        ssf, solar_angle=theta_deg * DEG, damping_ratio=0.01, cant_angle=gamma_deg * DEG, reduction=reduction
+    )
     assert point.eta == pytest.approx(reference * math.sin(theta_deg * DEG) * math.cos(gamma_deg * DEG), rel=1e-12)
 
 
@@ -80,12 +91,14 @@ def test_eta_proportional_to_thermal_expansion_and_radiation_temperature(ssf):
     reduction = sdof_reduction(ssf)
     base = flutter_point(ssf, solar_angle=40 * DEG, damping_ratio=0.01, cant_angle=0.0, reduction=reduction)
     doubled = ssf.replace(**{"longeron.thermal_expansion": 2 * ssf.longeron.thermal_expansion})
-    assert flutter_point(doubled, solar_angle=40 * DEG, damping_ratio=0.01, cant_angle=0.0,
-                         reduction=reduction).eta == pytest.approx(2 * base.eta, rel=1e-14)
+    assert flutter_point(
+        doubled, solar_angle=40 * DEG, damping_ratio=0.01, cant_angle=0.0, reduction=reduction
+    ).eta == pytest.approx(2 * base.eta, rel=1e-14)
     brighter = ssf.replace(**{"sun.flux": 16 * ssf.sun.flux})  # T_R x 2
     assert radiation_temperature(brighter) == pytest.approx(2 * radiation_temperature(ssf), rel=1e-14)
-    assert flutter_point(brighter, solar_angle=40 * DEG, damping_ratio=0.01, cant_angle=0.0,
-                         reduction=reduction).eta == pytest.approx(2 * base.eta, rel=1e-13)
+    assert flutter_point(
+        brighter, solar_angle=40 * DEG, damping_ratio=0.01, cant_angle=0.0, reduction=reduction
+    ).eta == pytest.approx(2 * base.eta, rel=1e-13)
 
 
 @pytest.mark.parametrize("theta_deg", [0, -5, -45, -89])

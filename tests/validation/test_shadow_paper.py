@@ -1,8 +1,9 @@
-"""SHAD against the statements of Johnston & Thornton about Fig. 3 (SSF truss, D/d = 60, gamma = 0).
+"""SHAD against the statements of Thornton, Chini & Gulik (1995) about Fig. 3 (SSF truss, D/d = 60, gamma = 0).
 
 Tolerances come from the precision of each statement: "about 12 %" is stated to two significant
 figures, so the half-unit interval [11.5 %, 12.5 %) is allowed; "88 %" likewise [87.5 %, 88.5 %).
 """
+
 import numpy as np
 import pytest
 
@@ -32,7 +33,7 @@ def test_fig3_eighty_eight_percent_reduction(ssf):
 
 
 def test_table1_solar_radius_misprint_would_contradict_fig3(ssf):
-    # NOTES.md: with Table 1's R_s = 1.435e9 m the member centre is no longer in full shadow,
+    # docs/paper-readings.md: with Table 1's R_s = 1.435e9 m the member centre is no longer in full shadow,
     # which is why the preset uses the true solar radius.
     misprinted = ssf.replace(**{"sun.radius": 1.435e9})
     assert shadow_factor(0.5, 60.0, 0.0, sun=misprinted.sun) > 0.05

@@ -2,9 +2,12 @@
 
 A case file has a ``[case]`` table (name, description, provenance) and one table per section of
 :class:`thermovib.config.SolarArray`. Keys are the dataclass field names in SI units, except
-angles, which are given in degrees under ``<name>_deg``. Unknown, missing and mistyped keys are
-refused with an :class:`~thermovib.errors.InputError` naming the key.
+angles, which are given in degrees under ``<name>_deg``. ``truss.axial_load`` may also be the
+string ``"equilibrium"``: P = 2 b F_x, the spreader bar's force balance (Eq. 9a), kept when the case
+is varied. Unknown, missing and mistyped keys are refused with an
+:class:`~thermovib.errors.InputError` naming the key.
 """
+
 from __future__ import annotations
 
 import math
@@ -44,6 +47,7 @@ def case_from_mapping(data: dict[str, Any], source: str = "<case>") -> SolarArra
         if not isinstance(value, str):
             raise InputError(f"{source}: case.{key} = {value!r}: must be a string")
     sections = {}
+    preload = "stated"
     for table, kind in SECTIONS.items():
         raw = data.get(table)
         if raw is None:
@@ -59,9 +63,20 @@ def case_from_mapping(data: dict[str, Any], source: str = "<case>") -> SolarArra
             if key not in raw:
                 raise InputError(f"{source}: {table}.{key}: missing key ({spec.metadata['description']})")
             value = raw[key]
+            if table == "truss" and key == "axial_load" and value == "equilibrium":
+                preload = "equilibrium"
+                continue
             if isinstance(value, bool) or not isinstance(value, (int, float)):
                 raise InputError(f"{source}: {table}.{key} = {value!r}: must be a number")
             values[spec.name] = math.radians(value) if key.endswith("_deg") else float(value)
+        if table == "truss" and preload == "equilibrium":
+            blanket = data.get("blanket", {})
+            try:
+                values["axial_load"] = 2.0 * float(blanket["width"]) * float(blanket["tension_x"])
+            except (KeyError, TypeError, ValueError):
+                raise InputError(
+                    f"{source}: truss.axial_load = 'equilibrium': needs blanket.width and blanket.tension_x"
+                ) from None
         try:
             sections[table] = kind(**values)
         except InputError as error:
@@ -72,6 +87,7 @@ def case_from_mapping(data: dict[str, Any], source: str = "<case>") -> SolarArra
             name=meta.get("name", Path(source).stem),
             description=meta.get("description", ""),
             provenance=meta.get("provenance", "").strip(),
+            preload=preload,
         )
     except InputError as error:
         raise InputError(f"{source}: {error}") from None
@@ -103,9 +119,7 @@ def load_case(name_or_path: str | Path = "ssf") -> SolarArray:
     else:
         path = Path(name_or_path)
         if not path.is_file():
-            raise InputError(
-                f"case = {source!r}: no such preset or file; presets: {', '.join(preset_names())}"
-            )
+            raise InputError(f"case = {source!r}: no such preset or file; presets: {', '.join(preset_names())}")
         try:
             text = path.read_text(encoding="utf-8")
         except (OSError, UnicodeDecodeError) as error:
@@ -127,6 +141,8 @@ def case_to_toml(array: SolarArray) -> str:
     """The array as a case file that :func:`load_case` reads back to an equal array."""
     lines = [
         "# thermovib case file: SI units; angles in degrees (keys ending _deg).",
+        '# truss.axial_load is the preload P [N], or "equilibrium" for P = 2 b F_x, the blankets\' pull on the',
+        "# spreader bar (Eq. 9a), which then follows any change of blanket.width or blanket.tension_x.",
         "",
         "[case]",
         f"name = {_toml_string(array.name)}",
@@ -142,5 +158,8 @@ def case_to_toml(array: SolarArray) -> str:
             if unit == "rad":
                 value, unit = math.degrees(value), "deg"
             entry = f"{_toml_key(spec)} = {value!r}"
+            if table == "truss" and spec.name == "axial_load" and array.preload == "equilibrium":
+                entry = 'axial_load = "equilibrium"'
+                unit = f"N; P = 2 b F_x = {value:.6g} N"
             lines.append(f"{entry:<40}# {spec.metadata['symbol']} [{unit or '-'}] {spec.metadata['description']}")
     return "\n".join(lines) + "\n"

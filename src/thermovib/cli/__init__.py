@@ -13,6 +13,7 @@ from __future__ import annotations
 import argparse
 import sys
 import traceback
+from typing import NoReturn
 
 from thermovib.cli import case, cross_shadow, flutter, frf, modes, orbit, report, respond, shadow, sweep
 from thermovib.cli._common import translate
@@ -22,19 +23,22 @@ from thermovib.results import thermovib_version
 COMMANDS = [case, shadow, modes, frf, cross_shadow, flutter, respond, orbit, report, sweep]
 """Command modules, in the order ``thermovib --help`` lists them."""
 
-DESCRIPTION = ("Thermally induced vibrations and thermal flutter of split-blanket solar arrays "
-               "(Thornton, Chini & Gulik, J. Spacecraft and Rockets 32(2), 1995). Every command takes "
-               "--case NAME_OR_FILE (default: the ssf preset).")
+DESCRIPTION = (
+    "Thermally induced vibrations and thermal flutter of split-blanket solar arrays "
+    "(Thornton, Chini & Gulik, J. Spacecraft and Rockets 32(2), 1995). Every command takes "
+    "--case NAME_OR_FILE (default: the ssf preset)."
+)
 
 
 class _Parser(argparse.ArgumentParser):
     """An ArgumentParser whose usage errors are one line and exit code 2."""
 
-    def error(self, message: str):  # type: ignore[override]
+    def error(self, message: str) -> NoReturn:
         self.exit(2, f"thermovib: error: {self.prog}: {message}\n")
 
 
 def build_parser() -> argparse.ArgumentParser:
+    """The ``thermovib`` argument parser with every command registered."""
     parser = _Parser(prog="thermovib", description=DESCRIPTION)
     parser.add_argument("--version", action="version", version=f"thermovib {thermovib_version()}")
     parser.add_argument("--debug", action="store_true", help="show the traceback of an unexpected error")
@@ -70,14 +74,18 @@ def main(argv: list[str] | None = None) -> int:
         where = f"{error.filename}: " if error.filename else ""
         print(f"thermovib: error: {where}{error.strerror or error}", file=sys.stderr)
         return 2
-    except Exception as error:  # noqa: BLE001 - the last line of defence: one line, exit 1
+    except Exception as error:
         if arguments.debug:
             traceback.print_exc()
         summary = str(error).splitlines()[0] if str(error) else ""
-        print(f"thermovib: internal error in '{arguments.command}': {type(error).__name__}: {summary} "
-              "(run with --debug for the traceback)", file=sys.stderr)
+        print(
+            f"thermovib: internal error in '{arguments.command}': {type(error).__name__}: {summary} "
+            "(run with --debug for the traceback)",
+            file=sys.stderr,
+        )
         return 1
 
 
 def run() -> None:
+    """Console-script entry point: run :func:`main` and exit with its code."""
     sys.exit(main())

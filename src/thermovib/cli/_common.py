@@ -47,7 +47,7 @@ DEGREES = 180.0 / math.pi
 def translate(error: InputError, options: Mapping[str, Option]) -> str:
     """The message of ``error`` in the command's terms: its option, and the value in the option's unit."""
     message = str(error)
-    if error.field not in options:
+    if error.field is None or error.field not in options:
         return message
     option = options[error.field]
     allowed = error.allowed if error.allowed is not None else message.split(": ", 1)[-1]
@@ -61,25 +61,32 @@ def translate(error: InputError, options: Mapping[str, Option]) -> str:
 
 
 def add_case_option(parser: argparse.ArgumentParser) -> None:
+    """Add ``--case NAME_OR_FILE`` (default: the ssf preset)."""
     parser.add_argument(
-        "--case", default="ssf", metavar="NAME_OR_FILE",
+        "--case",
+        default="ssf",
+        metavar="NAME_OR_FILE",
         help="embedded preset name or TOML case file (default: ssf)",
     )
 
 
 def add_json_option(parser: argparse.ArgumentParser) -> None:
+    """Add ``--json``: print the result's ``to_dict()``."""
     parser.add_argument("--json", action="store_true", help="print the result as JSON (the result's to_dict())")
 
 
 def add_csv_option(parser: argparse.ArgumentParser, what: str) -> None:
+    """Add ``--csv FILE``: also write the result's table."""
     parser.add_argument("--csv", metavar="FILE", help=f"also write {what} to FILE (CSV, SI units)")
 
 
 def add_plot_option(parser: argparse.ArgumentParser, what: str) -> None:
+    """Add ``--plot FILE``: also save the result's figure."""
     parser.add_argument("--plot", metavar="FILE", help=f"also save {what} to FILE (png, pdf, svg)")
 
 
 def load(arguments: argparse.Namespace) -> SolarArray:
+    """The case named by ``--case``."""
     return load_case(arguments.case)
 
 
@@ -99,6 +106,8 @@ def float_list(option: str) -> Callable[[str], list[float]]:
 
 
 def finite_float(option: str) -> Callable[[str], float]:
+    """An argparse type for one finite number; errors name the option."""
+
     def parse(text: str) -> float:
         try:
             value = float(text)
@@ -131,7 +140,6 @@ def table(headers: Sequence[str], rows: Sequence[Sequence[Any]]) -> str:
     """A plain aligned text table."""
     text_rows = [[str(cell) for cell in row] for row in rows]
     widths = [max(len(h), *(len(r[i]) for r in text_rows)) if text_rows else len(h) for i, h in enumerate(headers)]
-    lines = ["  ".join(h.rjust(w) for h, w in zip(headers, widths)),
-             "  ".join("-" * w for w in widths)]
+    lines = ["  ".join(h.rjust(w) for h, w in zip(headers, widths)), "  ".join("-" * w for w in widths)]
     lines += ["  ".join(c.rjust(w) for c, w in zip(r, widths)) for r in text_rows]
     return "\n".join(lines)

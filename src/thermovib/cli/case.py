@@ -8,6 +8,7 @@ from thermovib.cases import case_to_toml, load_case, preset_names
 
 
 def register(subparsers) -> None:
+    """Add the ``case`` command to ``subparsers``."""
     parser = subparsers.add_parser("case", help="show the presets and case files")
     actions = parser.add_subparsers(dest="action", metavar="ACTION")
     actions.required = True

@@ -10,33 +10,61 @@ from thermovib.cross_member.tracking import cross_member_shadow_history
 from thermovib.report.prose import cross_member_conclusion
 from thermovib.structure.forced import ROTATIONS
 
-OPTIONS = {"amplitude": Option("--theta0-deg", scale=DEGREES), "frequency_ratio": Option("--frequency-ratio"),
-           "damping_ratio": Option("--damping"), "tolerance_angle": Option("--tolerance-deg", scale=DEGREES)}
+OPTIONS = {
+    "amplitude": Option("--theta0-deg", scale=DEGREES),
+    "frequency_ratio": Option("--frequency-ratio"),
+    "damping_ratio": Option("--damping"),
+    "tolerance_angle": Option("--tolerance-deg", scale=DEGREES),
+}
 
 
 def register(subparsers) -> None:
+    """Add the ``cross-shadow`` command to ``subparsers``."""
     parser = subparsers.add_parser(
-        "cross-shadow", help="shadows swept by a forced torsional oscillation and the temperature drop (Fig. 11, Eq. 24)")
+        "cross-shadow",
+        help="shadows swept by a forced torsional oscillation and the temperature drop (Fig. 11, Eq. 24)",
+    )
     add_case_option(parser)
     add_json_option(parser)
-    parser.add_argument("--theta0-deg", type=finite_float("--theta0-deg"), default=5.0,
-                        help="base rotation amplitude theta_0 [deg] (default 5)")
-    parser.add_argument("--frequency-ratio", type=finite_float("--frequency-ratio"), default=0.95,
-                        help="excitation frequency / first torsional frequency (default 0.95)")
-    parser.add_argument("--damping", type=finite_float("--damping"), default=0.001,
-                        help="modal damping ratio in (0, 1) (default 0.001)")
-    parser.add_argument("--tolerance-deg", type=finite_float("--tolerance-deg"), default=0.5,
-                        help="shadow band half-width epsilon around the cant angle [deg] (default 0.5)")
-    parser.add_argument("--rotation", choices=ROTATIONS, default="total",
-                        help="rotation that decides shadowing: in inertial space (default) or relative to the base")
+    parser.add_argument(
+        "--theta0-deg",
+        type=finite_float("--theta0-deg"),
+        default=5.0,
+        help="base rotation amplitude theta_0 [deg] (default 5)",
+    )
+    parser.add_argument(
+        "--frequency-ratio",
+        type=finite_float("--frequency-ratio"),
+        default=0.95,
+        help="excitation frequency / first torsional frequency (default 0.95)",
+    )
+    parser.add_argument(
+        "--damping", type=finite_float("--damping"), default=0.001, help="modal damping ratio in (0, 1) (default 0.001)"
+    )
+    parser.add_argument(
+        "--tolerance-deg",
+        type=finite_float("--tolerance-deg"),
+        default=0.5,
+        help="shadow band half-width epsilon around the cant angle [deg] (default 0.5)",
+    )
+    parser.add_argument(
+        "--rotation",
+        choices=ROTATIONS,
+        default="total",
+        help="rotation that decides shadowing: in inertial space (default) or relative to the base",
+    )
     parser.set_defaults(handler=_run, options=OPTIONS)
 
 
 def _run(arguments) -> int:
     history = cross_member_shadow_history(
-        load(arguments), amplitude=math.radians(arguments.theta0_deg), frequency_ratio=arguments.frequency_ratio,
-        damping_ratio=arguments.damping, tolerance_angle=math.radians(arguments.tolerance_deg),
-        rotation=arguments.rotation)
+        load(arguments),
+        amplitude=math.radians(arguments.theta0_deg),
+        frequency_ratio=arguments.frequency_ratio,
+        damping_ratio=arguments.damping,
+        tolerance_angle=math.radians(arguments.tolerance_deg),
+        rotation=arguments.rotation,
+    )
     thermal = shadowed_segment_temperature(history)
     data = {**history.to_dict(), **thermal.to_dict(), "conclusion": cross_member_conclusion(thermal)}
 
@@ -57,9 +85,14 @@ def _run(arguments) -> int:
             values["conclusion"],
             "",
         ]
-        rows = [(frame["index"], f"{frame['time_over_period']:.2f}",
-                 ", ".join(f"[{a:.3f}, {b:.3f}]" for a, b in frame["intervals_x_over_l"]) or "-")
-                for frame in values["frames"]]
+        rows = [
+            (
+                frame["index"],
+                f"{frame['time_over_period']:.2f}",
+                ", ".join(f"[{a:.3f}, {b:.3f}]" for a, b in frame["intervals_x_over_l"]) or "-",
+            )
+            for frame in values["frames"]
+        ]
         return "\n".join(lines) + table(["frame", "t/T_q", "shadowed x/L"], rows)
 
     emit(data, arguments.json, render)

@@ -25,23 +25,43 @@ FIG12_SOLAR_ANGLES_DEG = (5.0, 10.0, 20.0, 30.0, 40.0, 50.0, 60.0, 70.0, 80.0)
 FIG12_DAMPING_RATIOS = (0.02, 0.002, 0.0002)
 """Damping ratios of the stability boundaries of Fig. 12."""
 
-OPTIONS = {"solar_angle": Option("--theta-s-deg", scale=DEGREES), "damping_ratio": Option("--damping"),
-           "cant_angle": Option("--cant-deg", scale=DEGREES)}
+OPTIONS = {
+    "solar_angle": Option("--theta-s-deg", scale=DEGREES),
+    "damping_ratio": Option("--damping"),
+    "cant_angle": Option("--cant-deg", scale=DEGREES),
+}
 
 
 def register(subparsers) -> None:
+    """Add the ``flutter`` command to ``subparsers``."""
     parser = subparsers.add_parser(
-        "flutter", help="thermal-flutter stability map (Eqs. 34-37); defaults reproduce Fig. 12")
+        "flutter", help="thermal-flutter stability map (Eqs. 34-37); defaults reproduce Fig. 12"
+    )
     add_case_option(parser)
     add_json_option(parser)
-    parser.add_argument("--theta-s-deg", type=float_list("--theta-s-deg"), default=list(FIG12_SOLAR_ANGLES_DEG),
-                        metavar="LIST", help="solar inclinations theta_s [deg], comma-separated (default "
-                                             "5,10,20,...,80 as in Fig. 12); write --theta-s-deg=-10,0 for "
-                                             "negative values")
-    parser.add_argument("--cant-deg", type=finite_float("--cant-deg"), default=0.0, metavar="G",
-                        help="truss cant angle gamma in Eq. (28) [deg] (default 0 as in Fig. 12)")
-    parser.add_argument("--damping", type=float_list("--damping"), default=list(FIG12_DAMPING_RATIOS),
-                        metavar="LIST", help="damping ratios zeta, comma-separated (default 0.02,0.002,0.0002)")
+    parser.add_argument(
+        "--theta-s-deg",
+        type=float_list("--theta-s-deg"),
+        default=list(FIG12_SOLAR_ANGLES_DEG),
+        metavar="LIST",
+        help="solar inclinations theta_s [deg], comma-separated (default "
+        "5,10,20,...,80 as in Fig. 12); write --theta-s-deg=-10,0 for "
+        "negative values",
+    )
+    parser.add_argument(
+        "--cant-deg",
+        type=finite_float("--cant-deg"),
+        default=0.0,
+        metavar="G",
+        help="truss cant angle gamma in Eq. (28) [deg] (default 0 as in Fig. 12)",
+    )
+    parser.add_argument(
+        "--damping",
+        type=float_list("--damping"),
+        default=list(FIG12_DAMPING_RATIOS),
+        metavar="LIST",
+        help="damping ratios zeta, comma-separated (default 0.02,0.002,0.0002)",
+    )
     add_plot_option(parser, "the stability map (Fig. 12)")
     parser.set_defaults(handler=_run, options=OPTIONS)
 
@@ -61,18 +81,31 @@ def _run(arguments) -> int:
         rows = []
         for point in data["points"]:
             margin = "inf" if point["margin"] is None else f"{point['margin']:.4g}"
-            rows.append((f"{point['solar_angle_deg']:g}", f"{point['damping_ratio']:g}", f"{point['eta']:.5g}",
-                         f"{point['eta_critical']:.5g}", margin, "stable" if point["stable"] else "FLUTTER",
-                         f"{point['growth_rate_per_s']:.5g}"))
-        return (f"K = {data['stiffness_n_per_m']:.6g} N/m, M = {data['mass_kg']:.6g} kg (Eq. 31); "
-                f"omega0 = {data['omega0_rad_s']:.6g} rad/s ({data['frequency_hz']:.6g} Hz; exact f1 = "
-                f"{data['first_flexural_hz']:.6g} Hz)\n"
-                f"SHAD = {data['shadow_factor']:.4f}, T_R = {data['radiation_temperature_k']:.5g} K, "
-                f"tau = {data['thermal_time_constant_s']:.5g} s, kappa = {data['kappa']:.5g} (Eq. 36), "
-                f"gamma = {data['cant_angle_deg']:g} deg\n"
-                + table(["theta_s [deg]", "zeta", "eta", "eta_cr", "margin", "verdict", "Re s [1/s]"], rows)
-                + ("\nall points stable (no thermal flutter)" if data["all_stable"]
-                   else "\nTHERMAL FLUTTER at the points marked FLUTTER"))
+            rows.append(
+                (
+                    f"{point['solar_angle_deg']:g}",
+                    f"{point['damping_ratio']:g}",
+                    f"{point['eta']:.5g}",
+                    f"{point['eta_critical']:.5g}",
+                    margin,
+                    "stable" if point["stable"] else "FLUTTER",
+                    f"{point['growth_rate_per_s']:.5g}",
+                )
+            )
+        return (
+            f"K = {data['stiffness_n_per_m']:.6g} N/m, M = {data['mass_kg']:.6g} kg (Eq. 31); "
+            f"omega0 = {data['omega0_rad_s']:.6g} rad/s ({data['frequency_hz']:.6g} Hz; exact f1 = "
+            f"{data['first_flexural_hz']:.6g} Hz)\n"
+            f"SHAD = {data['shadow_factor']:.4f}, T_R = {data['radiation_temperature_k']:.5g} K, "
+            f"tau = {data['thermal_time_constant_s']:.5g} s, kappa = {data['kappa']:.5g} (Eq. 36), "
+            f"gamma = {data['cant_angle_deg']:g} deg\n"
+            + table(["theta_s [deg]", "zeta", "eta", "eta_cr", "margin", "verdict", "Re s [1/s]"], rows)
+            + (
+                "\nall points stable (no thermal flutter)"
+                if data["all_stable"]
+                else "\nTHERMAL FLUTTER at the points marked FLUTTER"
+            )
+        )
 
     emit(result.to_dict(), arguments.json, render)
     return 0

@@ -9,13 +9,15 @@ OPTIONS = {"count": Option("--count"), "below_hz": Option("--below", "Hz")}
 
 
 def register(subparsers) -> None:
+    """Add the ``modes`` command to ``subparsers``."""
     parser = subparsers.add_parser("modes", help="natural frequencies of the three mode families and buckling loads")
     add_case_option(parser)
     add_json_option(parser)
     selection = parser.add_mutually_exclusive_group()
     selection.add_argument("--count", type=int, help="the first N modes of each family (default 3)")
-    selection.add_argument("--below", type=finite_float("--below"), metavar="HZ",
-                           help="every mode of every family below HZ")
+    selection.add_argument(
+        "--below", type=finite_float("--below"), metavar="HZ", help="every mode of every family below HZ"
+    )
     parser.set_defaults(handler=_run, options=OPTIONS)
 
 
@@ -27,10 +29,14 @@ def _run(arguments) -> int:
         rows = []
         for mode in data["modes"]:
             label = f"m={mode['m']}, n={mode['n']} (x{mode['multiplicity']})" if mode["family"] == "blanket" else ""
-            rows.append((mode["family"], mode["index"], f"{mode['frequency_hz']:.5f}", f"{mode['period_s']:.4f}", label))
-        return (table(["family", "index", "frequency [Hz]", "period [s]", "blanket (m, n)"], rows)
-                + f"\nEuler buckling load P_cr = {data['euler_buckling_load_n']:.6g} N (Eq. 14); "
-                  f"P = {data['axial_load_n']:.6g} N is {100 * data['load_ratio']:.3f} % of it")
+            rows.append(
+                (mode["family"], mode["index"], f"{mode['frequency_hz']:.5f}", f"{mode['period_s']:.4f}", label)
+            )
+        return (
+            table(["family", "index", "frequency [Hz]", "period [s]", "blanket (m, n)"], rows)
+            + f"\nEuler buckling load P_cr = {data['euler_buckling_load_n']:.6g} N (Eq. 14); "
+            f"P = {data['axial_load_n']:.6g} N is {100 * data['load_ratio']:.3f} % of it"
+        )
 
     emit(result.to_dict(), arguments.json, render)
     return 0

@@ -21,32 +21,71 @@ from thermovib.cli._common import (
 from thermovib.errors import InputError
 from thermovib.parallel_member.response import MODELS, thermal_response
 
-OPTIONS = {"solar_angle": Option("--theta-s-deg", scale=DEGREES), "cant_angle": Option("--cant-deg", scale=DEGREES),
-           "damping_ratio": Option("--damping"), "duration": Option("--duration", "s"),
-           "initial_temperature": Option("--initial-temperature-k"), "rtol": Option("--rtol"),
-           "model": Option("--model")}
+OPTIONS = {
+    "solar_angle": Option("--theta-s-deg", scale=DEGREES),
+    "cant_angle": Option("--cant-deg", scale=DEGREES),
+    "damping_ratio": Option("--damping"),
+    "duration": Option("--duration", "s"),
+    "initial_temperature": Option("--initial-temperature-k"),
+    "rtol": Option("--rtol"),
+    "model": Option("--model"),
+}
 
 
 def register(subparsers) -> None:
+    """Add the ``respond`` command to ``subparsers``."""
     parser = subparsers.add_parser(
-        "respond", help="time history U(t) after sunrise: linear Eq. (33), un-linearised, or with radiation")
+        "respond", help="time history U(t) after sunrise: linear Eq. (33), un-linearised, or with radiation"
+    )
     add_case_option(parser)
     add_json_option(parser)
-    parser.add_argument("--theta-s-deg", type=finite_float("--theta-s-deg"), default=80.0, metavar="T",
-                        help="solar inclination theta_s [deg] (default 80)")
-    parser.add_argument("--cant-deg", type=finite_float("--cant-deg"), default=0.0, metavar="G",
-                        help="truss cant angle gamma in Eq. (28) [deg] (default 0)")
-    parser.add_argument("--damping", type=finite_float("--damping"), default=0.002, metavar="Z",
-                        help="damping ratio zeta (default 0.002)")
-    parser.add_argument("--duration", type=finite_float("--duration"), default=1800.0, metavar="S",
-                        help="simulated time after sunrise [s] (default 1800)")
-    parser.add_argument("--model", choices=MODELS, default="linear",
-                        help="linear Eq. (33); nonlinear keeps cos(theta_s - w'); radiation adds Eq. (26) (default linear)")
-    parser.add_argument("--initial-temperature-k", type=finite_float("--initial-temperature-k"), metavar="K",
-                        help="longeron temperature at sunrise [K], radiation model only (default: after a 36-min "
-                             "eclipse cooling from sunlit equilibrium)")
-    parser.add_argument("--rtol", type=finite_float("--rtol"), default=1e-10,
-                        help="integrator relative tolerance, nonlinear and radiation models (default 1e-10)")
+    parser.add_argument(
+        "--theta-s-deg",
+        type=finite_float("--theta-s-deg"),
+        default=80.0,
+        metavar="T",
+        help="solar inclination theta_s [deg] (default 80)",
+    )
+    parser.add_argument(
+        "--cant-deg",
+        type=finite_float("--cant-deg"),
+        default=0.0,
+        metavar="G",
+        help="truss cant angle gamma in Eq. (28) [deg] (default 0)",
+    )
+    parser.add_argument(
+        "--damping",
+        type=finite_float("--damping"),
+        default=0.002,
+        metavar="Z",
+        help="damping ratio zeta (default 0.002)",
+    )
+    parser.add_argument(
+        "--duration",
+        type=finite_float("--duration"),
+        default=1800.0,
+        metavar="S",
+        help="simulated time after sunrise [s] (default 1800)",
+    )
+    parser.add_argument(
+        "--model",
+        choices=MODELS,
+        default="linear",
+        help="linear Eq. (33); nonlinear keeps cos(theta_s - w'); radiation adds Eq. (26) (default linear)",
+    )
+    parser.add_argument(
+        "--initial-temperature-k",
+        type=finite_float("--initial-temperature-k"),
+        metavar="K",
+        help="longeron temperature at sunrise [K], radiation model only (default: after a 36-min "
+        "eclipse cooling from sunlit equilibrium)",
+    )
+    parser.add_argument(
+        "--rtol",
+        type=finite_float("--rtol"),
+        default=1e-10,
+        help="integrator relative tolerance, nonlinear and radiation models (default 1e-10)",
+    )
     add_csv_option(parser, "the time history")
     add_plot_option(parser, "the response plot")
     parser.set_defaults(handler=_run, options=OPTIONS)
@@ -83,13 +122,18 @@ def _run(arguments) -> int:
             ("initial temperature [K]", number(data["initial_temperature_k"])),
             ("final U [m]", number(data["final_tip_displacement_m"])),
             ("final quasi-static U [m]", number(data["final_quasi_static_m"])),
-            ("vibratory amplitude start / end [m]",
-             f"{number(data['vibratory_amplitude_start_m'])} / {number(data['vibratory_amplitude_end_m'])}"),
+            (
+                "vibratory amplitude start / end [m]",
+                f"{number(data['vibratory_amplitude_start_m'])} / {number(data['vibratory_amplitude_end_m'])}",
+            ),
             ("final Delta T [K]", number(data["final_temperature_difference_k"])),
             ("fitted rate [1/s]", number(data["fitted_rate_per_s"])),
             ("Eq. (34) rate [1/s]", number(data["predicted_rate_per_s"])),
-            ("eta / eta_cr (margin)", f"{number(data['eta'])} / {number(data['eta_critical'])} "
-                                      f"({'inf' if data['margin'] is None else number(data['margin'])})"),
+            (
+                "eta / eta_cr (margin)",
+                f"{number(data['eta'])} / {number(data['eta_critical'])} "
+                f"({'inf' if data['margin'] is None else number(data['margin'])})",
+            ),
             ("verdict", "stable" if data["stable"] else "THERMAL FLUTTER"),
         ]
         text = table(["quantity", "value"], rows)

@@ -11,11 +11,16 @@ OPTIONS = {"cant_angle": Option("--angle-deg", scale=DEGREES), "points": Option(
 
 
 def register(subparsers) -> None:
+    """Add the ``shadow`` command to ``subparsers``."""
     parser = subparsers.add_parser("shadow", help="solar attenuation factor SHAD across a shadowed longeron")
     add_case_option(parser)
     add_json_option(parser)
-    parser.add_argument("--angle-deg", type=finite_float("--angle-deg"), default=0.0,
-                        help="angle between the sun line and the plane of the two longerons [deg] (default 0)")
+    parser.add_argument(
+        "--angle-deg",
+        type=finite_float("--angle-deg"),
+        default=0.0,
+        help="angle between the sun line and the plane of the two longerons [deg] (default 0)",
+    )
     parser.add_argument("--points", type=int, default=21, help="positions across the member (default 21)")
     parser.set_defaults(handler=_run, options=OPTIONS)
 
@@ -25,10 +30,12 @@ def _run(arguments) -> int:
 
     def render(data):
         rows = [(f"{p['y_over_d']:.3f}", f"{p['shad']:.4f}") for p in data["profile"]]
-        return (f"D/d = {data['spacing_ratio']:.4g}, angle = {data['cant_angle_deg']:.4g} deg\n"
-                + table(["y_p/d", "SHAD"], rows)
-                + f"\nwidth-averaged SHAD = {data['width_averaged_shad']:.4f} "
-                  f"({100 * (1 - data['width_averaged_shad']):.1f} % reduction of the solar flux)")
+        return (
+            f"D/d = {data['spacing_ratio']:.4g}, angle = {data['cant_angle_deg']:.4g} deg\n"
+            + table(["y_p/d", "SHAD"], rows)
+            + f"\nwidth-averaged SHAD = {data['width_averaged_shad']:.4f} "
+            f"({100 * (1 - data['width_averaged_shad']):.1f} % reduction of the solar flux)"
+        )
 
     emit(profile.to_dict(), arguments.json, render)
     return 0

@@ -26,21 +26,34 @@ def _positive_int(option: str):
 
 
 def register(subparsers) -> None:
+    """Add the ``sweep`` command to ``subparsers``."""
     parser = subparsers.add_parser(
-        "sweep", help="evaluate a grid / Monte Carlo of designs from a TOML spec, resumably, optionally on Dask",
+        "sweep",
+        help="evaluate a grid / Monte Carlo of designs from a TOML spec, resumably, optionally on Dask",
         description="Evaluate every design of SPEC (a TOML sweep spec, see examples/) and write one row per "
-                    "design to a Parquet or CSV file. Interrupted runs resume when started again.")
+        "design to a Parquet or CSV file. Interrupted runs resume when started again.",
+    )
     parser.add_argument("spec", metavar="SPEC.toml", help="sweep specification")
     parser.add_argument("--out", metavar="FILE", help="result file (default: <spec name>.parquet or .csv here)")
-    parser.add_argument("--format", choices=("parquet", "csv"), help="output format (default: the spec's, else parquet)")
-    parser.add_argument("--case", metavar="NAME_OR_FILE",
-                        help="base case overriding the spec's sweep.case (default: the spec's, else ssf)")
+    parser.add_argument(
+        "--format", choices=("parquet", "csv"), help="output format (default: the spec's, else parquet)"
+    )
+    parser.add_argument(
+        "--case",
+        metavar="NAME_OR_FILE",
+        help="base case overriding the spec's sweep.case (default: the spec's, else ssf)",
+    )
     scale = parser.add_mutually_exclusive_group()
-    scale.add_argument("--workers", type=_positive_int("--workers"), metavar="N",
-                       help="run the chunks on a local Dask cluster of N worker processes")
+    scale.add_argument(
+        "--workers",
+        type=_positive_int("--workers"),
+        metavar="N",
+        help="run the chunks on a local Dask cluster of N worker processes",
+    )
     scale.add_argument("--scheduler", metavar="ADDRESS", help="run the chunks on an existing Dask cluster")
-    parser.add_argument("--overwrite", action="store_true",
-                        help="replace a result or parts folder left by a different spec")
+    parser.add_argument(
+        "--overwrite", action="store_true", help="replace a result or parts folder left by a different spec"
+    )
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
     add_json_option(parser)
     parser.set_defaults(handler=_run)
@@ -54,15 +67,25 @@ def _run(arguments) -> int:
     suffix = output.suffix.lower().lstrip(".")
     if not (suffix in ("parquet", "csv", "pq") and (suffix == "csv") == (spec.format == "csv")):
         raise InputError(f"--out = {str(output)!r}: must end in .{spec.format} for format {spec.format}")
-    summary = run_sweep(spec, output, workers=arguments.workers, scheduler=arguments.scheduler,
-                        progress=not arguments.no_progress, overwrite=arguments.overwrite)
+    summary = run_sweep(
+        spec,
+        output,
+        workers=arguments.workers,
+        scheduler=arguments.scheduler,
+        progress=not arguments.no_progress,
+        overwrite=arguments.overwrite,
+    )
 
     def render(data):
-        rows = [("designs", data["designs"]), *((f"status {k}", v) for k, v in data["statuses"].items()),
-                ("chunks computed", f"{data['chunks_computed']} of {data['chunks']}"),
-                ("wall time [s]", f"{data['elapsed_s']:.2f}"),
-                ("designs/s", f"{data['designs_per_s']:,.0f}"), ("output", data["output"]),
-                ("spec hash", data["spec_hash"][:16])]
+        rows = [
+            ("designs", data["designs"]),
+            *((f"status {k}", v) for k, v in data["statuses"].items()),
+            ("chunks computed", f"{data['chunks_computed']} of {data['chunks']}"),
+            ("wall time [s]", f"{data['elapsed_s']:.2f}"),
+            ("designs/s", f"{data['designs_per_s']:,.0f}"),
+            ("output", data["output"]),
+            ("spec hash", data["spec_hash"][:16]),
+        ]
         return table(["", "value"], rows)
 
     emit(summary.to_dict(), arguments.json, render)

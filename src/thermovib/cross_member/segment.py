@@ -24,6 +24,7 @@ Eq. (24) is integrated for the deviation T - T_0 (well conditioned for millikelv
 ``solve_ivp`` (DOP853) over each constant-SHAD piece, and every result is recomputed at a
 100 times tighter tolerance; a disagreement raises :class:`~thermovib.errors.ConvergenceError`.
 """
+
 from __future__ import annotations
 
 import math
@@ -107,7 +108,9 @@ class _Segment:
     def rate(self, deviation, shadowed: bool):
         # alpha q_s (SHAD - 1) - 4 sigma eps [(T0 + u)^4 - T0^4], expanded to avoid cancellation.
         reference = self.reference
-        quartic = deviation * (4 * reference**3 + deviation * (6 * reference**2 + deviation * (4 * reference + deviation)))
+        quartic = deviation * (
+            4 * reference**3 + deviation * (6 * reference**2 + deviation * (4 * reference + deviation))
+        )
         deficit = self.absorbed * (self.shadow_factor - 1.0) if shadowed else 0.0
         return (deficit - self.emission * quartic) / self.capacity
 
@@ -117,8 +120,19 @@ class _Segment:
         for duration, shadowed in self.pieces:
             if duration <= 0:
                 continue
-            solution = solve_ivp(lambda _, u: [self.rate(u[0], shadowed)], (0.0, duration), [deviation],
-                                 method="DOP853", rtol=rtol, atol=rtol * 1e-3, dense_output=dense)
+
+            def rate(_: float, u: np.ndarray, shadowed: bool = shadowed) -> list[float]:
+                return [self.rate(u[0], shadowed)]
+
+            solution = solve_ivp(
+                rate,
+                (0.0, duration),
+                [deviation],
+                method="DOP853",
+                rtol=rtol,
+                atol=rtol * 1e-3,
+                dense_output=dense,
+            )
             if not solution.success:
                 raise ConvergenceError(f"Eq. (24) integration failed: {solution.message}")
             if dense:
@@ -208,20 +222,31 @@ class SegmentTemperature(Result):
         return int(math.ceil(math.log(tolerance) / math.log(self.contraction)))
 
     def summary(self) -> dict[str, Any]:
-        return {"initial_temperature_k": self.initial_temperature, "shadow_factor": self.shadow_factor,
-                "period_s": self.period, "shadow_per_period_s": self.shadow_duration,
-                "temperature_drop_k": self.temperature_drop, "periodic_mean_drop_k": self.periodic_mean_drop,
-                "periodic_swing_k": self.periodic_swing, "periodic_contraction_per_period": self.contraction,
-                "periodic_residual_k": self.periodic_residual}
+        return {
+            "initial_temperature_k": self.initial_temperature,
+            "shadow_factor": self.shadow_factor,
+            "period_s": self.period,
+            "shadow_per_period_s": self.shadow_duration,
+            "temperature_drop_k": self.temperature_drop,
+            "periodic_mean_drop_k": self.periodic_mean_drop,
+            "periodic_swing_k": self.periodic_swing,
+            "periodic_contraction_per_period": self.contraction,
+            "periodic_residual_k": self.periodic_residual,
+        }
 
     def to_table(self) -> Table:
-        return Table.of([("time_s", "s", "time from the first shadow"),
-                         ("deviation_k", "K", "T - T_0 over the first period from T_0")],
-                        [self.first_period_time, self.first_period_deviation])
+        return Table.of(
+            [
+                ("time_s", "s", "time from the first shadow"),
+                ("deviation_k", "K", "T - T_0 over the first period from T_0"),
+            ],
+            [self.first_period_time, self.first_period_deviation],
+        )
 
 
-def segment_temperature(array: SolarArray, shadow_intervals, period: float, *,
-                        shadow_factor: float | None = None) -> SegmentTemperature:
+def segment_temperature(
+    array: SolarArray, shadow_intervals, period: float, *, shadow_factor: float | None = None
+) -> SegmentTemperature:
     """Eq. (24) for a segment shadowed during ``shadow_intervals`` of every ``period``.
 
     Parameters
@@ -259,18 +284,26 @@ def segment_temperature(array: SolarArray, shadow_intervals, period: float, *,
         periodic, contraction, residual = 0.0, 0.0, 0.0
     else:
         lowest = sunlit_equilibrium_temperature(array, shadow_factor=shad) - segment.reference
-        residual_at = lambda deviation, rtol=_RTOL: segment.period_map(deviation, rtol)[0] - deviation
+
+        def residual_at(deviation: float, rtol: float = _RTOL) -> float:
+            return segment.period_map(deviation, rtol)[0] - deviation
+
         if not (residual_at(0.0) < 0 < residual_at(lowest)):
-            raise ConvergenceError("periodic segment temperature not bracketed between T_0 and the shadowed equilibrium")
+            raise ConvergenceError(
+                "periodic segment temperature not bracketed between T_0 and the shadowed equilibrium"
+            )
         periodic = brentq(residual_at, lowest, 0.0, xtol=1e-13, rtol=1e-13, maxiter=200)
         periodic_fine = brentq(lambda u: residual_at(u, _RTOL / 100), lowest, 0.0, xtol=1e-13, rtol=1e-13, maxiter=200)
         periodic = _agree(periodic, periodic_fine, periodic, "periodic start temperature")
         residual = abs(residual_at(periodic, _RTOL / 100))
         if residual > _PERIODIC_RESIDUAL:
-            raise ConvergenceError(f"periodic segment temperature: residual {residual:.3g} K > {_PERIODIC_RESIDUAL:g} K")
+            raise ConvergenceError(
+                f"periodic segment temperature: residual {residual:.3g} K > {_PERIODIC_RESIDUAL:g} K"
+            )
         step = 1e-4 * max(abs(periodic), 1e-3)
-        contraction = ((segment.period_map(periodic + step, _RTOL / 100)[0]
-                        - segment.period_map(periodic - step, _RTOL / 100)[0]) / (2 * step))
+        contraction = (
+            segment.period_map(periodic + step, _RTOL / 100)[0] - segment.period_map(periodic - step, _RTOL / 100)[0]
+        ) / (2 * step)
     _, (periodic_time, periodic_deviation) = segment.period_map(periodic, _RTOL / 100, dense=True)
     return SegmentTemperature(
         array=array,
@@ -290,6 +323,7 @@ def segment_temperature(array: SolarArray, shadow_intervals, period: float, *,
 # --------------------------------------------------------------------------------------------
 # Cross-member shadowing: the worst section and the thermal moment it could produce
 # --------------------------------------------------------------------------------------------
+
 
 def parallel_member_temperature_difference(array: SolarArray, shadow_factor: float | None = None) -> float:
     """T_0 - T_r,eq [K]: front/rear difference of a fully, permanently shadowed rear longeron (Eq. 26 at rest).
@@ -356,7 +390,9 @@ class ShadowedSegmentTemperature(Result):
     @property
     def parallel_member_moment(self) -> float:
         """Eq. (28) moment of the parallel-member difference :func:`parallel_member_temperature_difference` [N m]."""
-        return float(thermal_moment(self.array, parallel_member_temperature_difference(self.array, self.worst.shadow_factor)))
+        return float(
+            thermal_moment(self.array, parallel_member_temperature_difference(self.array, self.worst.shadow_factor))
+        )
 
     @property
     def moment_ratio(self) -> float:
@@ -401,7 +437,8 @@ class ShadowedSegmentTemperature(Result):
             "parallel_member_moment_n_m": self.parallel_member_moment,
             "moment_ratio": self.moment_ratio,
             "tip_deflection_bound_m": self.tip_deflection_bound(self.thermal_moment),
-            "parallel_member_tip_deflection_m": self.parallel_member_moment * self.array.truss.length**2
+            "parallel_member_tip_deflection_m": self.parallel_member_moment
+            * self.array.truss.length**2
             / (2.0 * self.array.truss.flexural_stiffness),
             "significance": self.significance,
             "can_drive_vibrations": self.can_drive_vibrations,
@@ -414,17 +451,23 @@ class ShadowedSegmentTemperature(Result):
     def to_table(self) -> Table:
         """First-period temperature drop along the shadowed sections."""
         length = self.history.length
-        return Table.of([("x_over_l", "", "section x/L"), ("drop_k", "K", "largest drop below T_0 in the first period")],
-                        [self.profile_x / length, self.profile_drop])
+        return Table.of(
+            [("x_over_l", "", "section x/L"), ("drop_k", "K", "largest drop below T_0 in the first period")],
+            [self.profile_x / length, self.profile_drop],
+        )
 
     def plot(self, ax: Any = None) -> Any:
         """Temperature of the worst section: first period from T_0 and the periodic cycle."""
         return cross_plots.plot_segment_temperature(self, ax=ax)
 
 
-def shadowed_segment_temperature(history: CrossShadowHistory, *, shadow_factor: float | None = None,
-                                 sections: int = 17,
-                                 significance: float = DEFAULT_SIGNIFICANCE) -> ShadowedSegmentTemperature:
+def shadowed_segment_temperature(
+    history: CrossShadowHistory,
+    *,
+    shadow_factor: float | None = None,
+    sections: int = 17,
+    significance: float = DEFAULT_SIGNIFICANCE,
+) -> ShadowedSegmentTemperature:
     """Eq. (24) along a cross-shadowed rear longeron, and whether its moment can matter (Eq. 28).
 
     Parameters
@@ -451,19 +494,25 @@ def shadowed_segment_temperature(history: CrossShadowHistory, *, shadow_factor: 
     array = history.array
     sections = validation.integer(sections, "sections", 2, 10000)
     significance = validation.checked(significance, "significance", "damping")
-    longest, worst_x = history.longest_section_shadow
+    _, worst_x = history.longest_section_shadow
     if worst_x is None:
         worst_x = array.truss.length
-    worst = segment_temperature(array, history.section_shadow_intervals(worst_x), history.period,
-                                shadow_factor=shadow_factor)
+    worst = segment_temperature(
+        array, history.section_shadow_intervals(worst_x), history.period, shadow_factor=shadow_factor
+    )
     innermost = history.innermost_shadowed_x
     if innermost is None:
         profile_x, profile_drop = np.array([]), np.array([])
     else:
         profile_x = np.linspace(innermost, array.truss.length, sections)
-        profile_drop = np.array([
-            segment_temperature(array, history.section_shadow_intervals(x), history.period,
-                                shadow_factor=shadow_factor).temperature_drop for x in profile_x
-        ])
-    return ShadowedSegmentTemperature(array, history, worst, float(worst_x), profile_x, profile_drop,
-                                      float(significance))
+        profile_drop = np.array(
+            [
+                segment_temperature(
+                    array, history.section_shadow_intervals(x), history.period, shadow_factor=shadow_factor
+                ).temperature_drop
+                for x in profile_x
+            ]
+        )
+    return ShadowedSegmentTemperature(
+        array, history, worst, float(worst_x), profile_x, profile_drop, float(significance)
+    )

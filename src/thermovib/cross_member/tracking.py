@@ -2,7 +2,7 @@
 
 A section of the canted truss is shadowed when its rotation theta brings the front and rear
 longerons into line with the sun, i.e. when theta lies in the band [gamma - epsilon,
-gamma + epsilon] (gamma = cant angle, epsilon = tolerance angle; Johnston & Thornton,
+gamma + epsilon] (gamma = cant angle, epsilon = tolerance angle; Thornton, Chini & Gulik (1995),
 "Shadowing Analysis"). With the steady-state response of
 :mod:`thermovib.structure.forced` every section moves as theta(x, t) = A(x) sin(Omega t + psi(x)),
 so the entry and exit times of each section follow in closed form from asin, and the shadowed
@@ -16,6 +16,7 @@ Sign convention: a positive rotation turns the longeron plane towards the sun li
 is at +gamma (for a negative cant angle, at -gamma). The other sign only shifts every shadow by
 half a period.
 """
+
 from __future__ import annotations
 
 import math
@@ -80,7 +81,7 @@ class CrossShadowHistory(Result):
 
     array: SolarArray = field(repr=False)
     response: TorsionalResponse = field(repr=False)
-    rotation: str
+    rotation: Rotation
     cant_angle: float
     tolerance_angle: float
     frame_count: int = DEFAULT_FRAMES
@@ -167,7 +168,7 @@ class CrossShadowHistory(Result):
     def section_shadow_durations(self, x) -> tuple[np.ndarray, np.ndarray]:
         """Longest single shadow and total shadow per period [s] of the sections at ``x`` [m]."""
         amplitude, _ = self.amplitude_and_phase(x)
-        low, high = self.band
+        _, high = self.band
         longest = self.shadow_duration(amplitude)
         total = np.where(np.asarray(amplitude) > high, 2.0 * longest, longest)
         return longest, total
@@ -183,8 +184,9 @@ class CrossShadowHistory(Result):
         difference = amplitude - level
         roots = []
         for index in np.nonzero(np.sign(difference[:-1]) * np.sign(difference[1:]) < 0)[0]:
-            roots.append(_root(lambda position: float(self.amplitude_and_phase(position)[0]) - level,
-                                   x[index], x[index + 1]))
+            roots.append(
+                _root(lambda position: float(self.amplitude_and_phase(position)[0]) - level, x[index], x[index + 1])
+            )
         return roots
 
     @property
@@ -240,7 +242,9 @@ class CrossShadowHistory(Result):
         return float(self.response.amplitude * np.sum(gains * basis.truss_wavenumbers))
 
     def _level_crossings(self, t: float, level: float, x: np.ndarray, values: np.ndarray, bound: float) -> list[float]:
-        function = lambda position: float(self._signed_rotation(position, t)) - level
+        def function(position: float) -> float:
+            return float(self._signed_rotation(position, t)) - level
+
         roots: list[float] = []
         stack = [(x[i], x[i + 1], values[i] - level, values[i + 1] - level, 0) for i in range(len(x) - 1)]
         while stack:
@@ -272,8 +276,14 @@ class CrossShadowHistory(Result):
         values = np.imag(self._grid_phasor * np.exp(1j * self.response.frequency_rad_s * t))
         low, high = self.band
         bound = self._slope_bound
-        points = sorted({0.0, self.length, *self._level_crossings(t, low, x, values, bound),
-                         *self._level_crossings(t, high, x, values, bound)})
+        points = sorted(
+            {
+                0.0,
+                self.length,
+                *self._level_crossings(t, low, x, values, bound),
+                *self._level_crossings(t, high, x, values, bound),
+            }
+        )
         intervals: list[list[float]] = []
         for left, right in zip(points[:-1], points[1:]):
             if right <= left:
@@ -302,8 +312,12 @@ class CrossShadowHistory(Result):
         if lengths[best] <= 0:
             return 0.0, float(times[best])
         step = times[1] - times[0]
-        found = minimize_scalar(lambda t: -self.shadowed_length(t), bounds=(times[best] - step, times[best] + step),
-                                method="bounded", options={"xatol": 1e-9 * self.period})
+        found = minimize_scalar(
+            lambda t: -self.shadowed_length(t),
+            bounds=(times[best] - step, times[best] + step),
+            method="bounded",
+            options={"xatol": 1e-9 * self.period},
+        )
         if -found.fun >= lengths[best]:
             return float(-found.fun), float(found.x % self.period)
         return float(lengths[best]), float(times[best])
@@ -402,8 +416,12 @@ class CrossShadowHistory(Result):
             **self.frame_summary(frames),
             "sections": [dict(zip(table.names, row)) for row in table.rows()],
             "frames": [
-                {"index": frame["index"], "time_s": frame["time"], "time_over_period": frame["time"] / self.period,
-                 "intervals_x_over_l": [[a / self.length, b / self.length] for a, b in frame["intervals"]]}
+                {
+                    "index": frame["index"],
+                    "time_s": frame["time"],
+                    "time_over_period": frame["time"] / self.period,
+                    "intervals_x_over_l": [[a / self.length, b / self.length] for a, b in frame["intervals"]],
+                }
                 for frame in frames
             ],
         }
@@ -413,11 +431,16 @@ class CrossShadowHistory(Result):
         x = np.linspace(0.0, self.length, points)
         amplitude, phase = self.amplitude_and_phase(x)
         longest, total = self.section_shadow_durations(x)
-        return Table.of([("x_over_l", "", "position x/L"), ("amplitude_deg", "deg", "rotation amplitude A(x)"),
-                         ("phase_deg", "deg", "rotation phase psi(x)"),
-                         ("longest_shadow_s", "s", "longest single shadow of the section"),
-                         ("shadow_per_period_s", "s", "total shadow of the section per period")],
-                        [x / self.length, np.degrees(amplitude), np.degrees(phase), longest, total])
+        return Table.of(
+            [
+                ("x_over_l", "", "position x/L"),
+                ("amplitude_deg", "deg", "rotation amplitude A(x)"),
+                ("phase_deg", "deg", "rotation phase psi(x)"),
+                ("longest_shadow_s", "s", "longest single shadow of the section"),
+                ("shadow_per_period_s", "s", "total shadow of the section per period"),
+            ],
+            [x / self.length, np.degrees(amplitude), np.degrees(phase), longest, total],
+        )
 
     def shadow_table(self, points: int = 201) -> Table:
         """Every shadow interval of sections along the truss, in fractions of the period (Fig. 11)."""
@@ -426,9 +449,14 @@ class CrossShadowHistory(Result):
             for start, stop in self.section_shadow_intervals(fraction * self.length):
                 rows.append((fraction, start / self.period, stop / self.period))
         columns = list(zip(*rows)) if rows else [(), (), ()]
-        return Table.of([("x_over_l", "", "section x/L"), ("shadow_start_over_period", "", "shadow start t/T_q"),
-                         ("shadow_end_over_period", "", "shadow end t/T_q (may exceed 1: wraps)")],
-                        [list(column) for column in columns])
+        return Table.of(
+            [
+                ("x_over_l", "", "section x/L"),
+                ("shadow_start_over_period", "", "shadow start t/T_q"),
+                ("shadow_end_over_period", "", "shadow end t/T_q (may exceed 1: wraps)"),
+            ],
+            [list(column) for column in columns],
+        )
 
     def plot(self, ax: Any = None) -> Any:
         """Fig. 11: the shadowed region in the (t / T_q, x / L) plane."""
@@ -441,14 +469,23 @@ def check_tolerance_angle(tolerance_angle: float, cant_angle: float) -> float:
     if not 0 < tolerance_angle < abs(cant_angle):
         raise InputError(
             f"tolerance_angle = {math.degrees(tolerance_angle):.6g} deg: must be > 0 and < the cant angle "
-            f"{math.degrees(abs(cant_angle)):.6g} deg", field="tolerance_angle", value=tolerance_angle,
-            allowed=f"must be > 0 and < the cant angle {math.degrees(abs(cant_angle)):.6g} deg")
+            f"{math.degrees(abs(cant_angle)):.6g} deg",
+            field="tolerance_angle",
+            value=tolerance_angle,
+            allowed=f"must be > 0 and < the cant angle {math.degrees(abs(cant_angle)):.6g} deg",
+        )
     return float(tolerance_angle)
 
 
-def shadow_tracking(array: SolarArray, response: TorsionalResponse, *, cant_angle: float,
-                    tolerance_angle: float = DEFAULT_TOLERANCE_ANGLE, rotation: Rotation = "total",
-                    frames: int = DEFAULT_FRAMES) -> CrossShadowHistory:
+def shadow_tracking(
+    array: SolarArray,
+    response: TorsionalResponse,
+    *,
+    cant_angle: float,
+    tolerance_angle: float = DEFAULT_TOLERANCE_ANGLE,
+    rotation: Rotation = "total",
+    frames: int = DEFAULT_FRAMES,
+) -> CrossShadowHistory:
     """Track the shadows of a given torsional response (see :func:`cross_member_shadow_history`)."""
     check_rotation(rotation)
     tolerance_angle = check_tolerance_angle(tolerance_angle, cant_angle)
@@ -456,12 +493,17 @@ def shadow_tracking(array: SolarArray, response: TorsionalResponse, *, cant_angl
     return CrossShadowHistory(array, response, rotation, float(cant_angle), tolerance_angle, frames)
 
 
-def cross_member_shadow_history(array: SolarArray, *, amplitude: float = DEFAULT_AMPLITUDE,
-                                frequency_ratio: float = DEFAULT_FREQUENCY_RATIO,
-                                damping_ratio: float = DEFAULT_DAMPING_RATIO,
-                                tolerance_angle: float = DEFAULT_TOLERANCE_ANGLE,
-                                rotation: Rotation = "total", frames: int = DEFAULT_FRAMES,
-                                series_tolerance: float = 1e-6) -> CrossShadowHistory:
+def cross_member_shadow_history(
+    array: SolarArray,
+    *,
+    amplitude: float = DEFAULT_AMPLITUDE,
+    frequency_ratio: float = DEFAULT_FREQUENCY_RATIO,
+    damping_ratio: float = DEFAULT_DAMPING_RATIO,
+    tolerance_angle: float = DEFAULT_TOLERANCE_ANGLE,
+    rotation: Rotation = "total",
+    frames: int = DEFAULT_FRAMES,
+    series_tolerance: float = 1e-6,
+) -> CrossShadowHistory:
     """Cross-member shadowing during a forced torsional oscillation (Eqs. 21-23, Fig. 11).
 
     Parameters
@@ -504,8 +546,13 @@ def cross_member_shadow_history(array: SolarArray, *, amplitude: float = DEFAULT
     check_tolerance_angle(tolerance_angle, gamma)
     frequency_ratio = validation.checked(frequency_ratio, "frequency_ratio", "positive")
     validation.checked(amplitude, "amplitude", "positive", "rad")
-    response = torsional_response(array, amplitude=amplitude,
-                                  frequency_hz=frequency_ratio * first_torsional_frequency_hz(array),
-                                  damping_ratio=damping_ratio, tolerance=series_tolerance)
-    return shadow_tracking(array, response, cant_angle=gamma, tolerance_angle=tolerance_angle, rotation=rotation,
-                           frames=frames)
+    response = torsional_response(
+        array,
+        amplitude=amplitude,
+        frequency_hz=frequency_ratio * first_torsional_frequency_hz(array),
+        damping_ratio=damping_ratio,
+        tolerance=series_tolerance,
+    )
+    return shadow_tracking(
+        array, response, cant_angle=gamma, tolerance_angle=tolerance_angle, rotation=rotation, frames=frames
+    )

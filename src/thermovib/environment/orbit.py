@@ -22,6 +22,7 @@ Model (stated so it can be defended and replaced):
 Then rho c d dT/dt = alpha SHAD q_s [day] + eps F q_IR + alpha F A q_s max(cos u cos beta, 0)
 - 4 sigma eps T^4, integrated over orbits until it is periodic.
 """
+
 from __future__ import annotations
 
 import math
@@ -33,7 +34,7 @@ from scipy.integrate import solve_ivp
 
 from thermovib import validation
 from thermovib.config import STEFAN_BOLTZMANN, SolarArray
-from thermovib.errors import ConvergenceError, InputError
+from thermovib.errors import ConvergenceError
 from thermovib.parallel_member.thermal import heat_capacity
 from thermovib.plotting import environment as environment_plots
 from thermovib.results import Result, Table
@@ -70,8 +71,12 @@ class CircularOrbit:
     albedo: float
 
     def __post_init__(self) -> None:
-        for name, rule, unit in (("altitude", "positive", "m"), ("beta_angle", "angle", "rad"),
-                                 ("earth_infrared_flux", "nonnegative", "W/m^2"), ("albedo", "shadow_factor", "")):
+        for name, rule, unit in (
+            ("altitude", "positive", "m"),
+            ("beta_angle", "angle", "rad"),
+            ("earth_infrared_flux", "nonnegative", "W/m^2"),
+            ("albedo", "shadow_factor", ""),
+        ):
             object.__setattr__(self, name, validation.checked(getattr(self, name), f"orbit.{name}", rule, unit))
 
     @property
@@ -94,7 +99,9 @@ class CircularOrbit:
         """Fraction of the orbit in the Earth's (cylindrical) shadow [-]."""
         if abs(self.beta_angle) >= math.asin(EARTH_RADIUS / self.radius):
             return 0.0
-        ratio = math.sqrt(self.altitude**2 + 2.0 * EARTH_RADIUS * self.altitude) / (self.radius * math.cos(self.beta_angle))
+        ratio = math.sqrt(self.altitude**2 + 2.0 * EARTH_RADIUS * self.altitude) / (
+            self.radius * math.cos(self.beta_angle)
+        )
         return math.acos(min(ratio, 1.0)) / math.pi
 
 
@@ -159,20 +166,37 @@ class OrbitTemperature(Result):
         }
 
     def details(self) -> dict[str, Any]:
-        return {"history": [{"time_s": float(t), "temperature_k": float(T), "sunlit": bool(s)}
-                            for t, T, s in zip(self.time[::10], self.temperature[::10], self.sunlit[::10])]}
+        return {
+            "history": [
+                {"time_s": float(t), "temperature_k": float(T), "sunlit": bool(s)}
+                for t, T, s in zip(self.time[::10], self.temperature[::10], self.sunlit[::10])
+            ]
+        }
 
     def to_table(self) -> Table:
-        return Table.of([("time_s", "s", "time from orbit noon"), ("temperature_k", "K", "longeron temperature"),
-                         ("sunlit", "", "in daylight")], [self.time, self.temperature, self.sunlit])
+        return Table.of(
+            [
+                ("time_s", "s", "time from orbit noon"),
+                ("temperature_k", "K", "longeron temperature"),
+                ("sunlit", "", "in daylight"),
+            ],
+            [self.time, self.temperature, self.sunlit],
+        )
 
     def plot(self, ax: Any = None) -> Any:
         """Temperature over one orbit, eclipse shaded."""
         return environment_plots.plot_orbit_temperature(self, ax=ax)
 
 
-def orbit_temperature(array: SolarArray, orbit: CircularOrbit | None = None, *, shadow_factor: float = 1.0,
-                      tolerance: float = 1e-6, max_orbits: int = 200, points: int = 2001) -> OrbitTemperature:
+def orbit_temperature(
+    array: SolarArray,
+    orbit: CircularOrbit | None = None,
+    *,
+    shadow_factor: float = 1.0,
+    tolerance: float = 1e-6,
+    max_orbits: int = 200,
+    points: int = 2001,
+) -> OrbitTemperature:
     """Periodic temperature of a longeron over a circular orbit.
 
     Parameters
@@ -218,21 +242,24 @@ def orbit_temperature(array: SolarArray, orbit: CircularOrbit | None = None, *, 
     entry, exit_ = (math.pi - half_eclipse) / (2 * math.pi) * period, (math.pi + half_eclipse) / (2 * math.pi) * period
     breaks = [0.0, entry, exit_, period] if half_eclipse > 0 else [0.0, period]
     temperature = ((longeron.absorptivity * shadow_factor * sun.flux + earth) / radiation) ** 0.25
-    for orbits in range(1, max_orbits + 1):
+    orbits = 0
+    while orbits < max_orbits:
+        orbits += 1
         start = temperature
-        times, values = [], []
+        times = []
         for low, high in zip(breaks[:-1], breaks[1:]):
             if high <= low:
                 continue
-            solution = solve_ivp(rate, (low, high), [temperature], method="LSODA", rtol=1e-10, atol=1e-8,
-                                 dense_output=True)
+            solution = solve_ivp(
+                rate, (low, high), [temperature], method="LSODA", rtol=1e-10, atol=1e-8, dense_output=True
+            )
             if not solution.success:
                 raise ConvergenceError(f"orbit temperature integration failed: {solution.message}")
             times.append((low, high, solution.sol))
             temperature = float(solution.y[0, -1])
         if abs(temperature - start) < tolerance:
             break
-    else:
+    if abs(temperature - start) >= tolerance:
         raise ConvergenceError(f"orbit temperature not periodic within {tolerance} K after {max_orbits} orbits")
     grid = np.linspace(0.0, period, points)
     history = np.empty_like(grid)
@@ -242,9 +269,16 @@ def orbit_temperature(array: SolarArray, orbit: CircularOrbit | None = None, *, 
     lit = sunlit(2.0 * math.pi * grid / period)
     end_of_eclipse = float(times[1][2](exit_)[0]) if half_eclipse > 0 else float("nan")
     return OrbitTemperature(
-        array=array, time=grid, temperature=history, sunlit=lit, end_of_eclipse_temperature=end_of_eclipse,
+        array=array,
+        time=grid,
+        temperature=history,
+        sunlit=lit,
+        end_of_eclipse_temperature=end_of_eclipse,
         maximum_temperature=float(history.max()),
         minimum_temperature=float(np.nanmin([history.min(), end_of_eclipse])),
-        eclipse_fraction=orbit.eclipse_fraction, period=period, shadow_factor=shadow_factor,
-        orbits_to_periodic=orbits, orbit=orbit,
+        eclipse_fraction=orbit.eclipse_fraction,
+        period=period,
+        shadow_factor=shadow_factor,
+        orbits_to_periodic=orbits,
+        orbit=orbit,
     )

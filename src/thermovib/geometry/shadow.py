@@ -70,8 +70,7 @@ def local_shadow_factor(position_ratio, spacing_ratio, cant_angle, half_angle, p
 def _breakpoints(spacing_ratio, cant_angle, half_angle, projection_ratio):
     """Positions y_p/d where an edge of the projection meets the rim of the disk (SHAD kinks)."""
     # b/R_s = c  <=>  atan(y_p/D) = gamma - alpha (1 - c); edges meet the rim at c = 0 or 2.
-    levels = np.stack([0.0 * projection_ratio, 0.0 * projection_ratio + 2.0,
-                       projection_ratio, 2.0 + projection_ratio])
+    levels = np.stack([0.0 * projection_ratio, 0.0 * projection_ratio + 2.0, projection_ratio, 2.0 + projection_ratio])
     angle = cant_angle - half_angle * (1.0 - levels)
     angle = np.clip(angle, -0.5 * math.pi + 1e-12, 0.5 * math.pi - 1e-12)
     return np.clip(spacing_ratio * np.tan(angle), 0.0, 1.0)
@@ -91,10 +90,18 @@ def width_average(spacing_ratio, cant_angle, half_angle, projection_ratio) -> np
     1e-14 (verified against adaptive quadrature in the tests).
     """
     spacing_ratio, cant_angle, half_angle, projection_ratio = np.broadcast_arrays(
-        *(np.asarray(value, dtype=float) for value in (spacing_ratio, cant_angle, half_angle, projection_ratio)))
-    cuts = np.sort(np.concatenate([np.zeros((1,) + spacing_ratio.shape),
-                                   _breakpoints(spacing_ratio, cant_angle, half_angle, projection_ratio),
-                                   np.ones((1,) + spacing_ratio.shape)]), axis=0)
+        *(np.asarray(value, dtype=float) for value in (spacing_ratio, cant_angle, half_angle, projection_ratio))
+    )
+    cuts = np.sort(
+        np.concatenate(
+            [
+                np.zeros((1,) + spacing_ratio.shape),
+                _breakpoints(spacing_ratio, cant_angle, half_angle, projection_ratio),
+                np.ones((1,) + spacing_ratio.shape),
+            ]
+        ),
+        axis=0,
+    )
     unit = 0.5 * (_GAUSS_NODES + 1.0)
     mapped = unit * unit * (3.0 - 2.0 * unit)
     jacobian = 6.0 * unit * (1.0 - unit) * 0.5 * _GAUSS_WEIGHTS
@@ -102,8 +109,13 @@ def width_average(spacing_ratio, cant_angle, half_angle, projection_ratio) -> np
     for start, stop in zip(cuts[:-1], cuts[1:]):
         span = stop - start
         positions = start[..., None] + span[..., None] * mapped
-        values = local_shadow_factor(positions, spacing_ratio[..., None], cant_angle[..., None],
-                                     half_angle[..., None], projection_ratio[..., None])
+        values = local_shadow_factor(
+            positions,
+            spacing_ratio[..., None],
+            cant_angle[..., None],
+            half_angle[..., None],
+            projection_ratio[..., None],
+        )
         total += span * np.sum(values * jacobian, axis=-1)
     return total
 
@@ -147,8 +159,13 @@ def shadow_factor(position_ratio, spacing_ratio, cant_angle=0.0, *, sun: Sun) ->
     """
     spacing_ratio = _check_spacing(spacing_ratio)
     half_angle, projection = _sun_terms(sun.radius, sun.distance, spacing_ratio)
-    return local_shadow_factor(np.asarray(position_ratio, dtype=float), spacing_ratio,
-                               np.asarray(cant_angle, dtype=float), half_angle, projection)
+    return local_shadow_factor(
+        np.asarray(position_ratio, dtype=float),
+        spacing_ratio,
+        np.asarray(cant_angle, dtype=float),
+        half_angle,
+        projection,
+    )
 
 
 def width_averaged_shadow_factor(spacing_ratio, cant_angle=0.0, *, sun: Sun) -> np.ndarray:
@@ -236,17 +253,28 @@ class ShadowProfile(Result):
     cant_angle: float
 
     def summary(self) -> dict[str, Any]:
-        return {"width_averaged_shad": float(self.width_averaged), "spacing_ratio": float(self.spacing_ratio),
-                "cant_angle_deg": math.degrees(self.cant_angle)}
+        return {
+            "width_averaged_shad": float(self.width_averaged),
+            "spacing_ratio": float(self.spacing_ratio),
+            "cant_angle_deg": math.degrees(self.cant_angle),
+        }
 
     def details(self) -> dict[str, Any]:
-        return {"profile": [{"y_over_d": float(y), "shad": float(value)}
-                            for y, value in zip(self.position_ratio, self.shadow_factor)]}
+        return {
+            "profile": [
+                {"y_over_d": float(y), "shad": float(value)}
+                for y, value in zip(self.position_ratio, self.shadow_factor)
+            ]
+        }
 
     def to_table(self) -> Table:
-        return Table.of([("y_over_d", "", "position across the shadowed member y_p/d"),
-                         ("shad", "", "SHAD at that position (Eq. 4)")],
-                        [self.position_ratio, self.shadow_factor])
+        return Table.of(
+            [
+                ("y_over_d", "", "position across the shadowed member y_p/d"),
+                ("shad", "", "SHAD at that position (Eq. 4)"),
+            ],
+            [self.position_ratio, self.shadow_factor],
+        )
 
     def plot(self, ax: Any = None) -> Any:
         """SHAD against y_p / d (Fig. 3)."""
@@ -285,8 +313,9 @@ def shadow_profile(array: SolarArray, *, cant_angle: float = 0.0, points: int = 
     )
 
 
-def shadow_family(array: SolarArray, spacing_ratios, *, cant_angle: float = 0.0,
-                  points: int = 101) -> list[ShadowProfile]:
+def shadow_family(
+    array: SolarArray, spacing_ratios, *, cant_angle: float = 0.0, points: int = 101
+) -> list[ShadowProfile]:
     """Fig. 3: SHAD profiles for several D / d with the array's longeron width and sun."""
     profiles = []
     for ratio in np.atleast_1d(np.asarray(spacing_ratios, dtype=float)):

@@ -19,6 +19,7 @@ bound) and closed forms for the blanket's sines, or from quadrature of user-supp
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -92,6 +93,7 @@ class ShapeIntegrals:
     blanket_slope_squared, blanket_value_squared : int N_sb'^2 [1/m], int N_sb^2 [m].
     tip_value : N_b(L) [-].  tip_slope : N_b'(L) [1/m].
     slope_curvature : int N_b' N_b'' [1/m^2] (Eq. 36b).  curvature : int N_b'' [1/m] (Eq. 33).
+    load_slope_squared : P int N_b'^2 [N/m] where it is known without dividing by P (else None).
     """
 
     curvature_squared: Any
@@ -103,6 +105,7 @@ class ShapeIntegrals:
     tip_slope: Any
     slope_curvature: Any
     curvature: Any
+    load_slope_squared: Any = None
 
 
 def eq31(p: FlexuralParameters, blanket_mass: Any, integrals: ShapeIntegrals) -> tuple[tuple, tuple]:
@@ -111,35 +114,76 @@ def eq31(p: FlexuralParameters, blanket_mass: Any, integrals: ShapeIntegrals) ->
     K = EI int N_b''^2 - P int N_b'^2 + P int N_sb'^2 (as printed, with P),
     M = m_x int N_b^2 + 2 b sigma_sb int N_sb^2 + M_s N_b(L)^2; ``blanket_mass`` is b sigma_sb.
     """
-    stiffness_terms = (p.stiffness * integrals.curvature_squared, -p.load * integrals.slope_squared,
-                       p.load * integrals.blanket_slope_squared)
-    mass_terms = (p.mass * integrals.value_squared, 2.0 * blanket_mass * integrals.blanket_value_squared,
-                  p.tip_mass * integrals.tip_value**2)
+    load_term = (
+        p.load * integrals.slope_squared if integrals.load_slope_squared is None else integrals.load_slope_squared
+    )
+    stiffness_terms = (
+        p.stiffness * integrals.curvature_squared,
+        -load_term,
+        p.load * integrals.blanket_slope_squared,
+    )
+    mass_terms = (
+        p.mass * integrals.value_squared,
+        2.0 * blanket_mass * integrals.blanket_value_squared,
+        p.tip_mass * integrals.tip_value**2,
+    )
     return stiffness_terms, mass_terms
 
 
+@functools.lru_cache(maxsize=16)
+def _unit_rule(order: int) -> tuple[np.ndarray, np.ndarray]:
+    return gauss_legendre(1.0, order)
+
+
 def _mode_integrals(p: FlexuralParameters, omega: np.ndarray, order: int) -> ShapeIntegrals:
-    """Integrals of the first-mode shapes N_b = phi / phi(L), N_sb = psi (Eq. 15) of every design."""
-    x, w = gauss_legendre(p.length, order)
-    column = p.column()
-    shape, slope, curvature, _ = flexural_shape(column, omega[:, None], x)
-    tip_shape, tip_slope, _, _ = flexural_shape(p, omega)
-    shape, slope, curvature = shape / tip_shape[:, None], slope / tip_shape[:, None], curvature / tip_shape[:, None]
-    normalised_slope = tip_slope / tip_shape
+    """Integrals of the first-mode shapes N_b = phi / phi(L), N_sb = psi (Eq. 15) of every design.
+
+    Only C = int N_b^2 is a quadrature (nodes along the first axis, designs along the second, so
+    numpy's inner loops run over the designs). A = int N_b''^2 and B = int N_b'^2 follow from
+    N_b solving Eq. (5) with N_b(0) = N_b'(0) = 0 and a moment-free tip: integrating by parts
+    phi (EI phi'''' + P phi'' - m omega^2 phi) = 0 and x phi' (...) = 0 over [0, L] gives, with the
+    tip values phi(L) = 1, s = phi'(L), t = phi'''(L),
+
+        EI A - P B = m omega^2 C - (EI t + P s),
+        P B = -2 m omega^2 C - EI L s t + (3/2)(EI t + P s) - P L s^2 / 2 + m omega^2 L / 2;
+
+    int N_b' N_b'' = s^2 / 2 and int N_b'' = s exactly. The blanket's sines integrate in closed form.
+    """
+    unit, unit_weights = _unit_rule(order)
+    x = unit[:, None] * p.length
+    w = unit_weights[:, None] * p.length
+    (shape,) = flexural_shape(p, omega, x, orders=1)
+    tip_shape, tip_slope, _, tip_third = flexural_shape(p, omega)
+    scale = 1.0 / tip_shape
+    value_squared = np.sum(shape * shape * w, axis=0) * scale * scale  # C
+    slope, third = tip_slope * scale, tip_third * scale
+    inertia = p.mass * omega * omega * value_squared  # m omega^2 C
+    shear = p.stiffness * third + p.load * slope  # EI t + P s
+    load_slope = (
+        -2.0 * inertia
+        - p.stiffness * p.length * slope * third
+        + 1.5 * shear
+        - 0.5 * p.load * p.length * slope * slope
+        + 0.5 * p.mass * omega * omega * p.length
+    )  # P B
+    bending = load_slope + inertia - shear  # EI A
+    with np.errstate(divide="ignore", invalid="ignore"):
+        slope_squared = load_slope / p.load
     # psi = c sin(kx) (Eq. 15b with phi(L) = 1) integrates in closed form.
     amplitude = flexural_blanket_amplitude(p, omega, 1.0)
     wavenumber = p.slowness * omega
     sine_square, cosine_square = sine_squared_means(wavenumber * p.length)
     return ShapeIntegrals(
-        curvature_squared=np.sum(curvature**2 * w, axis=1),
-        slope_squared=np.sum(slope**2 * w, axis=1),
-        value_squared=np.sum(shape**2 * w, axis=1),
+        curvature_squared=bending / p.stiffness,
+        slope_squared=slope_squared,
+        value_squared=value_squared,
         blanket_slope_squared=amplitude**2 * wavenumber**2 * p.length * cosine_square,
         blanket_value_squared=amplitude**2 * p.length * sine_square,
         tip_value=np.ones_like(omega),
-        tip_slope=normalised_slope,
-        slope_curvature=np.sum(slope * curvature * w, axis=1),
-        curvature=np.sum(curvature * w, axis=1),
+        tip_slope=slope,
+        slope_curvature=0.5 * slope * slope,
+        curvature=slope,
+        load_slope_squared=load_slope,
     )
 
 
@@ -205,12 +249,12 @@ def reductions(batch: DesignBatch, first_flexural_omega=None, *, nodes: int | No
         order = quadrature_order(np.maximum(delta, np.sqrt(epsilon2)) * p.length)
     else:
         order = np.full(batch.size, validation.integer(nodes, "quadrature_order", 4))
-    names = [spec for spec in ShapeIntegrals.__dataclass_fields__]
+    names = list(ShapeIntegrals.__dataclass_fields__)
     columns = {name: np.empty(batch.size) for name in names}
     for count in np.unique(order):
         group = np.flatnonzero(order == count)
         for start in range(0, group.size, _BLOCK):
-            where = group[start:start + _BLOCK]
+            where = group[start : start + _BLOCK]
             sub = p if where.size == batch.size else p.take(where)
             block = _mode_integrals(sub, omega[where], int(count))
             for name in names:
@@ -226,6 +270,7 @@ def reductions(batch: DesignBatch, first_flexural_omega=None, *, nodes: int | No
 # --------------------------------------------------------------------------------------------
 # One array
 # --------------------------------------------------------------------------------------------
+
 
 @dataclass(frozen=True)
 class SdofReduction(Result):
@@ -266,8 +311,8 @@ class SdofReduction(Result):
     curvature_integral: float
     tip_slope: float
     tip_value: float
-    stiffness_terms: tuple[float, float, float]
-    mass_terms: tuple[float, float, float]
+    stiffness_terms: tuple[float, ...]
+    mass_terms: tuple[float, ...]
     shape_name: str
     quadrature_order: int
 
@@ -310,18 +355,27 @@ class SdofReduction(Result):
         }
 
     def to_table(self) -> Table:
-        names = ["EI int N_b''^2", "-P int N_b'^2", "P int N_sb'^2", "m_x int N_b^2", "2 b sigma_sb int N_sb^2",
-                 "M_s N_b(L)^2"]
-        return Table.of([("term", "", "term of Eq. (31b) or (31c)"), ("value", "", "N/m for K, kg for M")],
-                        [names, [*self.stiffness_terms, *self.mass_terms]])
+        names = [
+            "EI int N_b''^2",
+            "-P int N_b'^2",
+            "P int N_sb'^2",
+            "m_x int N_b^2",
+            "2 b sigma_sb int N_sb^2",
+            "M_s N_b(L)^2",
+        ]
+        return Table.of(
+            [("term", "", "term of Eq. (31b) or (31c)"), ("value", "", "N/m for K, kg for M")],
+            [names, [*self.stiffness_terms, *self.mass_terms]],
+        )
 
 
 def _evaluate(function: ShapeFunction, x, derivative: int, name: str) -> np.ndarray:
     try:
         values = np.asarray(function(x, derivative), dtype=float)
     except (TypeError, ValueError) as error:
-        raise InputError(f"shape {name}: must be callable as f(x, derivative) returning numbers ({error})",
-                         field="shape") from None
+        raise InputError(
+            f"shape {name}: must be callable as f(x, derivative) returning numbers ({error})", field="shape"
+        ) from None
     values = np.broadcast_to(values, np.shape(x))
     if not np.all(np.isfinite(values)):
         raise InputError(f"shape {name} (derivative {derivative}): must be finite on [0, L]", field="shape")
@@ -342,12 +396,14 @@ def _check_admissible(truss_shape: ShapeFunction, blanket_shape: ShapeFunction, 
     )
     for label, value, scale in conditions:
         if abs(value) > _ADMISSIBILITY_TOLERANCE * scale:
-            raise InputError(f"shape {label} = {value:.3g}: must be 0 (admissibility conditions of Eq. 30)",
-                             field="shape")
+            raise InputError(
+                f"shape {label} = {value:.3g}: must be 0 (admissibility conditions of Eq. 30)", field="shape"
+            )
 
 
-def _user_integrals(truss_shape: ShapeFunction, blanket_shape: ShapeFunction, length: float,
-                    order: int) -> ShapeIntegrals:
+def _user_integrals(
+    truss_shape: ShapeFunction, blanket_shape: ShapeFunction, length: float, order: int
+) -> ShapeIntegrals:
     nodes, weights = gauss_legendre(length, order)
 
     def integral(values: np.ndarray) -> np.ndarray:
@@ -356,12 +412,16 @@ def _user_integrals(truss_shape: ShapeFunction, blanket_shape: ShapeFunction, le
     deflection, slope, curvature = (_evaluate(truss_shape, nodes, k, "N_b") for k in range(3))
     blanket_deflection, blanket_slope = (_evaluate(blanket_shape, nodes, k, "N_sb") for k in range(2))
     return ShapeIntegrals(
-        curvature_squared=integral(curvature**2), slope_squared=integral(slope**2),
-        value_squared=integral(deflection**2), blanket_slope_squared=integral(blanket_slope**2),
+        curvature_squared=integral(curvature**2),
+        slope_squared=integral(slope**2),
+        value_squared=integral(deflection**2),
+        blanket_slope_squared=integral(blanket_slope**2),
         blanket_value_squared=integral(blanket_deflection**2),
         tip_value=np.array([float(_evaluate(truss_shape, np.float64(length), 0, "N_b"))]),
         tip_slope=np.array([float(_evaluate(truss_shape, np.float64(length), 1, "N_b"))]),
-        slope_curvature=integral(slope * curvature), curvature=integral(curvature))
+        slope_curvature=integral(slope * curvature),
+        curvature=integral(curvature),
+    )
 
 
 def _shape_pair(shape: Any) -> tuple[ShapeFunction, ShapeFunction]:
@@ -370,8 +430,11 @@ def _shape_pair(shape: Any) -> tuple[ShapeFunction, ShapeFunction]:
     try:
         truss_shape, blanket_shape = shape
     except (TypeError, ValueError):
-        raise InputError("shape: must be None, a mode object with truss_shape/blanket_shape, or a pair "
-                         "(N_b, N_sb) of callables f(x, derivative)", field="shape") from None
+        raise InputError(
+            "shape: must be None, a mode object with truss_shape/blanket_shape, or a pair "
+            "(N_b, N_sb) of callables f(x, derivative)",
+            field="shape",
+        ) from None
     if not (callable(truss_shape) and callable(blanket_shape)):
         raise InputError("shape: both N_b and N_sb must be callables f(x, derivative)", field="shape")
     return truss_shape, blanket_shape
@@ -439,8 +502,16 @@ def sdof_reduction(array: SolarArray, shape: Any = None, *, quadrature_order: in
     if not stiffness > 0:
         raise InputError(f"shape: gives K = {stiffness:.6g} N/m of Eq. (31b): must be > 0", field="shape")
     return SdofReduction(
-        array=array, stiffness=stiffness, mass=mass, first_flexural_omega_rad_s=first.omega_rad_s,
-        slope_curvature_integral=float(integrals.slope_curvature[0]), curvature_integral=float(integrals.curvature[0]),
-        tip_slope=float(integrals.tip_slope[0]), tip_value=float(integrals.tip_value[0]),
-        stiffness_terms=stiffness_values, mass_terms=mass_values,  # type: ignore[arg-type]
-        shape_name=name, quadrature_order=order)
+        array=array,
+        stiffness=stiffness,
+        mass=mass,
+        first_flexural_omega_rad_s=first.omega_rad_s,
+        slope_curvature_integral=float(integrals.slope_curvature[0]),
+        curvature_integral=float(integrals.curvature[0]),
+        tip_slope=float(integrals.tip_slope[0]),
+        tip_value=float(integrals.tip_value[0]),
+        stiffness_terms=stiffness_values,
+        mass_terms=mass_values,
+        shape_name=name,
+        quadrature_order=order,
+    )

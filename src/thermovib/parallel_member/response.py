@@ -26,6 +26,7 @@ model U_qs = -(b_0 / omega_0^2) t phi_1(-c_0 t / omega_0^2), phi_1(z) = (e^z - 1
 *vibratory* part is U - U_qs. Its growth or decay rate is fitted from the envelope of its
 extrema (:func:`envelope_rate`) and compared with Re of the oscillatory roots of Eq. (34).
 """
+
 from __future__ import annotations
 
 import math
@@ -33,7 +34,6 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
-
 from scipy.integrate import solve_ivp
 from scipy.linalg import expm
 
@@ -223,12 +223,22 @@ class ThermalResponse(Result):
 
     def to_table(self) -> Table:
         """The time history (one row per sample, SI units)."""
-        return Table.of([("time_s", "s", "time after sunrise"), ("tip_displacement_m", "m", "U(t)"),
-                         ("quasi_static_m", "m", "quasi-static part U_qs(t)"),
-                         ("vibratory_m", "m", "vibratory part U - U_qs"),
-                         ("temperature_difference_k", "K", "curvature-weighted front-rear temperature difference")],
-                        [self.time.tolist(), self.tip_displacement.tolist(), self.quasi_static.tolist(),
-                         self.vibratory.tolist(), self.temperature_difference.tolist()])
+        return Table.of(
+            [
+                ("time_s", "s", "time after sunrise"),
+                ("tip_displacement_m", "m", "U(t)"),
+                ("quasi_static_m", "m", "quasi-static part U_qs(t)"),
+                ("vibratory_m", "m", "vibratory part U - U_qs"),
+                ("temperature_difference_k", "K", "curvature-weighted front-rear temperature difference"),
+            ],
+            [
+                self.time.tolist(),
+                self.tip_displacement.tolist(),
+                self.quasi_static.tolist(),
+                self.vibratory.tolist(),
+                self.temperature_difference.tolist(),
+            ],
+        )
 
     def to_csv(self) -> str:
         """The time history as CSV text (one header line, SI units)."""
@@ -239,11 +249,21 @@ class ThermalResponse(Result):
         return flutter_plots.plot_response(self, axes=ax)
 
 
-def thermal_response(array: SolarArray, *, solar_angle: float, damping_ratio: float, duration: float,
-                     model: str = "linear", cant_angle: float | None = None,
-                     initial_temperature: float | None = None, rtol: float = DEFAULT_RTOL,
-                     nodes: int = DEFAULT_NODES, samples_per_period: int = DEFAULT_SAMPLES_PER_PERIOD,
-                     reduction: SdofReduction | None = None, shadow_factor: float | None = None) -> ThermalResponse:
+def thermal_response(
+    array: SolarArray,
+    *,
+    solar_angle: float,
+    damping_ratio: float,
+    duration: float,
+    model: str = "linear",
+    cant_angle: float | None = None,
+    initial_temperature: float | None = None,
+    rtol: float = DEFAULT_RTOL,
+    nodes: int = DEFAULT_NODES,
+    samples_per_period: int = DEFAULT_SAMPLES_PER_PERIOD,
+    reduction: SdofReduction | None = None,
+    shadow_factor: float | None = None,
+) -> ThermalResponse:
     """Tip response U(t) to a night-to-day transition with parallel-member shadowing.
 
     Parameters
@@ -298,26 +318,38 @@ def thermal_response(array: SolarArray, *, solar_angle: float, damping_ratio: fl
     samples_per_period = validation.integer(samples_per_period, "samples_per_period", 8)
     start: float | None
     if model == "radiation":
-        start = (thermal.end_of_eclipse_temperature(array) if initial_temperature is None
-                 else validation.checked(initial_temperature, "initial_temperature", "positive", "K"))
+        start = (
+            thermal.end_of_eclipse_temperature(array)
+            if initial_temperature is None
+            else validation.checked(initial_temperature, "initial_temperature", "positive", "K")
+        )
     elif initial_temperature is not None:
-        raise InputError(f"initial_temperature = {initial_temperature!r}: only used by model = 'radiation'",
-                         field="initial_temperature", value=initial_temperature)
+        raise InputError(
+            f"initial_temperature = {initial_temperature!r}: only used by model = 'radiation'",
+            field="initial_temperature",
+            value=initial_temperature,
+        )
     else:
         start = None
     if isinstance(rtol, bool) or not isinstance(rtol, (int, float)) or not 1e-13 <= rtol <= 1e-4:
-        raise InputError(f"rtol = {rtol!r}: must be in [1e-13, 1e-4]", field="rtol", value=rtol,
-                         allowed="must be in [1e-13, 1e-4]")
+        raise InputError(
+            f"rtol = {rtol!r}: must be in [1e-13, 1e-4]", field="rtol", value=rtol, allowed="must be in [1e-13, 1e-4]"
+        )
     if model != "linear":
         nodes = validation.integer(nodes, "nodes", 2, 1000)
     reduction = resolve_reduction(array, reduction)
-    point = flutter_point(array, solar_angle=theta, damping_ratio=zeta, cant_angle=gamma,
-                          reduction=reduction, shadow_factor=shad)
+    point = flutter_point(
+        array, solar_angle=theta, damping_ratio=zeta, cant_angle=gamma, reduction=reduction, shadow_factor=shad
+    )
     period = 2.0 * math.pi / reduction.omega0_rad_s
     count = int(math.ceil(duration / period * samples_per_period)) + 1
     if count > MAX_SAMPLES:
-        raise InputError(f"duration = {duration:.6g} s: gives {count} samples, more than {MAX_SAMPLES}; "
-                         "shorten it or lower samples_per_period", field="duration", value=duration)
+        raise InputError(
+            f"duration = {duration:.6g} s: gives {count} samples, more than {MAX_SAMPLES}; "
+            "shorten it or lower samples_per_period",
+            field="duration",
+            value=duration,
+        )
     time = np.linspace(0.0, duration, max(count, 3))
     coupling = thermal_coupling_coefficient(array, cant_angle=gamma, shadow_factor=shad)
     if model == "linear":
@@ -325,7 +357,8 @@ def thermal_response(array: SolarArray, *, solar_angle: float, damping_ratio: fl
         used_rtol, used_nodes = math.nan, 0
     else:
         displacement, quasi_static, difference = _integrated(
-            model, array, reduction, point, coupling, time, gamma, shad, start, rtol, nodes)
+            model, array, reduction, point, coupling, time, gamma, shad, start, rtol, nodes
+        )
         used_rtol, used_nodes = float(rtol), nodes
     try:
         fitted = envelope_rate(time, displacement - quasi_static, skip_periods=1.0)
@@ -354,16 +387,17 @@ def _check_positive_duration(duration) -> float:
     return validation.checked(duration, "duration", "positive", "s")
 
 
-def _linear(point: FlutterPoint, reduction: SdofReduction, coupling: float, time: np.ndarray,
-            array: SolarArray, shad: float):
+def _linear(
+    point: FlutterPoint, reduction: SdofReduction, coupling: float, time: np.ndarray, array: SolarArray, shad: float
+):
     """Exact propagation of Eq. (33) on the uniform grid ``time``."""
     _, damping, omega_squared, constant = point.coefficients
     forcing = coupling * math.cos(point.solar_angle) * reduction.curvature_integral / reduction.mass  # b_0
     system = np.zeros((5, 5))
-    system[0, 1] = 1.0                       # (int U)' = U
-    system[1, 2] = 1.0                       # U' = V
+    system[0, 1] = 1.0  # (int U)' = U
+    system[1, 2] = 1.0  # U' = V
     system[2, :] = [-constant, -omega_squared, -damping, -forcing, 0.0]  # Eq. (33)
-    system[3, 4] = 1.0                       # t' = 1
+    system[3, 4] = 1.0  # t' = 1
     propagator = expm(system * (time[1] - time[0]))
     states = np.empty((time.size, 5))
     states[0] = [0.0, 0.0, 0.0, 0.0, 1.0]
@@ -398,18 +432,25 @@ def _integrated(model, array, reduction, point, coupling, time, gamma, shad, sta
     n = nodes
 
     if model == "nonlinear":
+
         def force(h):  # Eq. (31d) with M_T = C h (Eq. 29)
             return -coupling * np.dot(curvature_weights, h)
 
         def rhs(_, y):
-            u, v, h, hq = y[0], y[1], y[2:2 + n], y[2 + n:]
+            u, v, h, hq = y[0], y[1], y[2 : 2 + n], y[2 + n :]
             uq = force(hq) / stiffness
-            return np.concatenate(([v, -damping * v - omega0**2 * u + force(h) / mass],
-                                   np.cos(theta - slope * u), np.cos(theta - slope * uq)))
+            return np.concatenate(
+                (
+                    [v, -damping * v - omega0**2 * u + force(h) / mass],
+                    np.cos(theta - slope * u),
+                    np.cos(theta - slope * uq),
+                )
+            )
 
         initial = np.zeros(2 + 2 * n)
         thermal_scale = np.full(2 * n, 1.0 / omega0)
     else:
+
         def force(difference):  # Eqs. (28, 31d)
             return -moment_per_kelvin * np.dot(curvature_weights, difference)
 
@@ -420,25 +461,36 @@ def _integrated(model, array, reduction, point, coupling, time, gamma, shad, sta
 
         def rhs(_, y):
             u, v = y[0], y[1]
-            front, difference = y[2:2 + n], y[2 + n:2 + 2 * n]
-            front_q, difference_q = y[2 + 2 * n:2 + 3 * n], y[2 + 3 * n:]
+            front, difference = y[2 : 2 + n], y[2 + n : 2 + 2 * n]
+            front_q, difference_q = y[2 + 2 * n : 2 + 3 * n], y[2 + 3 * n :]
             uq = force(difference_q) / stiffness
-            return np.concatenate(([v, -damping * v - omega0**2 * u + force(difference) / mass],
-                                   *thermal_rates(u, front, difference), *thermal_rates(uq, front_q, difference_q)))
+            return np.concatenate(
+                (
+                    [v, -damping * v - omega0**2 * u + force(difference) / mass],
+                    *thermal_rates(u, front, difference),
+                    *thermal_rates(uq, front_q, difference_q),
+                )
+            )
 
         initial = np.concatenate(([0.0, 0.0], np.full(n, start), np.zeros(n), np.full(n, start), np.zeros(n)))
         temperature_scale = rate / omega0
-        thermal_scale = np.concatenate((np.full(n, temperature_scale * 1e3), np.full(n, temperature_scale),
-                                        np.full(n, temperature_scale * 1e3), np.full(n, temperature_scale)))
+        thermal_scale = np.concatenate(
+            (
+                np.full(n, temperature_scale * 1e3),
+                np.full(n, temperature_scale),
+                np.full(n, temperature_scale * 1e3),
+                np.full(n, temperature_scale),
+            )
+        )
     atol = 1e-2 * rtol * np.concatenate(([displacement_scale, displacement_scale * omega0], thermal_scale))
     solution = solve_ivp(rhs, (0.0, float(time[-1])), initial, method="DOP853", t_eval=time, rtol=rtol, atol=atol)
     if not solution.success:
         raise ConvergenceError(f"thermal response ({model}): integrator failed ({solution.message})")
     y = solution.y
     if model == "nonlinear":
-        quasi_static = -coupling * (curvature_weights @ y[2 + n:]) / stiffness
-        difference = rate * (curvature_weights @ y[2:2 + n]) / curvature_integral
+        quasi_static = -coupling * (curvature_weights @ y[2 + n :]) / stiffness
+        difference = rate * (curvature_weights @ y[2 : 2 + n]) / curvature_integral
     else:
-        quasi_static = -moment_per_kelvin * (curvature_weights @ y[2 + 3 * n:]) / stiffness
-        difference = (curvature_weights @ y[2 + n:2 + 2 * n]) / curvature_integral
+        quasi_static = -moment_per_kelvin * (curvature_weights @ y[2 + 3 * n :]) / stiffness
+        difference = (curvature_weights @ y[2 + n : 2 + 2 * n]) / curvature_integral
     return y[0], quasi_static, difference

@@ -75,8 +75,9 @@ class FlutterGroups:
     constant: np.ndarray
 
 
-def flutter_groups(batch: DesignBatch, reduction: Any, *, shadow_factor: Any = None,
-                   cant_angle: Any = None) -> FlutterGroups:
+def flutter_groups(
+    batch: DesignBatch, reduction: Any, *, shadow_factor: Any = None, cant_angle: Any = None
+) -> FlutterGroups:
     """kappa, eta, eta_cr, the margin and the Eq. (34) constant of every design.
 
     Parameters
@@ -106,16 +107,38 @@ def flutter_groups(batch: DesignBatch, reduction: Any, *, shadow_factor: Any = N
     slope_curvature = np.asarray(reduction.slope_curvature_integral, dtype=float)
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         kappa = 1.0 / (omega0 * tau)
-        eta = (batch["longeron.thermal_expansion"] * temperature / batch["truss.longeron_spacing"]
-               * batch["truss.flexural_stiffness"] / np.asarray(reduction.stiffness) * slope_curvature
-               * np.cos(gamma) * np.sin(theta))
+        eta = (
+            batch["longeron.thermal_expansion"]
+            * temperature
+            / batch["truss.longeron_spacing"]
+            * batch["truss.flexural_stiffness"]
+            / np.asarray(reduction.stiffness)
+            * slope_curvature
+            * np.cos(gamma)
+            * np.sin(theta)
+        )
         eta_critical = 2.0 * batch["damping_ratio"] / kappa
         margin = np.where(eta > 0, eta_critical / np.where(eta > 0, eta, 1.0), np.inf)
         coupling = thermal.thermal_moment(batch, thermal.heating_rate_difference(batch, shad), gamma)
         constant = coupling * np.sin(theta) * slope_curvature / np.asarray(reduction.mass)
     shape = (batch.size,)
-    return FlutterGroups(*(np.broadcast_to(value, shape) for value in (
-        shad, temperature, tau, kappa, eta, eta_critical, margin, eta < eta_critical, coupling, constant)))
+    return FlutterGroups(
+        *(
+            np.broadcast_to(value, shape)
+            for value in (
+                shad,
+                temperature,
+                tau,
+                kappa,
+                eta,
+                eta_critical,
+                margin,
+                eta < eta_critical,
+                coupling,
+                constant,
+            )
+        )
+    )
 
 
 def _polish(coefficients, root: complex) -> complex:
@@ -161,19 +184,22 @@ def resolve_reduction(array: SolarArray, reduction: SdofReduction | None) -> Sdo
     if not isinstance(reduction, SdofReduction):
         raise InputError(f"reduction: must be an SdofReduction, got {type(reduction).__name__}", field="reduction")
     if not array.same_structure(reduction.array):
-        raise InputError("reduction: was computed for a different truss, blanket or spreader bar than this array",
-                         field="reduction")
+        raise InputError(
+            "reduction: was computed for a different truss, blanket or spreader bar than this array", field="reduction"
+        )
     return reduction
 
 
-def thermal_coupling_coefficient(array: SolarArray, *, cant_angle: float | None = None,
-                                 shadow_factor: float | None = None) -> float:
+def thermal_coupling_coefficient(
+    array: SolarArray, *, cant_angle: float | None = None, shadow_factor: float | None = None
+) -> float:
     """C of Eq. (32c) [N m / s]: the rate of growth of the thermal moment at normal incidence.
 
     C = E alpha_T D A cos(gamma) / 4 * alpha (1 - SHAD) q_s / (rho c d) (Eqs. 28, 29).
     """
-    return thermal.thermal_moment(array, thermal.heating_rate_difference(array, shadow_factor),
-                                  thermal.cant(array, cant_angle))
+    return thermal.thermal_moment(
+        array, thermal.heating_rate_difference(array, shadow_factor), thermal.cant(array, cant_angle)
+    )
 
 
 @dataclass(frozen=True)
@@ -290,16 +316,30 @@ class FlutterPoint(Result):
 
 def _points_table(points) -> Table:
     return Table.of(
-        [("solar_angle_deg", "deg", "solar inclination theta_s"), ("damping_ratio", "", "zeta"),
-         ("kappa", "", "1/(omega_0 tau), Eq. 36c"), ("eta", "", "Eq. 36b"), ("eta_critical", "", "2 zeta/kappa, Eq. 37"),
-         ("margin", "", "eta_critical/eta (inf where eta <= 0)"), ("stable", "", "eta < eta_critical")],
-        [[math.degrees(p.solar_angle) for p in points], [p.damping_ratio for p in points],
-         [p.kappa for p in points], [p.eta for p in points], [p.eta_critical for p in points],
-         [p.margin for p in points], [bool(p.stable) for p in points]])
+        [
+            ("solar_angle_deg", "deg", "solar inclination theta_s"),
+            ("damping_ratio", "", "zeta"),
+            ("kappa", "", "1/(omega_0 tau), Eq. 36c"),
+            ("eta", "", "Eq. 36b"),
+            ("eta_critical", "", "2 zeta/kappa, Eq. 37"),
+            ("margin", "", "eta_critical/eta (inf where eta <= 0)"),
+            ("stable", "", "eta < eta_critical"),
+        ],
+        [
+            [math.degrees(p.solar_angle) for p in points],
+            [p.damping_ratio for p in points],
+            [p.kappa for p in points],
+            [p.eta for p in points],
+            [p.eta_critical for p in points],
+            [p.margin for p in points],
+            [bool(p.stable) for p in points],
+        ],
+    )
 
 
-def _points(array: SolarArray, angles: np.ndarray, dampings: np.ndarray, gamma: float, shad: float,
-            reduction: SdofReduction) -> tuple[FlutterPoint, ...]:
+def _points(
+    array: SolarArray, angles: np.ndarray, dampings: np.ndarray, gamma: float, shad: float, reduction: SdofReduction
+) -> tuple[FlutterPoint, ...]:
     """The FlutterPoint of every (theta_s, zeta) pair, evaluated as one batch."""
     batch = DesignBatch.from_case(array, {"solar_angle": angles, "damping_ratio": dampings}, preload="stated")
     groups = flutter_groups(batch, reduction, shadow_factor=shad, cant_angle=gamma)
@@ -308,18 +348,37 @@ def _points(array: SolarArray, angles: np.ndarray, dampings: np.ndarray, gamma: 
     for index, (theta, zeta) in enumerate(zip(angles, dampings)):
         coefficients = (1.0, 2.0 * float(zeta) * omega0, omega0**2, float(groups.constant[index]))
         eta = float(groups.eta[index])
-        points.append(FlutterPoint(
-            array=array, solar_angle=float(theta), damping_ratio=float(zeta), cant_angle=gamma, eta=eta,
-            kappa=float(groups.kappa[index]), eta_critical=float(groups.eta_critical[index]),
-            margin=float(groups.margin[index]), stable=bool(groups.stable[index]),
-            roots=characteristic_roots(coefficients), radiation_temperature=float(groups.radiation_temperature[index]),
-            thermal_time_constant=float(groups.thermal_time_constant[index]), omega0_rad_s=omega0,
-            shadow_factor=shad, coefficients=coefficients))
+        points.append(
+            FlutterPoint(
+                array=array,
+                solar_angle=float(theta),
+                damping_ratio=float(zeta),
+                cant_angle=gamma,
+                eta=eta,
+                kappa=float(groups.kappa[index]),
+                eta_critical=float(groups.eta_critical[index]),
+                margin=float(groups.margin[index]),
+                stable=bool(groups.stable[index]),
+                roots=characteristic_roots(coefficients),
+                radiation_temperature=float(groups.radiation_temperature[index]),
+                thermal_time_constant=float(groups.thermal_time_constant[index]),
+                omega0_rad_s=omega0,
+                shadow_factor=shad,
+                coefficients=coefficients,
+            )
+        )
     return tuple(points)
 
 
-def flutter_point(array: SolarArray, *, solar_angle: float, damping_ratio: float, cant_angle: float | None = None,
-                  reduction: SdofReduction | None = None, shadow_factor: float | None = None) -> FlutterPoint:
+def flutter_point(
+    array: SolarArray,
+    *,
+    solar_angle: float,
+    damping_ratio: float,
+    cant_angle: float | None = None,
+    reduction: SdofReduction | None = None,
+    shadow_factor: float | None = None,
+) -> FlutterPoint:
     """Thermal-flutter stability of ``array`` for one solar inclination and damping ratio.
 
     Parameters
@@ -366,26 +425,52 @@ def flutter_point(array: SolarArray, *, solar_angle: float, damping_ratio: float
     return _points(array, np.array([theta]), np.array([zeta]), gamma, shad, reduction)[0]
 
 
-def stability_parameter(array: SolarArray, *, solar_angle: float, cant_angle: float | None = None,
-                        reduction: SdofReduction | None = None, shadow_factor: float | None = None) -> float:
+def stability_parameter(
+    array: SolarArray,
+    *,
+    solar_angle: float,
+    cant_angle: float | None = None,
+    reduction: SdofReduction | None = None,
+    shadow_factor: float | None = None,
+) -> float:
     """Nondimensional stability parameter eta (Eq. 36b) of one array."""
-    return flutter_point(array, solar_angle=solar_angle, damping_ratio=0.5, cant_angle=cant_angle,
-                         reduction=reduction, shadow_factor=shadow_factor).eta
+    return flutter_point(
+        array,
+        solar_angle=solar_angle,
+        damping_ratio=0.5,
+        cant_angle=cant_angle,
+        reduction=reduction,
+        shadow_factor=shadow_factor,
+    ).eta
 
 
-def time_constant_ratio(array: SolarArray, *, reduction: SdofReduction | None = None,
-                        shadow_factor: float | None = None) -> float:
+def time_constant_ratio(
+    array: SolarArray, *, reduction: SdofReduction | None = None, shadow_factor: float | None = None
+) -> float:
     """kappa = 1 / (omega_0 tau) (Eq. 36c): structural over thermal response time [-]."""
-    return flutter_point(array, solar_angle=0.0, damping_ratio=0.5, reduction=reduction,
-                         shadow_factor=shadow_factor).kappa
+    return flutter_point(
+        array, solar_angle=0.0, damping_ratio=0.5, reduction=reduction, shadow_factor=shadow_factor
+    ).kappa
 
 
-def characteristic_coefficients(array: SolarArray, *, solar_angle: float, damping_ratio: float,
-                                cant_angle: float | None = None, reduction: SdofReduction | None = None,
-                                shadow_factor: float | None = None) -> tuple[float, float, float, float]:
+def characteristic_coefficients(
+    array: SolarArray,
+    *,
+    solar_angle: float,
+    damping_ratio: float,
+    cant_angle: float | None = None,
+    reduction: SdofReduction | None = None,
+    shadow_factor: float | None = None,
+) -> tuple[float, float, float, float]:
     """Coefficients (1, 2 zeta omega_0, omega_0^2, c_0) of q(s) of Eq. (34), c_0 [1/s^3]."""
-    return flutter_point(array, solar_angle=solar_angle, damping_ratio=damping_ratio, cant_angle=cant_angle,
-                         reduction=reduction, shadow_factor=shadow_factor).coefficients
+    return flutter_point(
+        array,
+        solar_angle=solar_angle,
+        damping_ratio=damping_ratio,
+        cant_angle=cant_angle,
+        reduction=reduction,
+        shadow_factor=shadow_factor,
+    ).coefficients
 
 
 @dataclass(frozen=True)
@@ -487,9 +572,17 @@ def _value_list(values: Any, name: str) -> np.ndarray:
     return values
 
 
-def stability_map(array: SolarArray, *, solar_angles, damping_ratios, cant_angle: float = 0.0,
-                  kappa_range: tuple[float, float] | None = None, boundary_points: int = 61,
-                  reduction: SdofReduction | None = None, shadow_factor: float | None = None) -> StabilityMap:
+def stability_map(
+    array: SolarArray,
+    *,
+    solar_angles,
+    damping_ratios,
+    cant_angle: float = 0.0,
+    kappa_range: tuple[float, float] | None = None,
+    boundary_points: int = 61,
+    reduction: SdofReduction | None = None,
+    shadow_factor: float | None = None,
+) -> StabilityMap:
     """Stability map of Fig. 12: design points and boundaries for several damping ratios.
 
     Parameters
@@ -531,7 +624,16 @@ def stability_map(array: SolarArray, *, solar_angles, damping_ratios, cant_angle
         raise InputError(f"kappa_range = ({low:.6g}, {high:.6g}): must satisfy 0 < low < high", field="kappa_range")
     boundary_kappa = np.geomspace(low, high, boundary_points)
     return StabilityMap(
-        array=array, points=points, solar_angles=angles, damping_ratios=dampings, cant_angle=gamma, kappa=kappa,
-        boundary_kappa=boundary_kappa, boundary_eta=2.0 * dampings[:, None] / boundary_kappa[None, :],
-        reduction=reduction, radiation_temperature=points[0].radiation_temperature,
-        thermal_time_constant=points[0].thermal_time_constant, shadow_factor=shad)
+        array=array,
+        points=points,
+        solar_angles=angles,
+        damping_ratios=dampings,
+        cant_angle=gamma,
+        kappa=kappa,
+        boundary_kappa=boundary_kappa,
+        boundary_eta=2.0 * dampings[:, None] / boundary_kappa[None, :],
+        reduction=reduction,
+        radiation_temperature=points[0].radiation_temperature,
+        thermal_time_constant=points[0].thermal_time_constant,
+        shadow_factor=shad,
+    )

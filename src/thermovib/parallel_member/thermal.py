@@ -117,16 +117,27 @@ def radiation_temperature(designs: Designs, shadow_factor: Any = None) -> Any:
     """
     values = _values(designs)
     shad = rear_shadow_factor(designs, shadow_factor)
-    return _out(designs, (values["longeron.absorptivity"] * (1.0 - shad) * values["sun.flux"]
-                          / (4.0 * STEFAN_BOLTZMANN * values["longeron.emissivity"])) ** 0.25)
+    return _out(
+        designs,
+        (
+            values["longeron.absorptivity"]
+            * (1.0 - shad)
+            * values["sun.flux"]
+            / (4.0 * STEFAN_BOLTZMANN * values["longeron.emissivity"])
+        )
+        ** 0.25,
+    )
 
 
 def thermal_time_constant(designs: Designs, shadow_factor: Any = None) -> Any:
     """Thermal response time tau = rho c d / (4 sigma epsilon T_R^3) [s] (Eq. 36a); inf where T_R = 0."""
     temperature = radiation_temperature(designs, shadow_factor)
     with np.errstate(divide="ignore"):
-        return _out(designs, heat_capacity(designs)
-                    / (4.0 * STEFAN_BOLTZMANN * _values(designs)["longeron.emissivity"] * np.power(temperature, 3.0)))
+        return _out(
+            designs,
+            heat_capacity(designs)
+            / (4.0 * STEFAN_BOLTZMANN * _values(designs)["longeron.emissivity"] * np.power(temperature, 3.0)),
+        )
 
 
 def thermal_moment(designs: Designs, temperature_difference: Any, cant_angle: Any = None) -> Any:
@@ -162,8 +173,17 @@ def sunlit_equilibrium_temperature(designs: Designs, *, shadow_factor: Any = 1.0
     if isinstance(designs, SolarArray):
         solar_angle = validation.checked(solar_angle, "solar_angle", "angle", "rad")
         shadow_factor = validation.checked(shadow_factor, "shadow_factor", "shadow_factor")
-    return _out(designs, (values["longeron.absorptivity"] * shadow_factor * values["sun.flux"] * np.cos(solar_angle)
-                          / (4.0 * STEFAN_BOLTZMANN * values["longeron.emissivity"])) ** 0.25)
+    return _out(
+        designs,
+        (
+            values["longeron.absorptivity"]
+            * shadow_factor
+            * values["sun.flux"]
+            * np.cos(solar_angle)
+            / (4.0 * STEFAN_BOLTZMANN * values["longeron.emissivity"])
+        )
+        ** 0.25,
+    )
 
 
 def end_of_eclipse_temperature(designs: Designs, eclipse_duration: float = DEFAULT_ECLIPSE_DURATION) -> Any:
@@ -206,8 +226,7 @@ def longeron_heating_rates(array: SolarArray, front, rear, normal_flux, shadow_f
     emission = 4.0 * STEFAN_BOLTZMANN * longeron.emissivity
     absorbed = longeron.absorptivity * np.asarray(normal_flux, dtype=float)
     front, rear = np.asarray(front, dtype=float), np.asarray(rear, dtype=float)
-    return ((absorbed - emission * front**4) / capacity,
-            (shadow_factor * absorbed - emission * rear**4) / capacity)
+    return ((absorbed - emission * front**4) / capacity, (shadow_factor * absorbed - emission * rear**4) / capacity)
 
 
 def check_times(time: Any) -> np.ndarray:
@@ -218,8 +237,9 @@ def check_times(time: Any) -> np.ndarray:
     return time
 
 
-def temperature_difference_without_radiation(array: SolarArray, time, *, solar_angle: float,
-                                             shadow_factor: float | None = None):
+def temperature_difference_without_radiation(
+    array: SolarArray, time, *, solar_angle: float, shadow_factor: float | None = None
+):
     """Delta T(t) of Eq. (27) for an undeformed truss (w_b' = 0), Delta T(0) = 0 [K].
 
     Parameters
@@ -273,21 +293,41 @@ class LongeronTemperatures(Result):
         return self.front - self.rear
 
     def summary(self) -> dict[str, Any]:
-        return {"solar_angle_deg": math.degrees(self.solar_angle), "shadow_factor": self.shadow_factor,
-                "initial_temperature_k": self.initial_temperature}
+        return {
+            "solar_angle_deg": math.degrees(self.solar_angle),
+            "shadow_factor": self.shadow_factor,
+            "initial_temperature_k": self.initial_temperature,
+        }
 
     def details(self) -> dict[str, Any]:
-        return {"history": [{"time_s": float(t), "front_k": float(f), "rear_k": float(r), "difference_k": float(f - r)}
-                            for t, f, r in zip(self.time, self.front, self.rear)]}
+        return {
+            "history": [
+                {"time_s": float(t), "front_k": float(f), "rear_k": float(r), "difference_k": float(f - r)}
+                for t, f, r in zip(self.time, self.front, self.rear)
+            ]
+        }
 
     def to_table(self) -> Table:
-        return Table.of([("time_s", "s", "time since sunrise"), ("front_k", "K", "front longeron T_f"),
-                         ("rear_k", "K", "rear longeron T_r"), ("difference_k", "K", "T_f - T_r")],
-                        [self.time, self.front, self.rear, self.difference])
+        return Table.of(
+            [
+                ("time_s", "s", "time since sunrise"),
+                ("front_k", "K", "front longeron T_f"),
+                ("rear_k", "K", "rear longeron T_r"),
+                ("difference_k", "K", "T_f - T_r"),
+            ],
+            [self.time, self.front, self.rear, self.difference],
+        )
 
 
-def longeron_temperatures(array: SolarArray, time, *, solar_angle: float, shadow_factor: float | None = None,
-                          initial_temperature: float | None = None, rtol: float = 1e-11) -> LongeronTemperatures:
+def longeron_temperatures(
+    array: SolarArray,
+    time,
+    *,
+    solar_angle: float,
+    shadow_factor: float | None = None,
+    initial_temperature: float | None = None,
+    rtol: float = 1e-11,
+) -> LongeronTemperatures:
     """T_f(t), T_r(t) and Delta T(t) with radiation (Eq. 26) for an undeformed truss.
 
     Parameters
@@ -317,8 +357,11 @@ def longeron_temperatures(array: SolarArray, time, *, solar_angle: float, shadow
     if times.size and np.any(np.diff(times) <= 0):
         raise InputError("time: must be strictly increasing", field="time")
     shad = rear_shadow_factor(array, shadow_factor)
-    start = (end_of_eclipse_temperature(array) if initial_temperature is None
-             else validation.checked(initial_temperature, "initial_temperature", "positive", "K"))
+    start = (
+        end_of_eclipse_temperature(array)
+        if initial_temperature is None
+        else validation.checked(initial_temperature, "initial_temperature", "positive", "K")
+    )
     flux = array.sun.flux * math.cos(theta)
 
     def rates(_: float, state: np.ndarray) -> np.ndarray:
@@ -326,8 +369,9 @@ def longeron_temperatures(array: SolarArray, time, *, solar_angle: float, shadow
 
     end = float(times[-1]) if times.size else 0.0
     if end > 0:
-        solution = solve_ivp(rates, (0.0, end), [start, start], method="DOP853", t_eval=times,
-                             rtol=rtol, atol=rtol * start)
+        solution = solve_ivp(
+            rates, (0.0, end), [start, start], method="DOP853", t_eval=times, rtol=rtol, atol=rtol * start
+        )
         if not solution.success:
             raise ConvergenceError(f"longeron temperatures: integrator failed ({solution.message})")
         front, rear = solution.y

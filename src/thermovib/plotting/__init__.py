@@ -24,8 +24,13 @@ def pyplot() -> Any:
     """matplotlib.pyplot with the non-interactive Agg backend unless one was chosen (MPLBACKEND)."""
     import matplotlib
 
-    if not os.environ.get("MPLBACKEND") and matplotlib.get_backend().lower() not in ("agg", "svg", "pdf", "ps",
-                                                                                       "cairo"):
+    if not os.environ.get("MPLBACKEND") and matplotlib.get_backend().lower() not in (
+        "agg",
+        "svg",
+        "pdf",
+        "ps",
+        "cairo",
+    ):
         matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
@@ -69,8 +74,9 @@ class Plot:
         pyplot().close(self.figure)
 
 
-def new_axes(ax: Any = None, *, figsize: tuple[float, float] = (6.0, 4.0), rows: int = 1, columns: int = 1,
-             **options: Any) -> Plot:
+def new_axes(
+    ax: Any = None, *, figsize: tuple[float, float] = (6.0, 4.0), rows: int = 1, columns: int = 1, **options: Any
+) -> Plot:
     """A Plot on the given Axes (or sequence of Axes), or on a new figure of ``rows`` x ``columns`` panels."""
     if ax is not None:
         axes = tuple(np.atleast_1d(np.asarray(ax, dtype=object)).ravel())

@@ -1,4 +1,5 @@
 """Fig. 11 (cross-member shadowing in the (t / T_q, x / L) plane) and the shadowed-segment temperature."""
+
 from __future__ import annotations
 
 import math
@@ -14,7 +15,10 @@ def _pass_boundaries(history, x):
     amplitude, phase = history.amplitude_and_phase(x)
     frequency, period = history.response.frequency_rad_s, history.period
     enter, inner = history.band_phases(amplitude)
-    to_time = lambda u: ((u - phase) / frequency) / period
+
+    def to_time(u: np.ndarray) -> np.ndarray:
+        return ((u - phase) / frequency) / period
+
     shift = np.floor(np.nanmin(to_time(enter))) if np.any(np.isfinite(enter)) else 0.0
     rising = (to_time(enter) - shift, to_time(inner) - shift)
     falling = (to_time(math.pi - inner) - shift, to_time(math.pi - enter) - shift)
@@ -38,9 +42,12 @@ def plot_cross_shadow(history: Any, ax: Any = None, points: int = 401) -> Plot:
     ax.set_ylim(0, 1)
     ax.set_xlabel("$t / T_q$")
     ax.set_ylabel("x / L")
-    ax.set_title(f"Cross-member shadowing (Fig. 11), {history.rotation} rotation, "
-                 f"$\\gamma$ = {math.degrees(history.cant_angle):.3g} $\\pm$ {math.degrees(history.tolerance_angle):.3g} deg, "
-                 f"$T_q$ = {history.period:.3g} s", fontsize="small")
+    ax.set_title(
+        f"Cross-member shadowing (Fig. 11), {history.rotation} rotation, "
+        f"$\\gamma$ = {math.degrees(history.cant_angle):.3g} $\\pm$ {math.degrees(history.tolerance_angle):.3g} deg, "
+        f"$T_q$ = {history.period:.3g} s",
+        fontsize="small",
+    )
     return plot
 
 
@@ -51,14 +58,21 @@ def plot_segment_temperature(result: Any, ax: Any = None) -> Plot:
     worst = result.worst
     ax.plot(worst.first_period_time, 1e3 * worst.first_period_deviation, label="first period from $T_0$")
     swing = worst.periodic_deviation - worst.periodic_deviation[0]
-    ax.plot(worst.periodic_time, 1e3 * swing, "--",
-            label=f"periodic cycle, relative to its start ({worst.periodic_mean_drop:.3g} K below $T_0$)")
+    ax.plot(
+        worst.periodic_time,
+        1e3 * swing,
+        "--",
+        label=f"periodic cycle, relative to its start ({worst.periodic_mean_drop:.3g} K below $T_0$)",
+    )
     for start, end in worst.shadow_intervals:
         ax.axvspan(start, end, color="0.9", zorder=0)
     ax.set_xlabel("time from first shadow [s]")
     ax.set_ylabel("$T - T_0$ [mK]")
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize="x-small")
-    ax.set_title(f"Shadowed segment (Eq. 24) at x/L = {result.worst_x / result.history.length:.3f}, "
-                 f"$T_0$ = {result.initial_temperature:.4g} K", fontsize="small")
+    ax.set_title(
+        f"Shadowed segment (Eq. 24) at x/L = {result.worst_x / result.history.length:.3f}, "
+        f"$T_0$ = {result.initial_temperature:.4g} K",
+        fontsize="small",
+    )
     return plot

@@ -17,13 +17,22 @@ def plot_orbit_temperature(result: Any, ax: Any = None) -> Plot:
     axes.plot(minutes, result.temperature, color="C3", label="longeron")
     dark = ~result.sunlit
     if np.any(dark):
-        axes.fill_between(minutes, result.minimum_temperature - 5, result.maximum_temperature + 5, where=dark,
-                          color="0.85", label="eclipse", step="mid")
+        axes.fill_between(
+            minutes,
+            result.minimum_temperature - 5,
+            result.maximum_temperature + 5,
+            where=dark,
+            color="0.85",
+            label="eclipse",
+            step="mid",
+        )
     axes.set_ylim(result.minimum_temperature - 5, result.maximum_temperature + 5)
     axes.set_xlabel("time from orbit noon [min]")
     axes.set_ylabel("longeron temperature [K]")
-    axes.set_title(f"Orbit {result.orbit.altitude / 1e3:.0f} km, end of eclipse "
-                   f"{result.end_of_eclipse_temperature:.1f} K", fontsize="small")
+    axes.set_title(
+        f"Orbit {result.orbit.altitude / 1e3:.0f} km, end of eclipse {result.end_of_eclipse_temperature:.1f} K",
+        fontsize="small",
+    )
     axes.grid(True, alpha=0.3)
     axes.legend(fontsize="small")
     return plot

@@ -27,12 +27,22 @@ def plot_stability_map(stability_map: Any, ax: Any = None) -> Plot:
     drawable = [point for point in seen.values() if point.eta > 0]
     hidden = [point for point in seen.values() if point.eta <= 0]
     if drawable:
-        axes.loglog([point.kappa for point in drawable], [point.eta for point in drawable], "s",
-                    color="black", markerfacecolor="none",
-                    label=f"design points, $\\gamma$ = {math.degrees(stability_map.cant_angle):g} deg")
+        axes.loglog(
+            [point.kappa for point in drawable],
+            [point.eta for point in drawable],
+            "s",
+            color="black",
+            markerfacecolor="none",
+            label=f"design points, $\\gamma$ = {math.degrees(stability_map.cant_angle):g} deg",
+        )
         for point in drawable:
-            axes.annotate(f"{math.degrees(point.solar_angle):g}$^\\circ$", (point.kappa, point.eta),
-                          textcoords="offset points", xytext=(6, -3), fontsize="x-small")
+            axes.annotate(
+                f"{math.degrees(point.solar_angle):g}$^\\circ$",
+                (point.kappa, point.eta),
+                textcoords="offset points",
+                xytext=(6, -3),
+                fontsize="x-small",
+            )
     if hidden:
         angles = ", ".join(f"{math.degrees(point.solar_angle):g}" for point in hidden)
         axes.plot([], [], " ", label=f"$\\theta_s$ = {angles} deg: $\\eta \\leq 0$, unconditionally stable")
@@ -53,13 +63,18 @@ def plot_response(response: Any, axes: Any = None) -> Plot:
     top.plot(time, response.quasi_static, "--", label="quasi-static $U_{qs}(t)$")
     top.set_ylabel("tip displacement [m]")
     top.legend(fontsize="small")
-    top.set_title(f"{response.model} model, $\\theta_s$ = {math.degrees(response.solar_angle):g} deg, "
-                  f"$\\zeta$ = {response.damping_ratio:g}", fontsize="small")
+    top.set_title(
+        f"{response.model} model, $\\theta_s$ = {math.degrees(response.solar_angle):g} deg, "
+        f"$\\zeta$ = {response.damping_ratio:g}",
+        fontsize="small",
+    )
     vibratory = response.vibratory
     bottom.plot(time, vibratory, linewidth=0.6, label="vibratory $U - U_{qs}$")
     amplitude = np.max(np.abs(vibratory[: max(len(time) // 20, 2)]))
-    for rate, style, label in ((response.fitted_rate, "k--", "fitted envelope"),
-                               (response.predicted_rate, "r:", "Eq. (34) envelope")):
+    for rate, style, label in (
+        (response.fitted_rate, "k--", "fitted envelope"),
+        (response.predicted_rate, "r:", "Eq. (34) envelope"),
+    ):
         if math.isfinite(rate):
             envelope = amplitude * np.exp(rate * time)
             bottom.plot(time, envelope, style, linewidth=1.0, label=f"{label}, {rate:.4g} 1/s")

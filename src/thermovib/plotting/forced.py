@@ -18,15 +18,22 @@ def plot_frequency_response(response: Any, ax: Any = None) -> Plot:
     axes.semilogy(response.frequencies_hz, response.max_amplification, "--", linewidth=0.9, label=r"max over $x$")
     for peak in response.peaks:
         axes.plot(peak["frequency_hz"], peak["amplification"], "v", color="C3", markersize=5)
-        axes.annotate(f"{peak['frequency_hz']:.4f} Hz\n{peak['amplification']:.3g}",
-                      (peak["frequency_hz"], peak["amplification"]), textcoords="offset points", xytext=(4, 2),
-                      fontsize="x-small")
+        axes.annotate(
+            f"{peak['frequency_hz']:.4f} Hz\n{peak['amplification']:.3g}",
+            (peak["frequency_hz"], peak["amplification"]),
+            textcoords="offset points",
+            xytext=(4, 2),
+            fontsize="x-small",
+        )
     axes.set_xlabel("excitation frequency [Hz]")
     axes.set_ylabel(r"elastic amplification $\theta_E/\theta_0$")
     axes.grid(True, which="both", alpha=0.3)
     axes.legend(fontsize="small")
-    axes.set_title(f"Torsional frequency response (Fig. 10), $\\zeta$ = {100 * response.damping_ratio:.3g} %, "
-                   f"{response.modes_used} modes", fontsize="small")
+    axes.set_title(
+        f"Torsional frequency response (Fig. 10), $\\zeta$ = {100 * response.damping_ratio:.3g} %, "
+        f"{response.modes_used} modes",
+        fontsize="small",
+    )
     return plot
 
 
@@ -43,6 +50,8 @@ def plot_torsional_response(response: Any, ax: Any = None, points: int = 201) ->
     axes.set_xlim(0, 1)
     axes.grid(True, alpha=0.3)
     axes.legend(fontsize="small")
-    axes.set_title(f"Forced torsion: q = {response.frequency_hz:.4f} Hz, "
-                   f"$\\theta_0$ = {math.degrees(response.amplitude):.3g} deg", fontsize="small")
+    axes.set_title(
+        f"Forced torsion: q = {response.frequency_hz:.4f} Hz, $\\theta_0$ = {math.degrees(response.amplitude):.3g} deg",
+        fontsize="small",
+    )
     return plot

@@ -16,8 +16,16 @@ def _draw_mode(ax: Any, mode: Any, points: int, colorbar: bool) -> None:
         blanket = mode.array.blanket
         y = np.linspace(blanket.separation, blanket.separation + blanket.width, 41)
         grid_x, grid_y = np.meshgrid(x, y)
-        mesh = ax.pcolormesh(grid_x / length, grid_y, mode.shape(grid_x, grid_y), cmap="RdBu_r", vmin=-1, vmax=1,
-                             shading="auto", rasterized=True)
+        mesh = ax.pcolormesh(
+            grid_x / length,
+            grid_y,
+            mode.shape(grid_x, grid_y),
+            cmap="RdBu_r",
+            vmin=-1,
+            vmax=1,
+            shading="auto",
+            rasterized=True,
+        )
         if colorbar:
             ax.figure.colorbar(mesh, ax=ax, label="w / w_max", fraction=0.05, pad=0.02)
         ax.set_ylabel("y [m]")
@@ -52,8 +60,7 @@ def plot_free_vibration(result: Any, axes: Any = None, points: int = 201) -> Plo
     families = (result.flexural, result.torsional, result.blanket)
     rows = max(len(family) for family in families)
     if axes is None:
-        figure, grid = pyplot().subplots(rows, 3, figsize=(13, 1.9 * rows + 0.6), layout="constrained",
-                                         squeeze=False)
+        figure, grid = pyplot().subplots(rows, 3, figsize=(13, 1.9 * rows + 0.6), layout="constrained", squeeze=False)
         plot = Plot(figure, tuple(grid.ravel()))
     else:
         plot = new_axes(axes)

@@ -12,8 +12,11 @@ def plot_shadow_profiles(profiles: Any, ax: Any = None) -> Plot:
     plot = new_axes(ax)
     axes = plot.ax
     for profile in profiles:
-        axes.plot(profile.position_ratio, profile.shadow_factor,
-                  label=f"D/d = {profile.spacing_ratio:.3g} (mean {profile.width_averaged:.3f})")
+        axes.plot(
+            profile.position_ratio,
+            profile.shadow_factor,
+            label=f"D/d = {profile.spacing_ratio:.3g} (mean {profile.width_averaged:.3f})",
+        )
     axes.set_xlabel("position across shadowed member, $y_p/d$")
     axes.set_ylabel("SHAD")
     axes.set_xlim(0, 1)

@@ -5,6 +5,7 @@ every analysis has succeeded, so an interrupted or failed run leaves the previou
 nothing), never a half-written one. SIGTERM is turned into a clean abort for the same reason;
 temporary folders left by a SIGKILL are removed by the next run.
 """
+
 from __future__ import annotations
 
 import os
@@ -67,8 +68,11 @@ class _Progress:
 
     def step(self, index: int, title: str, seconds: float) -> None:
         if not self.quiet:
-            print(f"[{index}/{self.total}] {title}: {seconds:.2f} s "
-                  f"(elapsed {time.perf_counter() - self.start:.1f} s)", file=sys.stderr, flush=True)
+            print(
+                f"[{index}/{self.total}] {title}: {seconds:.2f} s (elapsed {time.perf_counter() - self.start:.1f} s)",
+                file=sys.stderr,
+                flush=True,
+            )
 
     def note(self, text: str) -> None:
         if not self.quiet:
@@ -79,8 +83,9 @@ def _raise_on_sigterm(signum, frame):  # pragma: no cover - exercised through a 
     raise KeyboardInterrupt(f"signal {signum}")
 
 
-def build_report(array: SolarArray, out_dir: str | Path = "thermovib-report", *, quiet: bool = False,
-                 steps: list[Step] | None = None) -> Path:
+def build_report(
+    array: SolarArray, out_dir: str | Path = "thermovib-report", *, quiet: bool = False, steps: list[Step] | None = None
+) -> Path:
     """Run every analysis of the paper for ``array`` and write the report folder.
 
     Parameters

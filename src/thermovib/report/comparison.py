@@ -4,6 +4,7 @@ The paper's values live in ``paper_values.toml`` beside this module, each with i
 (figure, equation or sentence), the rule that decides agreement (printed digits, the interval an
 "about" expresses, or a yes/no claim) and, for known disagreements, the reason.
 """
+
 from __future__ import annotations
 
 import tomllib
@@ -51,15 +52,17 @@ def compare_with_paper(results: dict[str, Any]) -> list[dict[str, Any]]:
     for entry in paper_values():
         ours = lookup(results, entry["result"])
         agrees, difference = _verdict(entry, ours)
-        rows.append({
-            "quantity": entry["quantity"],
-            "source": entry["source"],
-            "statement": entry["statement"],
-            "paper": entry["printed"],
-            "ours": ours,
-            "difference": difference,
-            "agrees": agrees,
-            "rule": entry["kind"],
-            "note": entry.get("note", ""),
-        })
+        rows.append(
+            {
+                "quantity": entry["quantity"],
+                "source": entry["source"],
+                "statement": entry["statement"],
+                "paper": entry["printed"],
+                "ours": ours,
+                "difference": difference,
+                "agrees": agrees,
+                "rule": entry["kind"],
+                "note": entry.get("note", ""),
+            }
+        )
     return rows

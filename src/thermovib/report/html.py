@@ -1,4 +1,5 @@
 """The self-contained HTML page of the report: inline CSS, figures embedded as data URIs."""
+
 from __future__ import annotations
 
 import base64
@@ -8,6 +9,7 @@ from pathlib import Path
 from typing import Any
 
 from thermovib.config import SolarArray, field_table
+from thermovib.results import thermovib_version
 
 _STYLE = """
 body { font-family: -apple-system, "Segoe UI", Roboto, Helvetica, Arial, sans-serif; margin: 0 auto;
@@ -25,6 +27,7 @@ pre { background: #f6f8fa; padding: 0.8em; overflow-x: auto; font-size: 0.85em; 
 
 
 def escape(value: Any) -> str:
+    """``value`` as HTML text."""
     return html.escape(str(value), quote=True)
 
 
@@ -42,6 +45,7 @@ def number(value: Any, digits: int = 6) -> str:
 
 
 def table(headers: list[str], rows: list[list[Any]], numeric: set[int] | None = None) -> str:
+    """An HTML table; cells of the ``numeric`` columns are right-aligned."""
     numeric = numeric or set()
     head = "".join(f"<th>{escape(h)}</th>" for h in headers)
     body = []
@@ -56,39 +60,53 @@ def table(headers: list[str], rows: list[list[Any]], numeric: set[int] | None = 
 
 def _figure_html(name: str, title: str, caption: str, folder: Path) -> str:
     encoded = base64.b64encode((folder / f"{name}.png").read_bytes()).decode("ascii")
-    return (f'<figure id="fig-{escape(name)}" data-figure="{escape(name)}">'
-            f'<img alt="{escape(title)}" src="data:image/png;base64,{encoded}">'
-            f"<figcaption><b>{escape(title)}.</b> {escape(caption)} "
-            f"Files: figures/{escape(name)}.png, .svg, .csv.</figcaption></figure>")
+    return (
+        f'<figure id="fig-{escape(name)}" data-figure="{escape(name)}">'
+        f'<img alt="{escape(title)}" src="data:image/png;base64,{encoded}">'
+        f"<figcaption><b>{escape(title)}.</b> {escape(caption)} "
+        f"Files: figures/{escape(name)}.png, .svg, .csv.</figcaption></figure>"
+    )
 
 
 def inputs_html(array: SolarArray) -> str:
+    """The table of every input of the case, with its provenance."""
     rows = []
     for row in field_table(array):
         value, unit = row["value"], row["unit"]
         if unit == "rad":
             value, unit = math.degrees(value), "deg"
-        rows.append([escape(f"{row['section']}.{row['name']}"), escape(row["symbol"]), number(value), escape(unit or "-"),
-                     escape(row["description"])])
+        rows.append(
+            [
+                escape(f"{row['section']}.{row['name']}"),
+                escape(row["symbol"]),
+                number(value),
+                escape(unit or "-"),
+                escape(row["description"]),
+            ]
+        )
     provenance = f"<pre>{escape(array.provenance)}</pre>" if array.provenance else "<p>No provenance given.</p>"
-    return (f"<p>{escape(array.description)}</p>"
-            + table(["field", "symbol", "value", "unit", "description"], rows, numeric={2})
-            + "<h3>Provenance</h3>" + provenance)
+    return (
+        f"<p>{escape(array.description)}</p>"
+        + table(["field", "symbol", "value", "unit", "description"], rows, numeric={2})
+        + "<h3>Provenance</h3>"
+        + provenance
+    )
 
 
 def render_page(array: SolarArray, sections, files: dict[str, dict[str, str]], figures_folder: Path) -> str:
-    from thermovib import __version__
-
+    """The self-contained HTML page of the report (figures as data URIs)."""
     parts = [
         "<!DOCTYPE html>",
         '<html lang="en"><head><meta charset="utf-8">',
         f"<title>thermovib report: {escape(array.name)}</title>",
         f"<style>{_STYLE}</style></head><body>",
         f"<h1>Thermally induced vibrations of {escape(array.name)}</h1>",
-        f'<p class="meta">thermovib {escape(__version__)} &middot; every analysis of Johnston &amp; Thornton, '
+        f'<p class="meta">thermovib {escape(thermovib_version())} &middot; every analysis of Thornton, Chini &amp; Gulik (1995), '
         "&ldquo;Thermally Induced Vibrations of a Self-Shadowed Split-Blanket Solar Array&rdquo;, recomputed for "
         "this case. All values in SI units unless marked. Data: results.json and figures/*.csv.</p>",
-        '<nav><ol>' + "".join(f'<li><a href="#{escape(s.key)}">{escape(s.title)}</a></li>' for s in sections) + "</ol></nav>",
+        "<nav><ol>"
+        + "".join(f'<li><a href="#{escape(s.key)}">{escape(s.title)}</a></li>' for s in sections)
+        + "</ol></nav>",
     ]
     for section in sections:
         parts.append(f'<section id="{escape(section.key)}"><h2>{escape(section.title)}</h2>')

@@ -32,16 +32,20 @@ from thermovib.structure.modes import blanket_frequency_hz, blanket_modes, free_
 
 
 def inputs_step(array: SolarArray, context: dict[str, Any]) -> Section:
+    """The case's inputs and provenance."""
     return Section("inputs", "Case inputs and provenance", {"name": array.name}, html=inputs_html(array))
 
 
 def shadow_step(array: SolarArray, context: dict[str, Any]) -> Section:
+    """SHAD across the rear longeron and its width average (Eqs. 2-4, Fig. 3)."""
     profile = shadow_profile(array, points=201)
     ratio = profile.spacing_ratio
     family = shadow_family(array, sorted({10.0, 20.0, 40.0, 100.0, round(ratio, 6)}), points=201)
-    data = Table.of([("y_over_d", "", "position across the shadowed member y_p/d")]
-                    + [(f"shad_D_over_d_{p.spacing_ratio:g}", "", f"SHAD for D/d = {p.spacing_ratio:g}") for p in family],
-                    [family[0].position_ratio] + [p.shadow_factor for p in family])
+    data = Table.of(
+        [("y_over_d", "", "position across the shadowed member y_p/d")]
+        + [(f"shad_D_over_d_{p.spacing_ratio:g}", "", f"SHAD for D/d = {p.spacing_ratio:g}") for p in family],
+        [family[0].position_ratio] + [p.shadow_factor for p in family],
+    )
     centre = float(shadow_factor(0.5, ratio, 0.0, sun=array.sun))
     canted = member_shadow_factor(array, cant_angle=array.truss.cant_angle)
     results = {
@@ -52,17 +56,24 @@ def shadow_step(array: SolarArray, context: dict[str, Any]) -> Section:
         "flux_reduction_percent": 100.0 * (1.0 - profile.width_averaged),
         "family_width_averaged_shad": {f"{p.spacing_ratio:g}": p.width_averaged for p in family},
     }
-    body = (f"<p>Rear longeron behind a front one with the sun in their plane (Eqs. 2-4, with the project's "
-            f"reading of Eqs. 3-4, docs/paper-readings.md). D/d = {number(ratio, 4)}: SHAD at the member centre = {number(centre, 4)}, "
-            f"width-averaged SHAD = {number(profile.width_averaged, 4)}, i.e. a "
-            f"{number(results['flux_reduction_percent'], 3)} % reduction of the solar flux on the rear longeron.</p>")
-    figure = Figure("fig03_shad", "Fig. 3: SHAD across a shadowed longeron",
-                    "Eq. 4 against y_p/d for several D/d at zero relative angle; the case's own D/d is included.",
-                    plot_shadow_profiles(family), data)
+    body = (
+        f"<p>Rear longeron behind a front one with the sun in their plane (Eqs. 2-4, with the project's "
+        f"reading of Eqs. 3-4, docs/paper-readings.md). D/d = {number(ratio, 4)}: SHAD at the member centre = {number(centre, 4)}, "
+        f"width-averaged SHAD = {number(profile.width_averaged, 4)}, i.e. a "
+        f"{number(results['flux_reduction_percent'], 3)} % reduction of the solar flux on the rear longeron.</p>"
+    )
+    figure = Figure(
+        "fig03_shad",
+        "Fig. 3: SHAD across a shadowed longeron",
+        "Eq. 4 against y_p/d for several D/d at zero relative angle; the case's own D/d is included.",
+        plot_shadow_profiles(family),
+        data,
+    )
     return Section("shadow", "Self-shadowing factor SHAD (Eqs. 2-4, Fig. 3)", results, [figure], body)
 
 
 def modes_step(array: SolarArray, context: dict[str, Any]) -> Section:
+    """Flexural, torsional and blanket modes and the buckling loads (Eqs. 14-20, Figs. 7-9)."""
     result = free_vibration(array, count=3)
     below = free_vibration(array, below_hz=0.3)
     data = result.to_dict()
@@ -85,33 +96,62 @@ def modes_step(array: SolarArray, context: dict[str, Any]) -> Section:
     }
     # The nine modes of Figs. 7-9: three flexural, three torsional and the blanket modes nearest
     # Figs. 9a-c, (1, 0), (1, 2), (1, 3); "0.1 to 0.3 Hz" stated to one decimal is [0.05, 0.35).
-    shown = [*result.flexural.frequencies_hz, *result.torsional.frequencies_hz,
-             *(results["blanket_by_mn"][key] for key in ("m1n0", "m1n2", "m1n3"))]
+    shown = [
+        *result.flexural.frequencies_hz,
+        *result.torsional.frequencies_hz,
+        *(results["blanket_by_mn"][key] for key in ("m1n0", "m1n2", "m1n3")),
+    ]
     results["shown_modes_in_stated_range"] = int(sum(0.05 <= f < 0.35 for f in shown))
     results["shown_modes_below_0_3_hz"] = int(sum(f < 0.3 for f in shown))
     rows = []
     for mode in result.sorted_modes():
-        extra = f"(m, n) = ({mode.axial_order}, {mode.transverse_order}), x{mode.multiplicity}" if mode.family == "blanket" else ""
-        rows.append([escape(mode.family), str(mode.index), number(mode.frequency_hz, 5), number(1 / mode.frequency_hz, 5), escape(extra)])
-    body = (table(["family", "index", "frequency [Hz]", "period [s]", "blanket mode"], rows, numeric={1, 2, 3})
-            + f"<p>Euler buckling load P<sub>cr</sub> = {number(results['euler_buckling_load_n'], 6)} N (Eq. 14); "
-              f"P = {number(array.truss.axial_load)} N is {number(100 * results['load_ratio'], 3)} % of it. "
-              f"Below 0.3 Hz: {results['count_below_0_3_hz']['flexural']} flexural, "
-              f"{results['count_below_0_3_hz']['torsional']} torsional and "
-              f"{results['count_below_0_3_hz']['blanket_with_multiplicity']} blanket modes "
-              f"({results['count_below_0_3_hz']['blanket_pairs']} distinct (m, n)). Roots of Eqs. 16 and 18 are "
-              "certified by an exact Wittrick-Williams eigenvalue count: no blanket-string pole is returned and no "
-              "root is missed.</p>")
+        extra = (
+            f"(m, n) = ({mode.axial_order}, {mode.transverse_order}), x{mode.multiplicity}"
+            if mode.family == "blanket"
+            else ""
+        )
+        rows.append(
+            [
+                escape(mode.family),
+                str(mode.index),
+                number(mode.frequency_hz, 5),
+                number(1 / mode.frequency_hz, 5),
+                escape(extra),
+            ]
+        )
+    body = (
+        table(["family", "index", "frequency [Hz]", "period [s]", "blanket mode"], rows, numeric={1, 2, 3})
+        + f"<p>Euler buckling load P<sub>cr</sub> = {number(results['euler_buckling_load_n'], 6)} N (Eq. 14); "
+        f"P = {number(array.truss.axial_load)} N is {number(100 * results['load_ratio'], 3)} % of it. "
+        f"Below 0.3 Hz: {results['count_below_0_3_hz']['flexural']} flexural, "
+        f"{results['count_below_0_3_hz']['torsional']} torsional and "
+        f"{results['count_below_0_3_hz']['blanket_with_multiplicity']} blanket modes "
+        f"({results['count_below_0_3_hz']['blanket_pairs']} distinct (m, n)). Roots of Eqs. 16 and 18 are "
+        "certified by an exact Wittrick-Williams eigenvalue count: no blanket-string pole is returned and no "
+        "root is missed.</p>"
+    )
     figures = []
     for family, number_, label in (("flexural", 7, result.flexural), ("torsional", 8, result.torsional)):
-        figures.append(Figure(f"fig{number_:02d}_{family}_modes", f"Fig. {number_}: {family} modes",
-                              f"First three {family} modes (Eqs. {15 if family == 'flexural' else 17}), truss and "
-                              "blanket shapes along the array, each scaled to unit maximum.",
-                              label.plot(), label.shape_table()))
+        figures.append(
+            Figure(
+                f"fig{number_:02d}_{family}_modes",
+                f"Fig. {number_}: {family} modes",
+                f"First three {family} modes (Eqs. {15 if family == 'flexural' else 17}), truss and "
+                "blanket shapes along the array, each scaled to unit maximum.",
+                label.plot(),
+                label.shape_table(),
+            )
+        )
     blanket = result.blanket
-    figures.append(Figure("fig09_blanket_modes", "Fig. 9: solar-blanket modes",
-                          "Lowest three membrane modes of Eq. 20 (y > 0 blanket; truss and spreader bar at rest).",
-                          blanket.plot(), blanket.to_table()))
+    figures.append(
+        Figure(
+            "fig09_blanket_modes",
+            "Fig. 9: solar-blanket modes",
+            "Lowest three membrane modes of Eq. 20 (y > 0 blanket; truss and spreader bar at rest).",
+            blanket.plot(),
+            blanket.to_table(),
+        )
+    )
     return Section("modes", "Vibration modes and buckling (Eqs. 14-20, Figs. 7-9)", results, figures, body)
 
 
@@ -120,51 +160,94 @@ FIG10_DAMPING_RATIO = 0.001
 
 
 def frf_step(array: SolarArray, context: dict[str, Any]) -> Section:
+    """The frequency response to a torsional base excitation (Eqs. 21-23, Fig. 10)."""
     response = frequency_response(array, damping_ratio=FIG10_DAMPING_RATIO)
     data = response.to_dict()
-    results = {"damping_ratio": data["damping_ratio"], "modes_used": data["modes_used"],
-               "series_change": data["series_change"], "peaks": data["peaks"]}
-    rows = [[str(peak["mode_index"]), number(peak["natural_frequency_hz"], 6), number(peak["frequency_hz"], 6),
-             number(peak["amplification"], 5), number(peak["max_amplification"], 5)] for peak in data["peaks"]]
-    body = (f"<p>Steady-state response to the base rotation &theta;<sub>0</sub> sin &Omega;t (Eqs. 21-23) with the "
-            f"quadrant-correct phase of Eq. 23c, &zeta; = {number(FIG10_DAMPING_RATIO, 3)}, "
-            f"{data['modes_used']} torsional modes (series converged to {number(data['series_change'], 2)} &theta;<sub>0</sub>). "
-            "Each resonance peak is located by refinement, not read off the grid.</p>"
-            + table(["mode", "natural frequency [Hz]", "peak frequency [Hz]", "tip theta_E/theta_0", "max over x"],
-                    rows, numeric={0, 1, 2, 3, 4}))
-    figure = Figure("fig10_frequency_response", "Fig. 10: frequency response to torsional base excitation",
-                    "Elastic amplification theta_E/theta_0 at the tip and its maximum over x, zeta = 0.1 %.",
-                    response.plot(), response.to_table())
+    results = {
+        "damping_ratio": data["damping_ratio"],
+        "modes_used": data["modes_used"],
+        "series_change": data["series_change"],
+        "peaks": data["peaks"],
+    }
+    rows = [
+        [
+            str(peak["mode_index"]),
+            number(peak["natural_frequency_hz"], 6),
+            number(peak["frequency_hz"], 6),
+            number(peak["amplification"], 5),
+            number(peak["max_amplification"], 5),
+        ]
+        for peak in data["peaks"]
+    ]
+    body = (
+        f"<p>Steady-state response to the base rotation &theta;<sub>0</sub> sin &Omega;t (Eqs. 21-23) with the "
+        f"quadrant-correct phase of Eq. 23c, &zeta; = {number(FIG10_DAMPING_RATIO, 3)}, "
+        f"{data['modes_used']} torsional modes (series converged to {number(data['series_change'], 2)} &theta;<sub>0</sub>). "
+        "Each resonance peak is located by refinement, not read off the grid.</p>"
+        + table(
+            ["mode", "natural frequency [Hz]", "peak frequency [Hz]", "tip theta_E/theta_0", "max over x"],
+            rows,
+            numeric={0, 1, 2, 3, 4},
+        )
+    )
+    figure = Figure(
+        "fig10_frequency_response",
+        "Fig. 10: frequency response to torsional base excitation",
+        "Elastic amplification theta_E/theta_0 at the tip and its maximum over x, zeta = 0.1 %.",
+        response.plot(),
+        response.to_table(),
+    )
     return Section("frf", "Forced torsional response (Eqs. 21-23, Fig. 10)", results, [figure], body)
 
 
 FIG11_SETTINGS = {"amplitude_deg": 5.0, "frequency_ratio": 0.95, "damping_ratio": 0.001, "tolerance_deg": 0.5}
 """The cross-member shadowing scenario of Fig. 11: theta_0 = 5 deg, q_1 = 0.95 f_1, gamma +- 0.5 deg."""
 
-_CROSS_KEYS = ("excitation_frequency_hz", "period_s", "tip_elastic_amplification", "modes_used",
-               "max_shadowed_length_fraction", "peak_shadowed_length_fraction", "innermost_shadowed_x_over_l",
-               "longest_section_shadow_s", "longest_section_shadow_x_over_l", "tip_shadow_s", "frames_with_shadow",
-               "frame_span_periods")
+_CROSS_KEYS = (
+    "excitation_frequency_hz",
+    "period_s",
+    "tip_elastic_amplification",
+    "modes_used",
+    "max_shadowed_length_fraction",
+    "peak_shadowed_length_fraction",
+    "innermost_shadowed_x_over_l",
+    "longest_section_shadow_s",
+    "longest_section_shadow_x_over_l",
+    "tip_shadow_s",
+    "frames_with_shadow",
+    "frame_span_periods",
+)
 
 
 def cross_shadow_step(array: SolarArray, context: dict[str, Any]) -> Section:
-    settings = dict(amplitude=math.radians(FIG11_SETTINGS["amplitude_deg"]),
-                    frequency_ratio=FIG11_SETTINGS["frequency_ratio"],
-                    damping_ratio=FIG11_SETTINGS["damping_ratio"],
-                    tolerance_angle=math.radians(FIG11_SETTINGS["tolerance_deg"]))
+    """Cross-member shadow tracking and the segment temperature (Fig. 11, Eq. 24), both readings."""
+    settings: dict[str, Any] = {
+        "amplitude": math.radians(FIG11_SETTINGS["amplitude_deg"]),
+        "frequency_ratio": FIG11_SETTINGS["frequency_ratio"],
+        "damping_ratio": FIG11_SETTINGS["damping_ratio"],
+        "tolerance_angle": math.radians(FIG11_SETTINGS["tolerance_deg"]),
+    }
     # One steady-state response (Eq. 23) serves both readings; only the tracking differs.
     first = cross_member_shadow_history(array, rotation="total", **settings)
-    readings = {"total": first,
-                "elastic": shadow_tracking(array, first.response, cant_angle=array.truss.cant_angle,
-                                           tolerance_angle=settings["tolerance_angle"], rotation="elastic")}
+    readings = {
+        "total": first,
+        "elastic": shadow_tracking(
+            array,
+            first.response,
+            cant_angle=array.truss.cant_angle,
+            tolerance_angle=settings["tolerance_angle"],
+            rotation="elastic",
+        ),
+    }
     thermal = {rotation: shadowed_segment_temperature(history) for rotation, history in readings.items()}
     results: dict[str, Any] = {"settings": dict(FIG11_SETTINGS), "cant_angle_deg": math.degrees(array.truss.cant_angle)}
     for rotation, history in readings.items():
         data, heat = history.to_dict(), thermal[rotation].to_dict()
         results[rotation] = {key: data[key] for key in _CROSS_KEYS}
         results[rotation]["frames"] = data["frames"]
-        results[rotation]["thermal"] = {key: value for key, value in heat.items()
-                                        if key not in ("case", "thermovib_version", "drop_profile")}
+        results[rotation]["thermal"] = {
+            key: value for key, value in heat.items() if key not in ("case", "thermovib_version", "drop_profile")
+        }
         results[rotation]["thermal"]["conclusion"] = cross_member_conclusion(thermal[rotation])
     total, elastic = results["total"], results["elastic"]
     rows = []
@@ -178,20 +261,24 @@ def cross_shadow_step(array: SolarArray, context: dict[str, Any]) -> Section:
         ("span of T_q/20 frames showing a shadow [T_q]", "frame_span_periods", 1, 3),
     ):
         rows.append([escape(label), number(scale * total[key], digits), number(scale * elastic[key], digits)])
-    for label, key, digits in (("largest temperature drop, Eq. 24 [K]", "max_temperature_drop_k", 3),
-                               ("thermal moment of that drop, Eq. 28 [N m]", "thermal_moment_n_m", 3),
-                               ("ratio to the parallel-member thermal moment", "moment_ratio", 3)):
+    for label, key, digits in (
+        ("largest temperature drop, Eq. 24 [K]", "max_temperature_drop_k", 3),
+        ("thermal moment of that drop, Eq. 28 [N m]", "thermal_moment_n_m", 3),
+        ("ratio to the parallel-member thermal moment", "moment_ratio", 3),
+    ):
         rows.append([escape(label), number(total["thermal"][key], digits), number(elastic["thermal"][key], digits)])
-    body = (f"<p>Base rotation &theta;<sub>0</sub> = {number(FIG11_SETTINGS['amplitude_deg'], 3)} deg at "
-            f"q<sub>1</sub> = {number(FIG11_SETTINGS['frequency_ratio'], 3)} f<sub>1</sub> = "
-            f"{number(total['excitation_frequency_hz'], 4)} Hz (T<sub>q</sub> = {number(total['period_s'], 4)} s), "
-            f"&zeta; = {number(FIG11_SETTINGS['damping_ratio'], 3)}; a section is shadowed while its rotation is within "
-            f"&gamma; &plusmn; {number(FIG11_SETTINGS['tolerance_deg'], 2)} deg. The paper does not say which rotation "
-            "decides: <i>total</i> (the section in inertial space, physically right for a sun fixed in inertial space, the "
-            "default) or <i>elastic</i> (relative to the base). Crossing times are exact (closed form per section), "
-            "not sampled.</p>"
-            + table(["quantity", "total rotation", "elastic rotation"], rows, numeric={1, 2})
-            + f'<p class="conclusion">{escape(results["total"]["thermal"]["conclusion"])}.</p>')
+    body = (
+        f"<p>Base rotation &theta;<sub>0</sub> = {number(FIG11_SETTINGS['amplitude_deg'], 3)} deg at "
+        f"q<sub>1</sub> = {number(FIG11_SETTINGS['frequency_ratio'], 3)} f<sub>1</sub> = "
+        f"{number(total['excitation_frequency_hz'], 4)} Hz (T<sub>q</sub> = {number(total['period_s'], 4)} s), "
+        f"&zeta; = {number(FIG11_SETTINGS['damping_ratio'], 3)}; a section is shadowed while its rotation is within "
+        f"&gamma; &plusmn; {number(FIG11_SETTINGS['tolerance_deg'], 2)} deg. The paper does not say which rotation "
+        "decides: <i>total</i> (the section in inertial space, physically right for a sun fixed in inertial space, the "
+        "default) or <i>elastic</i> (relative to the base). Crossing times are exact (closed form per section), "
+        "not sampled.</p>"
+        + table(["quantity", "total rotation", "elastic rotation"], rows, numeric={1, 2})
+        + f'<p class="conclusion">{escape(results["total"]["thermal"]["conclusion"])}.</p>'
+    )
     plot = new_axes(None, columns=2, figsize=(11, 4.2), sharey=True)
     for ax, (rotation, history) in zip(plot.axes, readings.items()):
         history.plot(ax=ax)
@@ -199,15 +286,28 @@ def cross_shadow_step(array: SolarArray, context: dict[str, Any]) -> Section:
     tables = {rotation: history.shadow_table() for rotation, history in readings.items()}
     shadow_data = Table.of(
         [("rotation", "", "rotation reading"), *((c.name, c.unit, c.description) for c in tables["total"].columns)],
-        [[rotation for rotation, data in tables.items() for _ in range(len(data))],
-         *([value for data in tables.values() for value in data.data[index]] for index in range(3))])
-    fig11 = Figure("fig11_cross_shadow", "Fig. 11: cross-member shadowing during torsional oscillation",
-                   "Shadowed region of the rear longeron in the (t/T_q, x/L) plane over one period, for the total and "
-                   "the elastic rotation reading.", plot, shadow_data)
+        [
+            [rotation for rotation, data in tables.items() for _ in range(len(data))],
+            *([value for data in tables.values() for value in data.data[index]] for index in range(3)),
+        ],
+    )
+    fig11 = Figure(
+        "fig11_cross_shadow",
+        "Fig. 11: cross-member shadowing during torsional oscillation",
+        "Shadowed region of the rear longeron in the (t/T_q, x/L) plane over one period, for the total and "
+        "the elastic rotation reading.",
+        plot,
+        shadow_data,
+    )
     segment = thermal["total"]
-    fig24 = Figure("eq24_segment_temperature", "Eq. 24: temperature of the longest-shadowed segment",
-                   "Isothermal shadowed segment from the unshadowed equilibrium T_0 over one period (total reading); "
-                   "CSV: temperature drop along the shadowed sections.", segment.plot(), segment.to_table())
+    fig24 = Figure(
+        "eq24_segment_temperature",
+        "Eq. 24: temperature of the longest-shadowed segment",
+        "Isothermal shadowed segment from the unshadowed equilibrium T_0 over one period (total reading); "
+        "CSV: temperature drop along the shadowed sections.",
+        segment.plot(),
+        segment.to_table(),
+    )
     return Section("cross_shadow", "Cross-member shadowing (Eqs. 21-24, Fig. 11)", results, [fig11, fig24], body)
 
 
@@ -219,44 +319,73 @@ FIG12_DAMPING_RATIOS = (0.02, 0.002, 0.0002)
 
 
 def flutter_step(array: SolarArray, context: dict[str, Any]) -> Section:
+    """Thermal-flutter stability of the Fig. 12 points (Eqs. 30-37)."""
     angles = [math.radians(value) for value in FIG12_SOLAR_ANGLES_DEG]
     fig12 = stability_map(array, solar_angles=angles, damping_ratios=FIG12_DAMPING_RATIOS, cant_angle=0.0)
-    operating = stability_map(array, solar_angles=angles, damping_ratios=FIG12_DAMPING_RATIOS,
-                              cant_angle=array.truss.cant_angle)
+    operating = stability_map(
+        array, solar_angles=angles, damping_ratios=FIG12_DAMPING_RATIOS, cant_angle=array.truss.cant_angle
+    )
     data = fig12.to_dict()
     for key in ("case", "thermovib_version"):
         data.pop(key, None)
     smallest = min(fig12.points, key=lambda point: point.margin)
     results = {
         **data,
-        "smallest_margin": {"value": smallest.margin, "solar_angle_deg": math.degrees(smallest.solar_angle),
-                            "damping_ratio": smallest.damping_ratio},
-        "at_case_cant_angle": {"cant_angle_deg": math.degrees(array.truss.cant_angle),
-                               "all_stable": operating.all_stable, "minimum_margin": operating.minimum_margin},
+        "smallest_margin": {
+            "value": smallest.margin,
+            "solar_angle_deg": math.degrees(smallest.solar_angle),
+            "damping_ratio": smallest.damping_ratio,
+        },
+        "at_case_cant_angle": {
+            "cant_angle_deg": math.degrees(array.truss.cant_angle),
+            "all_stable": operating.all_stable,
+            "minimum_margin": operating.minimum_margin,
+        },
     }
-    rows = [[number(math.degrees(p.solar_angle), 3), number(p.damping_ratio, 3), number(p.eta, 5),
-             number(p.eta_critical, 5), number(p.margin, 4), "stable" if p.stable else "<b>flutter</b>"]
-            for p in fig12.points]
+    rows = [
+        [
+            number(math.degrees(p.solar_angle), 3),
+            number(p.damping_ratio, 3),
+            number(p.eta, 5),
+            number(p.eta_critical, 5),
+            number(p.margin, 4),
+            "stable" if p.stable else "<b>flutter</b>",
+        ]
+        for p in fig12.points
+    ]
     reduction = fig12.reduction
-    body = (f"<p>Single-degree-of-freedom reduction with the first flexural mode (Eqs. 30-31): "
-            f"K = {number(reduction.stiffness, 6)} N/m, M = {number(reduction.mass, 6)} kg, "
-            f"&omega;<sub>0</sub> = {number(reduction.omega0_rad_s, 7)} rad/s "
-            f"({number(reduction.frequency_hz, 6)} Hz; exact first flexural frequency {number(reduction.first_flexural_hz, 6)} Hz). "
-            f"T<sub>R</sub> = {number(fig12.radiation_temperature, 5)} K, &tau; = {number(fig12.thermal_time_constant, 5)} s, "
-            f"&kappa; = {number(fig12.kappa, 5)} (Eq. 36). Criterion &eta; &lt; &eta;<sub>cr</sub> = 2&zeta;/&kappa; (Eq. 37).</p>"
-            + table(["theta_s [deg]", "zeta", "eta", "eta_cr", "margin eta_cr/eta", "verdict"], rows, numeric={0, 1, 2, 3, 4}))
-    figure = Figure("fig12_stability", "Fig. 12: stability boundaries",
-                    "eta_cr = 2 zeta/kappa for each damping ratio and the case's points for gamma = 0, theta_s = 5-80 deg.",
-                    fig12.plot(), fig12.to_table())
-    return Section("flutter", "Parallel-member shadowing: thermal flutter (Eqs. 25-37, Fig. 12)", results, [figure], body)
+    body = (
+        f"<p>Single-degree-of-freedom reduction with the first flexural mode (Eqs. 30-31): "
+        f"K = {number(reduction.stiffness, 6)} N/m, M = {number(reduction.mass, 6)} kg, "
+        f"&omega;<sub>0</sub> = {number(reduction.omega0_rad_s, 7)} rad/s "
+        f"({number(reduction.frequency_hz, 6)} Hz; exact first flexural frequency {number(reduction.first_flexural_hz, 6)} Hz). "
+        f"T<sub>R</sub> = {number(fig12.radiation_temperature, 5)} K, &tau; = {number(fig12.thermal_time_constant, 5)} s, "
+        f"&kappa; = {number(fig12.kappa, 5)} (Eq. 36). Criterion &eta; &lt; &eta;<sub>cr</sub> = 2&zeta;/&kappa; (Eq. 37).</p>"
+        + table(
+            ["theta_s [deg]", "zeta", "eta", "eta_cr", "margin eta_cr/eta", "verdict"], rows, numeric={0, 1, 2, 3, 4}
+        )
+    )
+    figure = Figure(
+        "fig12_stability",
+        "Fig. 12: stability boundaries",
+        "eta_cr = 2 zeta/kappa for each damping ratio and the case's points for gamma = 0, theta_s = 5-80 deg.",
+        fig12.plot(),
+        fig12.to_table(),
+    )
+    return Section(
+        "flutter", "Parallel-member shadowing: thermal flutter (Eqs. 25-37, Fig. 12)", results, [figure], body
+    )
 
 
 def environment_step(array: SolarArray, context: dict[str, Any]) -> Section:
+    """Longeron temperatures over the default orbit (beyond the paper)."""
     orbit = default_orbit()
     front = orbit_temperature(array, orbit)
     rear = orbit_temperature(array, orbit, shadow_factor=member_shadow_factor(array))
     results = {
-        "altitude_m": orbit.altitude, "beta_angle_deg": math.degrees(orbit.beta_angle), "period_s": orbit.period,
+        "altitude_m": orbit.altitude,
+        "beta_angle_deg": math.degrees(orbit.beta_angle),
+        "period_s": orbit.period,
         "eclipse_fraction": orbit.eclipse_fraction,
         "front_end_of_eclipse_temperature_k": front.end_of_eclipse_temperature,
         "front_temperature_range_k": [front.minimum_temperature, front.maximum_temperature],
@@ -267,17 +396,29 @@ def environment_step(array: SolarArray, context: dict[str, Any]) -> Section:
     ax.plot(rear.time / 60.0, rear.temperature, color="C0", label="rear longeron, shadowed all day")
     ax.set_ylim(min(rear.minimum_temperature, front.minimum_temperature) - 5, front.maximum_temperature + 5)
     ax.legend(fontsize="small")
-    body = (f"<p>Beyond the paper (Eq. 1 with Earth infrared and albedo): a {number(orbit.altitude / 1e3, 3)} km circular "
-            f"orbit at &beta; = {number(math.degrees(orbit.beta_angle), 3)} deg, period {number(orbit.period / 60, 4)} min, "
-            f"{number(100 * orbit.eclipse_fraction, 3)} % in eclipse. A sunlit longeron cycles between "
-            f"{number(front.minimum_temperature, 4)} K and {number(front.maximum_temperature, 4)} K; it starts the day at "
-            f"{number(front.end_of_eclipse_temperature, 4)} K, the initial temperature of the radiation model below. "
-            "Model and assumptions: thermovib.environment.orbit.</p>")
-    fig = Figure("orbit_temperature", "Orbit temperature of the longerons",
-                 "Periodic temperature over one orbit of a sunlit and of a permanently shadowed longeron; eclipse shaded.",
-                 plot, Table.of([("time_s", "s", "time from orbit noon"), ("front_temperature_k", "K", "sunlit longeron"),
-                                 ("rear_temperature_k", "K", "permanently shadowed longeron"), ("sunlit", "", "in daylight")],
-                                [front.time, front.temperature, rear.temperature, front.sunlit]))
+    body = (
+        f"<p>Beyond the paper (Eq. 1 with Earth infrared and albedo): a {number(orbit.altitude / 1e3, 3)} km circular "
+        f"orbit at &beta; = {number(math.degrees(orbit.beta_angle), 3)} deg, period {number(orbit.period / 60, 4)} min, "
+        f"{number(100 * orbit.eclipse_fraction, 3)} % in eclipse. A sunlit longeron cycles between "
+        f"{number(front.minimum_temperature, 4)} K and {number(front.maximum_temperature, 4)} K; it starts the day at "
+        f"{number(front.end_of_eclipse_temperature, 4)} K, the initial temperature of the radiation model below. "
+        "Model and assumptions: thermovib.environment.orbit.</p>"
+    )
+    fig = Figure(
+        "orbit_temperature",
+        "Orbit temperature of the longerons",
+        "Periodic temperature over one orbit of a sunlit and of a permanently shadowed longeron; eclipse shaded.",
+        plot,
+        Table.of(
+            [
+                ("time_s", "s", "time from orbit noon"),
+                ("front_temperature_k", "K", "sunlit longeron"),
+                ("rear_temperature_k", "K", "permanently shadowed longeron"),
+                ("sunlit", "", "in daylight"),
+            ],
+            [front.time, front.temperature, rear.temperature, front.sunlit],
+        ),
+    )
     return Section("environment", "Orbital environment (beyond the paper, Eq. 1)", results, [fig], body)
 
 
@@ -287,61 +428,100 @@ RESPONSE_DURATION_S = 1800.0
 
 
 def response_step(array: SolarArray, context: dict[str, Any]) -> Section:
+    """The coupled response after a night-to-day transition (linear and radiation models)."""
     start = context.get("environment", {}).get("front_end_of_eclipse_temperature_k")
-    settings = dict(solar_angle=math.radians(RESPONSE_SOLAR_ANGLE_DEG), damping_ratio=RESPONSE_DAMPING_RATIO,
-                    duration=RESPONSE_DURATION_S, cant_angle=0.0)
+    settings: dict[str, Any] = {
+        "solar_angle": math.radians(RESPONSE_SOLAR_ANGLE_DEG),
+        "damping_ratio": RESPONSE_DAMPING_RATIO,
+        "duration": RESPONSE_DURATION_S,
+        "cant_angle": 0.0,
+    }
     linear = thermal_response(array, model="linear", **settings)
     # rtol 1e-8: the integrator error is ~rtol of the vibration amplitude (tests/unit/test_response.py),
     # far below what the plot or the fitted rate resolve.
     radiating = thermal_response(array, model="radiation", initial_temperature=start, rtol=1e-8, **settings)
     results = {"linear": linear.summary(), "radiation": radiating.summary()}
-    body = (f"<p>Night-to-day transition with parallel-member shadowing at &theta;<sub>s</sub> = "
-            f"{number(RESPONSE_SOLAR_ANGLE_DEG, 3)} deg, &gamma; = 0, &zeta; = {number(RESPONSE_DAMPING_RATIO, 3)}: "
-            f"Eq. 33 (linear) and, beyond the paper, with longeron radiation (Eq. 26) in the loop from "
-            f"{number(radiating.initial_temperature, 4)} K. After {number(RESPONSE_DURATION_S, 4)} s the tip has moved "
-            f"{number(1e3 * linear.tip_displacement[-1], 4)} mm (linear) / {number(1e3 * radiating.tip_displacement[-1], 4)} mm "
-            f"(radiation). The vibratory part decays at {number(radiating.fitted_rate, 5)} 1/s fitted from the history, "
-            f"against Re(s) = {number(radiating.predicted_rate, 5)} 1/s from the roots of Eq. 34.</p>")
+    body = (
+        f"<p>Night-to-day transition with parallel-member shadowing at &theta;<sub>s</sub> = "
+        f"{number(RESPONSE_SOLAR_ANGLE_DEG, 3)} deg, &gamma; = 0, &zeta; = {number(RESPONSE_DAMPING_RATIO, 3)}: "
+        f"Eq. 33 (linear) and, beyond the paper, with longeron radiation (Eq. 26) in the loop from "
+        f"{number(radiating.initial_temperature, 4)} K. After {number(RESPONSE_DURATION_S, 4)} s the tip has moved "
+        f"{number(1e3 * linear.tip_displacement[-1], 4)} mm (linear) / {number(1e3 * radiating.tip_displacement[-1], 4)} mm "
+        f"(radiation). The vibratory part decays at {number(radiating.fitted_rate, 5)} 1/s fitted from the history, "
+        f"against Re(s) = {number(radiating.predicted_rate, 5)} 1/s from the roots of Eq. 34.</p>"
+    )
     history = radiating.to_table()
-    data = Table.of([*((c.name, c.unit, c.description) for c in history.columns[:4]),
-                     ("linear_model_tip_displacement_m", "m", "U(t) of the linear model (Eq. 33)")],
-                    [*history.data[:4], np.interp(radiating.time, linear.time, linear.tip_displacement)])
-    figure = Figure("response_night_to_day", "Time-domain response after sunrise",
-                    "Tip displacement U(t) (radiation model) with its quasi-static part, and the vibratory part with "
-                    "the fitted envelope.", radiating.plot(), data)
-    return Section("response", "Time-domain coupled response (Eqs. 29-33, beyond the paper with Eq. 26)", results,
-                   [figure], body)
+    data = Table.of(
+        [
+            *((c.name, c.unit, c.description) for c in history.columns[:4]),
+            ("linear_model_tip_displacement_m", "m", "U(t) of the linear model (Eq. 33)"),
+        ],
+        [*history.data[:4], np.interp(radiating.time, linear.time, linear.tip_displacement)],
+    )
+    figure = Figure(
+        "response_night_to_day",
+        "Time-domain response after sunrise",
+        "Tip displacement U(t) (radiation model) with its quasi-static part, and the vibratory part with "
+        "the fitted envelope.",
+        radiating.plot(),
+        data,
+    )
+    return Section(
+        "response", "Time-domain coupled response (Eqs. 29-33, beyond the paper with Eq. 26)", results, [figure], body
+    )
 
 
 def _is_ssf(array: SolarArray) -> bool:
     preset = load_case("ssf")
-    return all(getattr(array, section) == getattr(preset, section)
-               for section in ("truss", "longeron", "blanket", "spreader_bar", "sun"))
+    return all(
+        getattr(array, section) == getattr(preset, section)
+        for section in ("truss", "longeron", "blanket", "spreader_bar", "sun")
+    )
 
 
 def comparison_step(array: SolarArray, context: dict[str, Any]) -> Section:
+    """Every value the paper states for SSF against thermovib's (SSF only)."""
     if not _is_ssf(array):
-        body = ("<p>The paper's published values are for the SSF array of Table 1; this case differs from it, so "
-                "there is no value-by-value comparison. Run the report on the <code>ssf</code> preset for it.</p>")
+        body = (
+            "<p>The paper's published values are for the SSF array of Table 1; this case differs from it, so "
+            "there is no value-by-value comparison. Run the report on the <code>ssf</code> preset for it.</p>"
+        )
         return Section("paper_comparison", "Paper vs thermovib", {"applicable": False, "rows": []}, html=body)
     rows = compare_with_paper(context)
     html_rows = []
     for row in rows:
         verdict = '<span class="agrees">agrees</span>' if row["agrees"] else '<span class="differs">differs</span>'
-        html_rows.append([escape(row["quantity"]), escape(row["source"]), escape(row["paper"]), number(row["ours"], 5),
-                          number(row["difference"], 3), verdict, escape(row["note"])])
+        html_rows.append(
+            [
+                escape(row["quantity"]),
+                escape(row["source"]),
+                escape(row["paper"]),
+                number(row["ours"], 5),
+                number(row["difference"], 3),
+                verdict,
+                escape(row["note"]),
+            ]
+        )
     agreeing = sum(row["agrees"] for row in rows)
-    body = (f"<p>Every value and claim the paper states for SSF, against thermovib. Agreement rules: a printed number "
-            f"agrees if ours rounds to it at the printed digits; an &ldquo;about&rdquo; statement if ours lies in the interval "
-            f"its precision expresses; a claim if ours says the same. {agreeing} of {len(rows)} agree; the others are the "
-            f"known discrepancies, with the reason.</p>"
-            + table(["quantity", "source", "paper", "thermovib", "difference", "verdict", "note"], html_rows,
-                    numeric={3, 4}))
-    return Section("paper_comparison", "Paper vs thermovib", {"applicable": True, "agreeing": agreeing,
-                                                             "total": len(rows), "rows": rows}, html=body)
+    body = (
+        f"<p>Every value and claim the paper states for SSF, against thermovib. Agreement rules: a printed number "
+        f"agrees if ours rounds to it at the printed digits; an &ldquo;about&rdquo; statement if ours lies in the interval "
+        f"its precision expresses; a claim if ours says the same. {agreeing} of {len(rows)} agree; the others are the "
+        f"known discrepancies, with the reason.</p>"
+        + table(
+            ["quantity", "source", "paper", "thermovib", "difference", "verdict", "note"], html_rows, numeric={3, 4}
+        )
+    )
+    return Section(
+        "paper_comparison",
+        "Paper vs thermovib",
+        {"applicable": True, "agreeing": agreeing, "total": len(rows), "rows": rows},
+        html=body,
+    )
 
 
 def conclusions_step(array: SolarArray, context: dict[str, Any]) -> Section:
+    """The conclusions, worded from the numbers of the earlier steps."""
     shadow, modes, cross, flutter = context["shadow"], context["modes"], context["cross_shadow"], context["flutter"]
     counts = modes["count_below_0_3_hz"]
     flexural, torsional = modes["flexural_hz"][0], modes["torsional_hz"][0]
@@ -349,24 +529,30 @@ def conclusions_step(array: SolarArray, context: dict[str, Any]) -> Section:
     operating = flutter["at_case_cant_angle"]
     cross_total = cross["total"]["thermal"]
     statements = {
-        "self_shadowing": (f"Self-shadowing: a longeron directly behind another (D/d = {shadow['spacing_ratio']:.4g}) loses "
-                           f"{shadow['flux_reduction_percent']:.1f} % of the solar flux (width-averaged SHAD "
-                           f"{shadow['width_averaged_shad']:.4f}); at the case's cant angle of "
-                           f"{math.degrees(array.truss.cant_angle):.4g} deg the width-averaged SHAD is "
-                           f"{shadow['shad_at_case_cant_angle']:.4f}."),
-        "modes": (f"Modes: {counts['flexural']} flexural, {counts['torsional']} torsional and "
-                  f"{counts['blanket_with_multiplicity']} blanket modes lie below 0.3 Hz; the first flexural "
-                  f"({flexural:.4f} Hz) and torsional ({torsional:.4f} Hz) frequencies differ by "
-                  f"{100 * abs(flexural - torsional) / flexural:.2f} %. P is {100 * modes['load_ratio']:.2f} % of the "
-                  "Euler buckling load."),
+        "self_shadowing": (
+            f"Self-shadowing: a longeron directly behind another (D/d = {shadow['spacing_ratio']:.4g}) loses "
+            f"{shadow['flux_reduction_percent']:.1f} % of the solar flux (width-averaged SHAD "
+            f"{shadow['width_averaged_shad']:.4f}); at the case's cant angle of "
+            f"{math.degrees(array.truss.cant_angle):.4g} deg the width-averaged SHAD is "
+            f"{shadow['shad_at_case_cant_angle']:.4f}."
+        ),
+        "modes": (
+            f"Modes: {counts['flexural']} flexural, {counts['torsional']} torsional and "
+            f"{counts['blanket_with_multiplicity']} blanket modes lie below 0.3 Hz; the first flexural "
+            f"({flexural:.4f} Hz) and torsional ({torsional:.4f} Hz) frequencies differ by "
+            f"{100 * abs(flexural - torsional) / flexural:.2f} %. P is {100 * modes['load_ratio']:.2f} % of the "
+            "Euler buckling load."
+        ),
         "cross_member": (cross_total["conclusion"][0].upper() + cross_total["conclusion"][1:] + "."),
         "parallel_member": (
-            "Parallel-member shadowing: " + ("stable" if flutter["all_stable"] else "THERMAL FLUTTER possible")
+            "Parallel-member shadowing: "
+            + ("stable" if flutter["all_stable"] else "THERMAL FLUTTER possible")
             + f" for every point of Fig. 12 (gamma = 0, theta_s = 5-80 deg, zeta = 0.0002-0.02); smallest margin "
-              f"eta_cr/eta = {smallest['value']:.4g} at theta_s = {smallest['solar_angle_deg']:.3g} deg, zeta = "
-              f"{smallest['damping_ratio']:.3g}; at the case's cant angle of {operating['cant_angle_deg']:.4g} deg "
+            f"eta_cr/eta = {smallest['value']:.4g} at theta_s = {smallest['solar_angle_deg']:.3g} deg, zeta = "
+            f"{smallest['damping_ratio']:.3g}; at the case's cant angle of {operating['cant_angle_deg']:.4g} deg "
             + ("also stable" if operating["all_stable"] else "flutter possible")
-            + f" (smallest margin {operating['minimum_margin']:.4g})."),
+            + f" (smallest margin {operating['minimum_margin']:.4g})."
+        ),
     }
     if "response" in context:
         response = context["response"]["radiation"]
@@ -375,7 +561,8 @@ def conclusions_step(array: SolarArray, context: dict[str, Any]) -> Section:
             f"{response['solar_angle_deg']:.3g} deg the tip is displaced {1e3 * response['final_tip_displacement_m']:.3g} mm "
             f"(quasi-static part {1e3 * response['final_quasi_static_m']:.3g} mm, still growing with the thermal time "
             f"constant) and the vibration decays at {response['fitted_rate_per_s']:.4g} 1/s (Eq. 34 predicts "
-            f"{response['predicted_rate_per_s']:.4g} 1/s).")
+            f"{response['predicted_rate_per_s']:.4g} 1/s)."
+        )
     body = "".join(f'<p class="conclusion">{escape(text)}</p>' for text in statements.values())
     return Section("conclusions", "Conclusions (computed for this case)", statements, html=body)
 

@@ -52,18 +52,20 @@ _TIP_AT_REST = 1e-8
 class _Bundle:
     """Arrays of designs, one per field; subsets and column views keep the same type."""
 
+    def _names(self) -> list[str]:
+        return [spec.name for spec in fields(self)]  # type: ignore[arg-type]
+
     def take(self, index: Any) -> Any:
         """The designs at ``index``."""
-        return type(self)(**{spec.name: getattr(self, spec.name)[index] for spec in fields(self)})  # type: ignore
+        return type(self)(**{name: getattr(self, name)[index] for name in self._names()})
 
     def column(self) -> Any:
         """Every field reshaped to (n, 1), to broadcast against a grid of shape (n, points)."""
-        return type(self)(**{spec.name: np.asarray(getattr(self, spec.name))[:, None]  # type: ignore
-                             for spec in fields(self)})  # type: ignore[arg-type]
+        return type(self)(**{name: np.asarray(getattr(self, name))[:, None] for name in self._names()})
 
     @property
     def size(self) -> int:
-        return int(np.size(getattr(self, fields(self)[0].name)))  # type: ignore[arg-type]
+        return int(np.size(getattr(self, self._names()[0])))
 
 
 @dataclass(frozen=True)
@@ -87,11 +89,15 @@ class FlexuralParameters(_Bundle):
 
     @classmethod
     def of(cls, batch: DesignBatch) -> FlexuralParameters:
-        return cls(length=batch["truss.length"], load=batch["truss.axial_load"],
-                   mass=batch["truss.mass_per_length"], stiffness=batch["truss.flexural_stiffness"],
-                   tip_mass=batch["spreader_bar.mass"],
-                   tension=2.0 * batch["blanket.width"] * batch["blanket.tension_x"],
-                   slowness=np.sqrt(batch["blanket.mass_per_area"] / batch["blanket.tension_x"]))
+        return cls(
+            length=batch["truss.length"],
+            load=batch["truss.axial_load"],
+            mass=batch["truss.mass_per_length"],
+            stiffness=batch["truss.flexural_stiffness"],
+            tip_mass=batch["spreader_bar.mass"],
+            tension=2.0 * batch["blanket.width"] * batch["blanket.tension_x"],
+            slowness=np.sqrt(batch["blanket.mass_per_area"] / batch["blanket.tension_x"]),
+        )
 
     @classmethod
     def of_array(cls, array: SolarArray) -> FlexuralParameters:
@@ -119,12 +125,14 @@ class TorsionalParameters(_Bundle):
     @classmethod
     def of(cls, batch: DesignBatch) -> TorsionalParameters:
         separation, width = batch["blanket.separation"], batch["blanket.width"]
-        return cls(length=batch["truss.length"], stiffness=batch["truss.torsional_stiffness"],
-                   torsion_slowness=np.sqrt(batch["truss.torsional_inertia_per_length"]
-                                            / batch["truss.torsional_stiffness"]),
-                   tip_inertia=batch["spreader_bar.inertia"],
-                   tension=2.0 / 3.0 * batch["blanket.tension_x"] * ((width + separation) ** 3 - separation**3),
-                   slowness=np.sqrt(batch["blanket.mass_per_area"] / batch["blanket.tension_x"]))
+        return cls(
+            length=batch["truss.length"],
+            stiffness=batch["truss.torsional_stiffness"],
+            torsion_slowness=np.sqrt(batch["truss.torsional_inertia_per_length"] / batch["truss.torsional_stiffness"]),
+            tip_inertia=batch["spreader_bar.inertia"],
+            tension=2.0 / 3.0 * batch["blanket.tension_x"] * ((width + separation) ** 3 - separation**3),
+            slowness=np.sqrt(batch["blanket.mass_per_area"] / batch["blanket.tension_x"]),
+        )
 
     @classmethod
     def of_array(cls, array: SolarArray) -> TorsionalParameters:
@@ -134,6 +142,7 @@ class TorsionalParameters(_Bundle):
 # --------------------------------------------------------------------------------------------
 # Elementary functions
 # --------------------------------------------------------------------------------------------
+
 
 def sincos(angle):
     """sin and cos of ``angle`` from one tangent of the half angle.
@@ -177,6 +186,7 @@ def sine_integral(wavenumber, length):
 # Flexure: Eqs. (15)-(16)
 # --------------------------------------------------------------------------------------------
 
+
 def beam_wavenumbers(p: FlexuralParameters, omega):
     """delta and epsilon^2 of Eq. (15d) [1/m, 1/m^2]: the roots of EI r^4 + P r^2 - m_x omega^2 = 0.
 
@@ -192,8 +202,8 @@ def beam_wavenumbers(p: FlexuralParameters, omega):
     return delta, epsilon2
 
 
-def flexural_shape(p: FlexuralParameters, omega, x=None):
-    """Phi = D_2 phi of Eq. (15a) and its derivatives 0..3 [m^-k scale; only ratios matter].
+def flexural_shape(p: FlexuralParameters, omega, x=None, *, orders: int = 4):
+    """Phi = D_2 phi of Eq. (15a) and its derivatives [m^-k scale; only ratios matter].
 
     Parameters
     ----------
@@ -202,11 +212,13 @@ def flexural_shape(p: FlexuralParameters, omega, x=None):
         Circular frequency [rad/s], broadcast with the parameters.
     x : array_like, optional
         Positions [m], broadcast with the parameters; ``None`` for the tip x = L.
+    orders : {1, 4}, optional
+        1 for Phi alone, 4 for Phi and its first three derivatives.
 
     Returns
     -------
     tuple of numpy.ndarray
-        (Phi, Phi', Phi'', Phi''').
+        (Phi,) or (Phi, dPhi/dx, d2Phi/dx2, d3Phi/dx3).
 
     Notes
     -----
@@ -215,6 +227,8 @@ def flexural_shape(p: FlexuralParameters, omega, x=None):
     D_1 sin(dx) - D_2 cos(dx) - d^3 cos(dL) sinh(ex)/e + d^2 sin(dL) cosh(ex) + d e^2 sinh(e(L-x))/e:
     the printed form cancels terms of size cosh(eL) (e^23 for a slender truss's eighth mode),
     which would put the roots of Eq. (16) off by ~1e-7; this form has no such cancellation.
+    The curvature vanishes at the tip for every omega (the moment-free tip of Eq. 11a, which
+    D_1 / D_2 enforces).
     """
     delta, epsilon2 = beam_wavenumbers(p, omega)
     epsilon = np.sqrt(epsilon2)
@@ -228,16 +242,24 @@ def flexural_shape(p: FlexuralParameters, omega, x=None):
     far = delta2 * sin_dl  # coefficient of cosh(ex)
     tail = delta * epsilon2  # coefficient of sinh(e(L - x))/e
     if x is None:
-        sin, cos, along, cosh, back, cosh_back = sin_dl, cos_dl, sinh_el, cosh_el, 0.0, 1.0
+        sin, cos, along, cosh, back = sin_dl, cos_dl, sinh_el, cosh_el, 0.0
     else:
         sin, cos = sincos(delta * x)
         along, cosh = sinhc(epsilon, x), np.cosh(epsilon * x)
-        back, cosh_back = sinhc(epsilon, length - x), np.cosh(epsilon * (length - x))
-    trig, trig_slope = d1 * sin - d2 * cos, delta * (d1 * cos + d2 * sin)
+        back = sinhc(epsilon, length - x)
+    trig = d1 * sin - d2 * cos
     hyperbolic = near * along + far * cosh + tail * back
+    if orders == 1:
+        return (trig + hyperbolic,)
+    cosh_back = 1.0 if x is None else np.cosh(epsilon * (length - x))
+    trig_slope = delta * (d1 * cos + d2 * sin)
     hyperbolic_slope = near * cosh + far * epsilon2 * along - tail * cosh_back
-    return (trig + hyperbolic, trig_slope + hyperbolic_slope,
-            -delta2 * trig + epsilon2 * hyperbolic, -delta2 * trig_slope + epsilon2 * hyperbolic_slope)
+    return (
+        trig + hyperbolic,
+        trig_slope + hyperbolic_slope,
+        -delta2 * trig + epsilon2 * hyperbolic,
+        -delta2 * trig_slope + epsilon2 * hyperbolic_slope,
+    )
 
 
 def flexural_equation(p: FlexuralParameters, omega):
@@ -245,8 +267,10 @@ def flexural_equation(p: FlexuralParameters, omega):
     shape, slope, _, third = flexural_shape(p, omega)
     wavenumber = p.slowness * omega
     sin_k, cos_k = sincos(wavenumber * p.length)
-    return (sin_k * (p.stiffness * third + p.load * slope + p.tip_mass * omega * omega * shape)
-            - p.tension * wavenumber * cos_k * shape)
+    return (
+        sin_k * (p.stiffness * third + p.load * slope + p.tip_mass * omega * omega * shape)
+        - p.tension * wavenumber * cos_k * shape
+    )
 
 
 def flexural_blanket_amplitude(p: FlexuralParameters, omega, tip_shape):
@@ -272,8 +296,11 @@ def _elements_needed(p: FlexuralParameters, omega) -> np.ndarray:
     count = np.ones(np.shape(omega), dtype=np.int64)
     while True:
         length = p.length / count
-        bound_squared = (_CLAMPED_CLAMPED_LAMBDA_SQUARED / length**2) ** 2 * (p.stiffness / p.mass) * (
-            1.0 - p.load * length**2 / (4.0 * math.pi**2 * p.stiffness))
+        bound_squared = (
+            (_CLAMPED_CLAMPED_LAMBDA_SQUARED / length**2) ** 2
+            * (p.stiffness / p.mass)
+            * (1.0 - p.load * length**2 / (4.0 * math.pi**2 * p.stiffness))
+        )
         pending = omega * omega >= 0.8 * bound_squared
         if not pending.any():
             return count
@@ -301,12 +328,14 @@ def _beam_basis(delta, epsilon, x):
     sin, cos = np.sin(delta * x), np.cos(delta * x)
     sinh_e, cosh = sinhc(epsilon, x), np.cosh(epsilon * x)
     e2 = epsilon * epsilon
-    return np.array([
-        [sin, cos, sinh_e, cosh],
-        [delta * cos, -delta * sin, cosh, e2 * sinh_e],
-        [-delta**2 * sin, -delta**2 * cos, e2 * sinh_e, e2 * cosh],
-        [-delta**3 * cos, delta**3 * sin, e2 * cosh, e2 * e2 * sinh_e],
-    ])
+    return np.array(
+        [
+            [sin, cos, sinh_e, cosh],
+            [delta * cos, -delta * sin, cosh, e2 * sinh_e],
+            [-(delta**2) * sin, -(delta**2) * cos, e2 * sinh_e, e2 * cosh],
+            [-(delta**3) * cos, delta**3 * sin, e2 * cosh, e2 * e2 * sinh_e],
+        ]
+    )
 
 
 def _tip_stiffness_one_element(p: FlexuralParameters, omega):
@@ -350,15 +379,21 @@ def _assembled_negative_eigenvalues(p: FlexuralParameters, omega, elements: int)
     start = _beam_basis(delta, epsilon, np.zeros_like(length))
     end = _beam_basis(delta, epsilon, length)
     displacements = np.array([start[0], start[1], end[0], end[1]])  # (4 dofs, 4 functions, n)
-    forces = np.array([p.stiffness * start[3] + p.load * start[1], -p.stiffness * start[2],
-                       -(p.stiffness * end[3] + p.load * end[1]), p.stiffness * end[2]])
+    forces = np.array(
+        [
+            p.stiffness * start[3] + p.load * start[1],
+            -p.stiffness * start[2],
+            -(p.stiffness * end[3] + p.load * end[1]),
+            p.stiffness * end[2],
+        ]
+    )
     displacements, forces = np.moveaxis(displacements, -1, 0), np.moveaxis(forces, -1, 0)
     element = np.swapaxes(np.linalg.solve(np.swapaxes(displacements, 1, 2), np.swapaxes(forces, 1, 2)), 1, 2)
     element = 0.5 * (element + np.swapaxes(element, 1, 2))
     size = 2 * elements + 2
     assembled = np.zeros((np.size(omega), size, size))
     for index in range(elements):
-        assembled[:, 2 * index:2 * index + 4, 2 * index:2 * index + 4] += element
+        assembled[:, 2 * index : 2 * index + 4, 2 * index : 2 * index + 4] += element
     assembled = assembled[:, 2:, 2:]  # clamped base, Eq. (11a)
     # The cot term of the blanket string is unbounded near its poles; added to the matrix it
     # would swamp the other eigenvalues in rounding. Count with the Schur complement on the tip
@@ -368,8 +403,11 @@ def _assembled_negative_eigenvalues(p: FlexuralParameters, omega, elements: int)
     others = [index for index in range(assembled.shape[1]) if index != tip]
     held = assembled[:, others][:, :, others]
     coupling = assembled[:, others, tip]
-    schur = assembled[:, tip, tip] + _tip_string_and_mass(p, omega) - np.einsum(
-        "ni,ni->n", coupling, np.linalg.solve(held, coupling[:, :, None])[:, :, 0])
+    schur = (
+        assembled[:, tip, tip]
+        + _tip_string_and_mass(p, omega)
+        - np.einsum("ni,ni->n", coupling, np.linalg.solve(held, coupling[:, :, None])[:, :, 0])
+    )
     return np.sum(np.linalg.eigvalsh(held) < 0.0, axis=1) + (schur < 0)
 
 
@@ -382,6 +420,11 @@ def flexural_count(p: FlexuralParameters, omega) -> np.ndarray:
     """
     omega = np.asarray(omega, dtype=float)
     elements = _elements_needed(p, omega)
+    if np.all(elements == 1):
+        k00, k01, k11 = _tip_stiffness_one_element(p, omega)
+        # Schur complement on the tip displacement, as in _assembled_negative_eigenvalues.
+        schur = k00 + _tip_string_and_mass(p, omega) - k01 * k01 / k11
+        return fixed_end_count(p.slowness * omega * p.length) + (k11 < 0) + (schur < 0)
     negative = np.empty(omega.shape, dtype=np.int64)
     for count in np.unique(elements):
         where = np.flatnonzero(elements == count)
@@ -416,14 +459,17 @@ def flexural_first_bound(p: FlexuralParameters) -> np.ndarray:
 # Torsion: Eqs. (17)-(18)
 # --------------------------------------------------------------------------------------------
 
+
 def torsional_equation(p: TorsionalParameters, omega):
     """g_tors(omega): Eq. (18) multiplied by sin(kL); zero at the torsional frequencies."""
     beta_l = p.torsion_slowness * omega * p.length
     wavenumber = p.slowness * omega
     sin_k, cos_k = sincos(wavenumber * p.length)
     sin_beta, cos_beta = sincos(beta_l)
-    return sin_k * (p.stiffness * beta_l / p.length * cos_beta
-                    - p.tip_inertia * omega * omega * sin_beta) + p.tension * wavenumber * cos_k * sin_beta
+    return (
+        sin_k * (p.stiffness * beta_l / p.length * cos_beta - p.tip_inertia * omega * omega * sin_beta)
+        + p.tension * wavenumber * cos_k * sin_beta
+    )
 
 
 def torsional_count(p: TorsionalParameters, omega) -> np.ndarray:
@@ -438,8 +484,7 @@ def torsional_count(p: TorsionalParameters, omega) -> np.ndarray:
     wavenumber = p.slowness * omega
     beta_l, kl = beta * p.length, wavenumber * p.length
     with np.errstate(divide="ignore", invalid="ignore"):
-        tip = (p.stiffness * beta / np.tan(beta_l) + p.tension * wavenumber / np.tan(kl)
-               - p.tip_inertia * omega * omega)
+        tip = p.stiffness * beta / np.tan(beta_l) + p.tension * wavenumber / np.tan(kl) - p.tip_inertia * omega * omega
     return fixed_end_count(beta_l) + fixed_end_count(kl) + (tip < 0)
 
 
@@ -477,6 +522,7 @@ def torsional_blanket_amplitude(p: TorsionalParameters, omega):
 # Blanket modes: Eq. (20)
 # --------------------------------------------------------------------------------------------
 
+
 @dataclass(frozen=True)
 class BlanketParameters(_Bundle):
     """What Eq. (20) needs: (pi^2 F_x / (L^2 sigma_sb)) and (pi^2 F_y / (b^2 sigma_sb)) [1/s^2]."""
@@ -487,8 +533,10 @@ class BlanketParameters(_Bundle):
     @classmethod
     def of(cls, batch: DesignBatch) -> BlanketParameters:
         sigma = batch["blanket.mass_per_area"]
-        return cls(axial=math.pi**2 * batch["blanket.tension_x"] / (batch["truss.length"] ** 2 * sigma),
-                   transverse=math.pi**2 * batch["blanket.tension_y"] / (batch["blanket.width"] ** 2 * sigma))
+        return cls(
+            axial=math.pi**2 * batch["blanket.tension_x"] / (batch["truss.length"] ** 2 * sigma),
+            transverse=math.pi**2 * batch["blanket.tension_y"] / (batch["blanket.width"] ** 2 * sigma),
+        )
 
     @classmethod
     def of_array(cls, array: SolarArray) -> BlanketParameters:

@@ -19,6 +19,7 @@ The series runs over *every* torsional mode below a cut-off (including the blank
 modes next to the blanket string frequencies); the cut-off is doubled until the response
 changes by less than a tolerance, and the number of modes used is reported.
 """
+
 from __future__ import annotations
 
 import math
@@ -58,14 +59,16 @@ def _positive(name: str, value: Any, unit: str = "") -> float:
 def check_rotation(rotation: str) -> str:
     """Return ``rotation`` if it is "total" or "elastic"."""
     if rotation not in ROTATIONS:
-        raise InputError(f"rotation = {rotation!r}: must be one of {', '.join(ROTATIONS)}", field="rotation",
-                         value=rotation)
+        raise InputError(
+            f"rotation = {rotation!r}: must be one of {', '.join(ROTATIONS)}", field="rotation", value=rotation
+        )
     return rotation
 
 
 # --------------------------------------------------------------------------------------------
 # Modal quantities of Eqs. (22)-(23b)
 # --------------------------------------------------------------------------------------------
+
 
 @dataclass(frozen=True)
 class TorsionalModalBasis:
@@ -98,9 +101,7 @@ class TorsionalModalBasis:
         """a_n Omega^2 / (omega_n^2 - Omega^2 + 2 i zeta omega_n Omega), shape (..., n) [-]."""
         frequency = np.asarray(frequency, dtype=float)[..., None]
         omegas = self.omegas
-        return self.participation * frequency**2 / (
-            omegas**2 - frequency**2 + 2j * damping_ratio * omegas * frequency
-        )
+        return self.participation * frequency**2 / (omegas**2 - frequency**2 + 2j * damping_ratio * omegas * frequency)
 
     def elastic_phasor(self, x, frequency, damping_ratio: float, derivative: int = 0) -> np.ndarray:
         """Theta_E^(derivative)(x) / theta_0 for excitation ``frequency`` [rad/s]; shape broadcast(frequency, x)."""
@@ -157,10 +158,16 @@ def torsional_modal_basis(array: SolarArray, *, below_hz: float) -> TorsionalMod
     blanket_scale = torsional_blanket_amplitude(parameters, omegas)  # Eq. (17b), its limit on a pole
     inertia_truss, inertia_bar = truss.torsional_inertia_per_length, array.spreader_bar.inertia
     inertia_blanket = blanket.rotary_inertia_per_length
-    numerator = (inertia_truss * sine_integral(beta, length) + inertia_bar * tip
-                 + inertia_blanket * blanket_scale * sine_integral(wavenumber, length))
-    denominator = (inertia_truss * length * sine_squared_means(beta * length)[0] + inertia_bar * tip**2
-                   + inertia_blanket * blanket_scale**2 * length * sine_squared_means(wavenumber * length)[0])
+    numerator = (
+        inertia_truss * sine_integral(beta, length)
+        + inertia_bar * tip
+        + inertia_blanket * blanket_scale * sine_integral(wavenumber, length)
+    )
+    denominator = (
+        inertia_truss * length * sine_squared_means(beta * length)[0]
+        + inertia_bar * tip**2
+        + inertia_blanket * blanket_scale**2 * length * sine_squared_means(wavenumber * length)[0]
+    )
     return TorsionalModalBasis(omegas, beta, numerator / denominator, length, float(below_hz))
 
 
@@ -209,6 +216,7 @@ def converged_modal_basis(array: SolarArray, frequencies, damping_ratio: float, 
 # --------------------------------------------------------------------------------------------
 # Steady-state response at one frequency
 # --------------------------------------------------------------------------------------------
+
 
 @dataclass(frozen=True)
 class TorsionalResponse(Result):
@@ -320,12 +328,22 @@ class TorsionalResponse(Result):
         x = np.linspace(0.0, self.length, points)
         total, total_phase = self.amplitude_and_phase(x)
         elastic, elastic_phase = self.amplitude_and_phase(x, rotation="elastic")
-        return Table.of([("x_over_l", "", "position x/L"), ("total_amplitude_deg", "deg", "amplitude of theta"),
-                         ("total_phase_deg", "deg", "phase of theta"),
-                         ("elastic_amplitude_deg", "deg", "amplitude of theta - theta_0 sin(Omega t)"),
-                         ("elastic_phase_deg", "deg", "its phase")],
-                        [x / self.length, np.degrees(total), np.degrees(total_phase), np.degrees(elastic),
-                         np.degrees(elastic_phase)])
+        return Table.of(
+            [
+                ("x_over_l", "", "position x/L"),
+                ("total_amplitude_deg", "deg", "amplitude of theta"),
+                ("total_phase_deg", "deg", "phase of theta"),
+                ("elastic_amplitude_deg", "deg", "amplitude of theta - theta_0 sin(Omega t)"),
+                ("elastic_phase_deg", "deg", "its phase"),
+            ],
+            [
+                x / self.length,
+                np.degrees(total),
+                np.degrees(total_phase),
+                np.degrees(elastic),
+                np.degrees(elastic_phase),
+            ],
+        )
 
     def plot(self, ax: Any = None) -> Any:
         """Amplitude of the total and elastic rotation along the truss."""
@@ -341,8 +359,9 @@ def _check_response_inputs(amplitude, frequency_hz, damping_ratio, tolerance):
     )
 
 
-def torsional_response(array: SolarArray, *, amplitude: float, frequency_hz: float, damping_ratio: float = 0.001,
-                       tolerance: float = 1e-6) -> TorsionalResponse:
+def torsional_response(
+    array: SolarArray, *, amplitude: float, frequency_hz: float, damping_ratio: float = 0.001, tolerance: float = 1e-6
+) -> TorsionalResponse:
     """Steady-state response to the base rotation theta_0 sin(Omega t) (Eqs. 21-23).
 
     Parameters
@@ -381,8 +400,9 @@ def torsional_response(array: SolarArray, *, amplitude: float, frequency_hz: flo
     >>> response.modes_used > 1
     True
     """
-    amplitude, frequency_hz, damping_ratio, tolerance = _check_response_inputs(amplitude, frequency_hz, damping_ratio,
-                                                                               tolerance)
+    amplitude, frequency_hz, damping_ratio, tolerance = _check_response_inputs(
+        amplitude, frequency_hz, damping_ratio, tolerance
+    )
     frequency = 2.0 * math.pi * frequency_hz
     basis, change = converged_modal_basis(array, frequency, damping_ratio, tolerance)
     return TorsionalResponse(array, amplitude, frequency, damping_ratio, tolerance, basis, change)
@@ -396,6 +416,7 @@ def first_torsional_frequency_hz(array: SolarArray) -> float:
 # --------------------------------------------------------------------------------------------
 # Frequency response (Fig. 10)
 # --------------------------------------------------------------------------------------------
+
 
 @dataclass(frozen=True)
 class FrequencyResponse(Result):
@@ -440,21 +461,25 @@ class FrequencyResponse(Result):
         return self.frequencies_rad_s / (2.0 * math.pi)
 
     def summary(self) -> dict[str, Any]:
-        return {"damping_ratio": self.damping_ratio, "modes_used": self.modes_used,
-                "series_change": self.series_change}
+        return {"damping_ratio": self.damping_ratio, "modes_used": self.modes_used, "series_change": self.series_change}
 
     def details(self) -> dict[str, Any]:
         table = self.to_table()
-        return {"points": [dict(zip(table.names, row)) for row in table.rows()],
-                "peaks": [dict(peak) for peak in self.peaks]}
+        return {
+            "points": [dict(zip(table.names, row)) for row in table.rows()],
+            "peaks": [dict(peak) for peak in self.peaks],
+        }
 
     def to_table(self) -> Table:
-        return Table.of([("frequency_hz", "Hz", "excitation frequency"),
-                         ("tip_amplification", "", "|theta_E(L)|/theta_0"),
-                         ("max_amplification", "", "max over x of |theta_E(x)|/theta_0"),
-                         ("max_x_over_l", "", "where that maximum is, x/L")],
-                        [self.frequencies_hz, self.tip_amplification, self.max_amplification,
-                         self.max_location / self.length])
+        return Table.of(
+            [
+                ("frequency_hz", "Hz", "excitation frequency"),
+                ("tip_amplification", "", "|theta_E(L)|/theta_0"),
+                ("max_amplification", "", "max over x of |theta_E(x)|/theta_0"),
+                ("max_x_over_l", "", "where that maximum is, x/L"),
+            ],
+            [self.frequencies_hz, self.tip_amplification, self.max_amplification, self.max_location / self.length],
+        )
 
     def plot(self, ax: Any = None) -> Any:
         """Fig. 10: amplification against frequency with the resolved peaks."""
@@ -470,16 +495,24 @@ def _max_over_x(basis: TorsionalModalBasis, frequency: float, damping_ratio: flo
         return float(values[best]), float(x[best])
     found = minimize_scalar(
         lambda position: -float(np.abs(basis.elastic_phasor(position, frequency, damping_ratio))),
-        bounds=(x[best - 1], x[best + 1]), method="bounded", options={"xatol": 1e-9 * basis.length},
+        bounds=(x[best - 1], x[best + 1]),
+        method="bounded",
+        options={"xatol": 1e-9 * basis.length},
     )
     if -found.fun >= values[best]:
         return -float(found.fun), float(found.x)
     return float(values[best]), float(x[best])
 
 
-def frequency_response(array: SolarArray, *, damping_ratio: float = 0.001, frequency_min_hz: float | None = None,
-                       frequency_max_hz: float | None = None, points: int = 401,
-                       tolerance: float = 1e-6) -> FrequencyResponse:
+def frequency_response(
+    array: SolarArray,
+    *,
+    damping_ratio: float = 0.001,
+    frequency_min_hz: float | None = None,
+    frequency_max_hz: float | None = None,
+    points: int = 401,
+    tolerance: float = 1e-6,
+) -> FrequencyResponse:
     """Elastic amplification theta_E / theta_0 at the tip and its maximum over x (Fig. 10).
 
     Parameters
@@ -508,14 +541,23 @@ def frequency_response(array: SolarArray, *, damping_ratio: float = 0.001, frequ
     tolerance = _positive("tolerance", tolerance)
     points = validation.integer(points, "points", 2, 100000)
     first = 2.0 * math.pi * first_torsional_frequency_hz(array)
-    frequency_min = 0.5 * first if frequency_min_hz is None else 2.0 * math.pi * _positive(
-        "frequency_min_hz", frequency_min_hz, "Hz")
-    frequency_max = 3.0 * first if frequency_max_hz is None else 2.0 * math.pi * _positive(
-        "frequency_max_hz", frequency_max_hz, "Hz")
+    frequency_min = (
+        0.5 * first
+        if frequency_min_hz is None
+        else 2.0 * math.pi * _positive("frequency_min_hz", frequency_min_hz, "Hz")
+    )
+    frequency_max = (
+        3.0 * first
+        if frequency_max_hz is None
+        else 2.0 * math.pi * _positive("frequency_max_hz", frequency_max_hz, "Hz")
+    )
     if frequency_max <= frequency_min:
-        raise InputError(f"frequency_max_hz = {frequency_max / (2 * math.pi):.6g} Hz: must be > frequency_min_hz = "
-                         f"{frequency_min / (2 * math.pi):.6g} Hz", field="frequency_max_hz",
-                         value=frequency_max / (2 * math.pi))
+        raise InputError(
+            f"frequency_max_hz = {frequency_max / (2 * math.pi):.6g} Hz: must be > frequency_min_hz = "
+            f"{frequency_min / (2 * math.pi):.6g} Hz",
+            field="frequency_max_hz",
+            value=frequency_max / (2 * math.pi),
+        )
     grid = np.linspace(frequency_min, frequency_max, points)
     # Convergence is checked on the grid and next to every resonance, where the response peaks.
     provisional = torsional_modal_basis(array, below_hz=_initial_cutoff_hz(array, frequency_max))
@@ -530,26 +572,31 @@ def frequency_response(array: SolarArray, *, damping_ratio: float = 0.001, frequ
     for index, omega in enumerate(omegas):
         if not frequency_min <= omega <= frequency_max:
             continue
-        gaps = [omega - omegas[index - 1] if index > 0 else omega,
-                omegas[index + 1] - omega if index + 1 < len(omegas) else omega]
+        gaps = [
+            omega - omegas[index - 1] if index > 0 else omega,
+            omegas[index + 1] - omega if index + 1 < len(omegas) else omega,
+        ]
         half_width = min(10.0 * damping_ratio * omega, 0.5 * min(gaps))
         low, high = max(omega - half_width, frequency_min), min(omega + half_width, frequency_max)
-        found = minimize_scalar(lambda frequency: -tip(frequency), bounds=(low, high), method="bounded",
-                                options={"xatol": 1e-10 * omega})
+        found = minimize_scalar(
+            lambda frequency: -tip(frequency), bounds=(low, high), method="bounded", options={"xatol": 1e-10 * omega}
+        )
         peak_frequency = float(found.x)
         extra += list(np.linspace(low, high, 41)) + [peak_frequency]
         edge = 1e-6 * (high - low)
         if peak_frequency - low < edge or high - peak_frequency < edge:
             continue
         height, where = _max_over_x(basis, peak_frequency, damping_ratio)
-        peaks.append({
-            "mode_index": index + 1,
-            "natural_frequency_hz": float(omega) / (2.0 * math.pi),
-            "frequency_hz": peak_frequency / (2.0 * math.pi),
-            "amplification": -float(found.fun),
-            "max_amplification": height,
-            "max_x_over_l": where / basis.length,
-        })
+        peaks.append(
+            {
+                "mode_index": index + 1,
+                "natural_frequency_hz": float(omega) / (2.0 * math.pi),
+                "frequency_hz": peak_frequency / (2.0 * math.pi),
+                "amplification": -float(found.fun),
+                "max_amplification": height,
+                "max_x_over_l": where / basis.length,
+            }
+        )
     frequencies = np.unique(np.concatenate([grid, np.asarray(extra, dtype=float)]))
     tips = np.abs(basis.elastic_phasor(basis.length, frequencies, damping_ratio))
     maxima = [_max_over_x(basis, frequency, damping_ratio) for frequency in frequencies]

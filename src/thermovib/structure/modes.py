@@ -62,6 +62,7 @@ MAX_MODES = 100_000
 # Arrays of designs
 # --------------------------------------------------------------------------------------------
 
+
 def flexural_roots(batch: DesignBatch, count: int) -> root_engine.Roots:
     """The lowest ``count`` flexural frequencies of every design, certified, with a status per design."""
     parameters = FlexuralParameters.of(batch)
@@ -109,6 +110,7 @@ def torsional_frequencies_hz(batch: DesignBatch, count: int = 1) -> np.ndarray:
 # One array
 # --------------------------------------------------------------------------------------------
 
+
 def flexural_frequency_function(array: SolarArray, omega) -> np.ndarray:
     """Eq. (16) with denominators cleared, for one array at circular frequencies ``omega`` [rad/s]."""
     omega = np.asarray(omega, dtype=float)
@@ -147,10 +149,15 @@ def _check_selection(count: int | None, below_hz: float | None) -> None:
         raise InputError("give exactly one of count (the first N modes) and below_hz (all modes below f_max)")
     if count is not None:
         validation.integer(count, "count", 1, MAX_MODES)
-    if below_hz is not None and not (isinstance(below_hz, (int, float)) and not isinstance(below_hz, bool)
-                                     and math.isfinite(below_hz) and below_hz > 0):
-        raise InputError(f"below_hz = {below_hz!r}: must be a finite frequency > 0 Hz", field="below_hz",
-                         value=below_hz)
+    if below_hz is not None and not (
+        isinstance(below_hz, (int, float))
+        and not isinstance(below_hz, bool)
+        and math.isfinite(below_hz)
+        and below_hz > 0
+    ):
+        raise InputError(
+            f"below_hz = {below_hz!r}: must be a finite frequency > 0 Hz", field="below_hz", value=below_hz
+        )
 
 
 @functools.lru_cache(maxsize=256)
@@ -167,10 +174,15 @@ def _certified(array: SolarArray, family: str, count: int | None, below_hz: floa
     if count is not None:
         found = root_engine.lowest_eigenvalues(problem, parameters, count, guess)
     else:
+        assert below_hz is not None
         found = root_engine.eigenvalues_below(problem, parameters, np.array([2.0 * math.pi * below_hz]))
         if found.number[0] > MAX_MODES:
-            raise InputError(f"below_hz = {below_hz:.6g} Hz: {int(found.number[0])} {family} modes lie below it, "
-                             f"more than {MAX_MODES}; lower it", field="below_hz", value=below_hz)
+            raise InputError(
+                f"below_hz = {below_hz:.6g} Hz: {int(found.number[0])} {family} modes lie below it, "
+                f"more than {MAX_MODES}; lower it",
+                field="below_hz",
+                value=below_hz,
+            )
     found.raise_failures(family)
     number = int(found.number[0])
     return tuple(found.omega_rad_s[0, :number]), tuple(int(m) for m in found.multiplicity[0, :number])
@@ -184,6 +196,7 @@ class _TrussMode:
     omega_rad_s: float
     index: int
     multiplicity: int = 1
+    family: str = ""
 
     @property
     def frequency_hz(self) -> float:
@@ -191,15 +204,23 @@ class _TrussMode:
         return self.omega_rad_s / (2.0 * math.pi)
 
     def to_dict(self) -> dict[str, Any]:
-        return {"family": self.family, "index": self.index, "frequency_hz": self.frequency_hz,  # type: ignore[attr-defined]
-                "period_s": 1.0 / self.frequency_hz, "omega_rad_s": self.omega_rad_s,
-                "multiplicity": self.multiplicity}
+        return {
+            "family": self.family,
+            "index": self.index,
+            "frequency_hz": self.frequency_hz,
+            "period_s": 1.0 / self.frequency_hz,
+            "omega_rad_s": self.omega_rad_s,
+            "multiplicity": self.multiplicity,
+        }
 
 
 def _derivative(value: Any, allowed: int) -> int:
     if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or not 0 <= value <= allowed:
-        raise InputError(f"derivative = {value}: must be {', '.join(str(k) for k in range(allowed))} or {allowed}",
-                         field="derivative", value=value)
+        raise InputError(
+            f"derivative = {value}: must be {', '.join(str(k) for k in range(allowed))} or {allowed}",
+            field="derivative",
+            value=value,
+        )
     return int(value)
 
 
@@ -247,7 +268,7 @@ class FlexuralMode(_TrussMode):
 
 def _sine_derivative(wavenumber: float, x: np.ndarray, derivative: int) -> np.ndarray:
     sin, cos = sincos(wavenumber * x)
-    return [sin, wavenumber * cos, -wavenumber**2 * sin, -wavenumber**3 * cos][derivative]
+    return [sin, wavenumber * cos, -(wavenumber**2) * sin, -(wavenumber**3) * cos][derivative]
 
 
 @dataclass(frozen=True)
@@ -284,8 +305,9 @@ class TorsionalMode(_TrussMode):
     def blanket_shape(self, x, derivative: int = 0) -> np.ndarray:
         """Lambda^(derivative)(x) of Eq. (17b) [rad m^-derivative]."""
         derivative = _derivative(derivative, 2)
-        return self.blanket_amplitude * _sine_derivative(self.blanket_wavenumber, np.asarray(x, dtype=float),
-                                                         derivative)
+        return self.blanket_amplitude * _sine_derivative(
+            self.blanket_wavenumber, np.asarray(x, dtype=float), derivative
+        )
 
 
 @dataclass(frozen=True)
@@ -324,15 +346,24 @@ class BlanketMode:
         return across * np.sin(self.axial_order * math.pi * x / length)
 
     def to_dict(self) -> dict[str, Any]:
-        return {"family": self.family, "index": self.index, "frequency_hz": self.frequency_hz,
-                "period_s": 1.0 / self.frequency_hz, "omega_rad_s": self.omega_rad_s,
-                "m": self.axial_order, "n": self.transverse_order, "multiplicity": self.multiplicity}
+        return {
+            "family": self.family,
+            "index": self.index,
+            "frequency_hz": self.frequency_hz,
+            "period_s": 1.0 / self.frequency_hz,
+            "omega_rad_s": self.omega_rad_s,
+            "m": self.axial_order,
+            "n": self.transverse_order,
+            "multiplicity": self.multiplicity,
+        }
 
 
 def _expand(family: str, array: SolarArray, omegas, multiplicities) -> tuple:
     kind = FlexuralMode if family == "flexural" else TorsionalMode
-    return tuple(kind(array, float(omega), index, int(multiplicity))
-                 for index, (omega, multiplicity) in enumerate(zip(omegas, multiplicities), start=1))
+    return tuple(
+        kind(array, float(omega), index, int(multiplicity))
+        for index, (omega, multiplicity) in enumerate(zip(omegas, multiplicities), start=1)
+    )
 
 
 def flexural_modes(array: SolarArray, *, count: int | None = None, below_hz: float | None = None) -> ModeSet:
@@ -415,8 +446,12 @@ def blanket_modes(array: SolarArray, *, count: int | None = None, below_hz: floa
         omega_max = 2.0 * math.pi * below_hz
         total = blanket_pair_count(parameters, omega_max)
         if total > MAX_MODES:
-            raise InputError(f"below_hz = {below_hz:.6g} Hz: {total:.3g} blanket (m, n) pairs lie below it, more "
-                             f"than {MAX_MODES}; lower it", field="below_hz", value=below_hz)
+            raise InputError(
+                f"below_hz = {below_hz:.6g} Hz: {total:.3g} blanket (m, n) pairs lie below it, more "
+                f"than {MAX_MODES}; lower it",
+                field="below_hz",
+                value=below_hz,
+            )
         omegas, axial_orders, transverse_orders = _blanket_pairs(parameters, omega_max, MAX_MODES)
         keep = omegas < omega_max
     else:
@@ -427,9 +462,12 @@ def blanket_modes(array: SolarArray, *, count: int | None = None, below_hz: floa
         omegas, axial_orders, transverse_orders = _blanket_pairs(parameters, omega_max * (1 + 1e-12), count)
         keep = np.arange(omegas.size) < count
     multiplicities = _blanket_multiplicity(transverse_orders[keep])
-    modes = tuple(BlanketMode(array, float(omega), index, int(m), int(n), int(k))
-                  for index, (omega, m, n, k) in enumerate(zip(omegas[keep], axial_orders[keep],
-                                                               transverse_orders[keep], multiplicities), start=1))
+    modes = tuple(
+        BlanketMode(array, float(omega), index, int(m), int(n), int(k))
+        for index, (omega, m, n, k) in enumerate(
+            zip(omegas[keep], axial_orders[keep], transverse_orders[keep], multiplicities), start=1
+        )
+    )
     return ModeSet(array, "blanket", modes)
 
 
@@ -487,8 +525,10 @@ class ModeSet(Result):
         columns = [("x_over_l", "", "position along the truss x/L")]
         data: list[Any] = [x / length]
         for mode in self.modes:
-            columns += [(f"mode{mode.index}_truss", "", f"{self.family} mode {mode.index}: truss shape"),
-                        (f"mode{mode.index}_blanket", "", f"{self.family} mode {mode.index}: blanket shape")]
+            columns += [
+                (f"mode{mode.index}_truss", "", f"{self.family} mode {mode.index}: truss shape"),
+                (f"mode{mode.index}_blanket", "", f"{self.family} mode {mode.index}: blanket shape"),
+            ]
             data += [mode.truss_shape(x), mode.blanket_shape(x)]
         return Table.of(columns, data)
 
@@ -501,13 +541,26 @@ def _mode_table(modes) -> Table:
     def column(name: str) -> list[Any]:
         return [getattr(mode, name, None) for mode in modes]
 
-    return Table.of([("family", "", "mode family"), ("index", "", "order within the family"),
-                     ("frequency_hz", "Hz", "natural frequency"), ("period_s", "s", "period"),
-                     ("multiplicity", "", "modes sharing the frequency"),
-                     ("m", "", "blanket mode axial order (Eq. 20)"), ("n", "", "blanket mode transverse order")],
-                    [column("family"), column("index"), [mode.frequency_hz for mode in modes],
-                     [1.0 / mode.frequency_hz for mode in modes], column("multiplicity"),
-                     column("axial_order"), column("transverse_order")])
+    return Table.of(
+        [
+            ("family", "", "mode family"),
+            ("index", "", "order within the family"),
+            ("frequency_hz", "Hz", "natural frequency"),
+            ("period_s", "s", "period"),
+            ("multiplicity", "", "modes sharing the frequency"),
+            ("m", "", "blanket mode axial order (Eq. 20)"),
+            ("n", "", "blanket mode transverse order"),
+        ],
+        [
+            column("family"),
+            column("index"),
+            [mode.frequency_hz for mode in modes],
+            [1.0 / mode.frequency_hz for mode in modes],
+            column("multiplicity"),
+            column("axial_order"),
+            column("transverse_order"),
+        ],
+    )
 
 
 @dataclass(frozen=True)
@@ -548,8 +601,9 @@ class FreeVibration(Result):
         return mode_plots.plot_free_vibration(self, axes=ax)
 
 
-def free_vibration(array: SolarArray, *, count: int | None = None, below_hz: float | None = None,
-                   buckling_orders: int = 3) -> FreeVibration:
+def free_vibration(
+    array: SolarArray, *, count: int | None = None, below_hz: float | None = None, buckling_orders: int = 3
+) -> FreeVibration:
     """Flexural, torsional and blanket modes and the buckling loads of Eq. (14).
 
     Parameters

@@ -111,14 +111,21 @@ class Roots:
             Status.LIMIT: f"fewer than {value:.0f} eigenvalues below {high:.3g} rad/s",
             Status.NEAR_ZERO: f"a natural frequency lies below {high:.3g} rad/s; the model is at or near instability",
             Status.NOT_MONOTONIC: (f"eigenvalue count is not monotonic in omega on [{low:.12g}, {high:.12g}] rad/s"),
-            Status.NOT_FINITE: (f"frequency equation is not finite on [{low:.12g}, {high:.12g}] rad/s (overflow); "
-                                "cannot certify the root"),
-            Status.NO_SIGN_CHANGE: (f"frequency equation has no sign change on [{low:.12g}, {high:.12g}] rad/s "
-                                    "although the eigenvalue count rises by one there; cannot certify the root"),
-            Status.NOT_CONVERGED: (f"bracketed root solver did not converge on [{low:.12g}, {high:.12g}] rad/s "
-                                   f"in {ITERATIONS} iterations"),
-            Status.COUNT_CHECK: (f"root {value:.12g} rad/s of the frequency equation is not the eigenvalue counted "
-                                 f"in [{low:.12g}, {high:.12g}] rad/s (count check failed)"),
+            Status.NOT_FINITE: (
+                f"frequency equation is not finite on [{low:.12g}, {high:.12g}] rad/s (overflow); "
+                "cannot certify the root"
+            ),
+            Status.NO_SIGN_CHANGE: (
+                f"frequency equation has no sign change on [{low:.12g}, {high:.12g}] rad/s "
+                "although the eigenvalue count rises by one there; cannot certify the root"
+            ),
+            Status.NOT_CONVERGED: (
+                f"bracketed root solver did not converge on [{low:.12g}, {high:.12g}] rad/s in {ITERATIONS} iterations"
+            ),
+            Status.COUNT_CHECK: (
+                f"root {value:.12g} rad/s of the frequency equation is not the eigenvalue counted "
+                f"in [{low:.12g}, {high:.12g}] rad/s (count check failed)"
+            ),
         }
         return texts[status]
 
@@ -139,8 +146,9 @@ class _Failures:
         self.high = np.full(size, np.nan)
         self.value = np.full(size, np.nan)
 
-    def mark(self, designs: np.ndarray, status: Status, low: Any = np.nan, high: Any = np.nan,
-             value: Any = np.nan) -> None:
+    def mark(
+        self, designs: np.ndarray, status: Status, low: Any = np.nan, high: Any = np.nan, value: Any = np.nan
+    ) -> None:
         designs = np.asarray(designs, dtype=np.int64)
         if designs.size == 0:
             return
@@ -153,8 +161,9 @@ class _Failures:
         self.low[designs], self.high[designs], self.value[designs] = low[first], high[first], value[first]
 
 
-def lowest_eigenvalues(problem: EigenProblem, p: Any, number: int, upper_guess: np.ndarray, *,
-                       omega_limit: float = OMEGA_LIMIT) -> Roots:
+def lowest_eigenvalues(
+    problem: EigenProblem, p: Any, number: int, upper_guess: np.ndarray, *, omega_limit: float = OMEGA_LIMIT
+) -> Roots:
     """The lowest ``number`` eigenvalues of every design (repeated ones counted with multiplicity).
 
     Parameters
@@ -196,8 +205,15 @@ def eigenvalues_below(problem: EigenProblem, p: Any, omega_max: np.ndarray) -> R
     return _certify(problem, p, upper, count_upper, count_upper.copy(), _Failures(upper.size), upper.size)
 
 
-def _certify(problem: EigenProblem, p: Any, upper: np.ndarray, count_upper: np.ndarray, wanted: np.ndarray,
-             failures: _Failures, evaluations: int) -> Roots:
+def _certify(
+    problem: EigenProblem,
+    p: Any,
+    upper: np.ndarray,
+    count_upper: np.ndarray,
+    wanted: np.ndarray,
+    failures: _Failures,
+    evaluations: int,
+) -> Roots:
     size = upper.size
     # The equations are degenerate at omega = 0 (sin kL = 0 there), so start just above it.
     floor = upper * 1e-9
@@ -207,16 +223,25 @@ def _certify(problem: EigenProblem, p: Any, upper: np.ndarray, count_upper: np.n
         evaluations += candidates.size
         failures.mark(candidates[low_count != 0], Status.NEAR_ZERO, high=floor[candidates[low_count != 0]])
     active = np.flatnonzero((failures.status == Status.OK) & (wanted > 0))
-    design, low, high, n_low, n_high, added = _isolate(problem, p, active, floor[active], upper[active],
-                                                       np.zeros(active.size, dtype=np.int64), count_upper[active],
-                                                       wanted[active], failures)
+    design, low, high, n_low, n_high, added = _isolate(
+        problem,
+        p,
+        active,
+        floor[active],
+        upper[active],
+        np.zeros(active.size, dtype=np.int64),
+        count_upper[active],
+        wanted[active],
+        failures,
+    )
     evaluations += added
     omega = np.full(design.size, np.nan)
     cluster = n_high - n_low > 1
     omega[cluster] = 0.5 * (low[cluster] + high[cluster])
     single = np.flatnonzero(~cluster)
-    refined, added = _refine(problem, p, design[single], low[single], high[single], n_low[single], n_high[single],
-                             failures)
+    refined, added = _refine(
+        problem, p, design[single], low[single], high[single], n_low[single], n_high[single], failures
+    )
     evaluations += added
     omega[single] = refined
 
@@ -232,12 +257,22 @@ def _certify(problem: EigenProblem, p: Any, upper: np.ndarray, count_upper: np.n
     result[failed] = np.nan
     multiplicity[failed] = 0
     number = np.where(failed, 0, wanted)
-    return Roots(result, multiplicity, number, failures.status, failures.low, failures.high, failures.value,
-                 evaluations)
+    return Roots(
+        result, multiplicity, number, failures.status, failures.low, failures.high, failures.value, evaluations
+    )
 
 
-def _isolate(problem: EigenProblem, p: Any, design: np.ndarray, low: np.ndarray, high: np.ndarray,
-             n_low: np.ndarray, n_high: np.ndarray, wanted: np.ndarray, failures: _Failures):
+def _isolate(
+    problem: EigenProblem,
+    p: Any,
+    design: np.ndarray,
+    low: np.ndarray,
+    high: np.ndarray,
+    n_low: np.ndarray,
+    n_high: np.ndarray,
+    wanted: np.ndarray,
+    failures: _Failures,
+):
     """Split every interval (low, high] until each holds one eigenvalue (or a cluster below the resolution).
 
     Intervals whose eigenvalues all lie beyond a design's ``wanted`` are dropped. Returns the
@@ -245,11 +280,14 @@ def _isolate(problem: EigenProblem, p: Any, design: np.ndarray, low: np.ndarray,
     """
     done: list[tuple[np.ndarray, ...]] = []
     evaluations = 0
+    if design.size and np.all(n_high - n_low == 1) and np.all(n_low < wanted):
+        return design, low, high, n_low, n_high, evaluations  # already isolated (one interval per design)
     while design.size:
         jump = n_high - n_low
         needed = (jump > 0) & (n_low < wanted)
-        design, low, high, n_low, n_high, wanted, jump = (a[needed] for a in (design, low, high, n_low, n_high,
-                                                                              wanted, jump))
+        design, low, high, n_low, n_high, wanted, jump = (
+            a[needed] for a in (design, low, high, n_low, n_high, wanted, jump)
+        )
         finished = (jump == 1) | (high - low <= RESOLUTION * high)
         if finished.any():
             done.append(tuple(a[finished] for a in (design, low, high, n_low, n_high)))
@@ -265,15 +303,22 @@ def _isolate(problem: EigenProblem, p: Any, design: np.ndarray, low: np.ndarray,
             failures.mark(design[broken], Status.NOT_MONOTONIC, low[broken], high[broken])
         good = ~broken & (failures.status[design] == Status.OK)
         design, low, high, middle, n_low, n_high, n_middle, wanted = (
-            a[good] for a in (design, low, high, middle, n_low, n_high, n_middle, wanted))
+            a[good] for a in (design, low, high, middle, n_low, n_high, n_middle, wanted)
+        )
         design = np.concatenate([design, design])
         low, high = np.concatenate([low, middle]), np.concatenate([middle, high])
         n_low, n_high = np.concatenate([n_low, n_middle]), np.concatenate([n_middle, n_high])
         wanted = np.concatenate([wanted, wanted])
     if not done:
         empty = np.empty(0)
-        return (np.empty(0, dtype=np.int64), empty, empty, np.empty(0, dtype=np.int64),
-                np.empty(0, dtype=np.int64), evaluations)
+        return (
+            np.empty(0, dtype=np.int64),
+            empty,
+            empty,
+            np.empty(0, dtype=np.int64),
+            np.empty(0, dtype=np.int64),
+            evaluations,
+        )
     design, low, high, n_low, n_high = (np.concatenate(parts) for parts in zip(*done))
     ok = failures.status[design] == Status.OK
     design, low, high, n_low, n_high = (a[ok] for a in (design, low, high, n_low, n_high))
@@ -281,8 +326,16 @@ def _isolate(problem: EigenProblem, p: Any, design: np.ndarray, low: np.ndarray,
     return (design[order], low[order], high[order], n_low[order], n_high[order], evaluations)
 
 
-def _refine(problem: EigenProblem, p: Any, design: np.ndarray, low: np.ndarray, high: np.ndarray,
-            n_low: np.ndarray, n_high: np.ndarray, failures: _Failures):
+def _refine(
+    problem: EigenProblem,
+    p: Any,
+    design: np.ndarray,
+    low: np.ndarray,
+    high: np.ndarray,
+    n_low: np.ndarray,
+    n_high: np.ndarray,
+    failures: _Failures,
+):
     """The root in each isolating interval, refined on the equation and checked by the count."""
     roots = np.full(design.size, np.nan)
     if not design.size:
@@ -295,8 +348,9 @@ def _refine(problem: EigenProblem, p: Any, design: np.ndarray, low: np.ndarray, 
     no_change = (f_low * f_high > 0) & ~not_finite
     failures.mark(design[no_change], Status.NO_SIGN_CHANGE, low[no_change], high[no_change])
     good = np.flatnonzero(~(not_finite | no_change))
-    found, solver_evaluations = chandrupatla(problem.equation, sub.take(good), low[good], high[good], f_low[good],
-                                             f_high[good], XTOL * high[good])
+    found, solver_evaluations = chandrupatla(
+        problem.equation, sub.take(good), low[good], high[good], f_low[good], f_high[good], XTOL * high[good]
+    )
     evaluations += solver_evaluations
     roots[good] = found
     stuck = good[np.isnan(found)]
@@ -309,22 +363,32 @@ def _refine(problem: EigenProblem, p: Any, design: np.ndarray, low: np.ndarray, 
     below = np.maximum(root - step, 0.5 * (low[good] + root))
     above = np.minimum(root + step, 0.5 * (root + high[good]))
     checked = sub.take(good)
-    wrong = ((problem.count(checked, below) != n_low[good]) | (problem.count(checked, above) != n_high[good]))
+    wrong = (problem.count(checked, below) != n_low[good]) | (problem.count(checked, above) != n_high[good])
     evaluations += 2 * good.size
     failures.mark(design[good[wrong]], Status.COUNT_CHECK, low[good[wrong]], high[good[wrong]], root[wrong])
     return roots, evaluations
 
 
-def chandrupatla(function: EquationFunction, p: Any, low: np.ndarray, high: np.ndarray, f_low: np.ndarray,
-                 f_high: np.ndarray, xtol: np.ndarray, *, iterations: int = ITERATIONS) -> tuple[np.ndarray, int]:
+def chandrupatla(
+    function: EquationFunction,
+    p: Any,
+    low: np.ndarray,
+    high: np.ndarray,
+    f_low: np.ndarray,
+    f_high: np.ndarray,
+    xtol: np.ndarray,
+    *,
+    iterations: int = ITERATIONS,
+) -> tuple[np.ndarray, int]:
     """Roots of ``function(p, x)`` in the sign-changing brackets [low, high], elementwise.
 
     Chandrupatla (Adv. Eng. Softw. 28, 1997, 145-149): inverse quadratic interpolation when it
     is safe, bisection otherwise, and (as in Brent's method) bisection whenever two steps have
     not halved the bracket, so each element converges at least a third as fast as bisection.
     An element is done when its bracket is below ``xtol`` or the function vanishes; the end of
-    the bracket with the smaller |f| is returned. Converged elements leave the working set.
-    Elements not done after ``iterations`` steps are NaN.
+    the bracket with the smaller |f| is returned. The working set is compacted only when half of
+    it is done (compaction costs as much as an iteration; done elements in between are carried
+    along and ignored). Elements not done after ``iterations`` steps are NaN.
 
     Returns
     -------
@@ -333,45 +397,49 @@ def chandrupatla(function: EquationFunction, p: Any, low: np.ndarray, high: np.n
     """
     root = np.where(f_low == 0, low, high)
     index = np.flatnonzero((f_low != 0) & (f_high != 0))
-    a, b = high[index], low[index]
+    a, b, c = high[index], low[index], high[index]
     fa, fb, fc = f_high[index], f_low[index], f_high[index]
-    c = high[index]
     tol = xtol[index]
     t = np.full(index.size, 0.5)
     width = np.abs(b - a)
     width_before = np.full(index.size, np.inf)
+    done = np.zeros(index.size, dtype=bool)
     p = p.take(index)
     eps2 = 2.0 * np.finfo(float).eps
     evaluations = 0
-    for _ in range(iterations):
-        if index.size == 0:
-            return root, evaluations
-        xt = a + t * (b - a)
-        ft = function(p, xt)
-        evaluations += index.size
-        same = (ft > 0) == (fa > 0)
-        c = np.where(same, a, b)
-        fc = np.where(same, fa, fb)
-        b = np.where(same, b, a)
-        fb = np.where(same, fb, fa)
-        a, fa = xt, ft
-        xm = np.where(np.abs(fa) < np.abs(fb), a, b)
-        bracket = np.abs(b - a)
-        tlim = (eps2 * np.abs(xm) + tol) / bracket
-        done = (tlim > 0.5) | (fa == 0)
-        if done.any():
-            root[index[done]] = xm[done]
-            keep = ~done
-            index, a, b, c, fa, fb, fc, tol, tlim, bracket, width, width_before = (
-                v[keep] for v in (index, a, b, c, fa, fb, fc, tol, tlim, bracket, width, width_before))
-            p = p.take(keep)
-        with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        for _ in range(iterations):
+            if index.size == 0:
+                return root, evaluations
+            xt = a + t * (b - a)
+            ft = function(p, xt)
+            evaluations += index.size
+            same = (ft > 0) == (fa > 0)
+            c = np.where(same, a, b)
+            fc = np.where(same, fa, fb)
+            b = np.where(same, b, a)
+            fb = np.where(same, fb, fa)
+            a, fa = xt, ft
+            xm = np.where(np.abs(fa) < np.abs(fb), a, b)
+            bracket = np.abs(b - a)
+            tlim = (eps2 * np.abs(xm) + tol) / bracket
+            finished = ((tlim > 0.5) | (fa == 0)) & ~done
+            if finished.any():
+                root[index[finished]] = xm[finished]
+                done |= finished
+                if 2 * np.count_nonzero(done) >= done.size:
+                    keep = ~done
+                    index, a, b, c, fa, fb, fc, tol, tlim, bracket, width, width_before, done = (
+                        v[keep] for v in (index, a, b, c, fa, fb, fc, tol, tlim, bracket, width, width_before, done)
+                    )
+                    p = p.take(keep)
             xi = (a - b) / (c - b)
             phi = (fa - fb) / (fc - fb)
             interpolate = (phi * phi < xi) & ((1.0 - phi) ** 2 < 1.0 - xi) & (bracket <= 0.5 * width_before)
-            t = np.where(interpolate,
-                         fa / (fb - fa) * fc / (fb - fc) + (c - a) / (b - a) * fa / (fc - fa) * fb / (fc - fb), 0.5)
-        t = np.minimum(np.maximum(t, tlim), 1.0 - tlim)
-        width_before, width = width, bracket
-    root[index] = np.nan
+            t = np.where(
+                interpolate, fa / (fb - fa) * fc / (fb - fc) + (c - a) / (b - a) * fa / (fc - fa) * fb / (fc - fb), 0.5
+            )
+            t = np.where(done, 0.5, np.minimum(np.maximum(t, tlim), 1.0 - tlim))
+            width_before, width = width, bracket
+    root[index[~done]] = np.nan
     return root, evaluations

@@ -18,6 +18,7 @@ a pure function of (spec, index), and the tests check that the files are byte-id
 Memory is bounded by the chunk size: designs are generated per chunk, at most two chunks per
 worker are in flight, and the result is assembled one part at a time.
 """
+
 from __future__ import annotations
 
 import json
@@ -28,7 +29,6 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
-
 
 from thermovib.errors import InputError
 from thermovib.evaluation import STATUSES, evaluate_designs
@@ -42,8 +42,8 @@ _PART = "part-{:08d}.parquet"
 def _pyarrow():
     try:
         import pyarrow
-        import pyarrow.csv  # noqa: F401
-        import pyarrow.parquet  # noqa: F401
+        import pyarrow.csv
+        import pyarrow.parquet
     except ImportError:
         raise InputError("thermovib sweep needs pyarrow: pip install 'thermovib[sweep]'") from None
     return pyarrow
@@ -51,9 +51,12 @@ def _pyarrow():
 
 def columns(spec: SweepSpec) -> dict[str, dict[str, str]]:
     """Every column of the sweep's table, in order, with its unit and description."""
-    return {**spec.input_columns(), **spec.output_columns(),
-            "status": {"unit": "", "description": f"one of {', '.join(STATUSES)}"},
-            "reason": {"unit": "", "description": "why the design is invalid or failed; empty if ok"}}
+    return {
+        **spec.input_columns(),
+        **spec.output_columns(),
+        "status": {"unit": "", "description": f"one of {', '.join(STATUSES)}"},
+        "reason": {"unit": "", "description": "why the design is invalid or failed; empty if ok"},
+    }
 
 
 def schema(spec: SweepSpec):
@@ -70,8 +73,11 @@ def schema(spec: SweepSpec):
         else:
             kind = pa.float64()
         fields.append(pa.field(name, kind, metadata={"unit": meta["unit"], "description": meta["description"]}))
-    metadata = {"thermovib.spec_hash": spec.digest(), "thermovib.spec": json.dumps(spec.canonical(), sort_keys=True),
-                "thermovib.designs": str(spec.size)}
+    metadata = {
+        "thermovib.spec_hash": spec.digest(),
+        "thermovib.spec": json.dumps(spec.canonical(), sort_keys=True),
+        "thermovib.designs": str(spec.size),
+    }
     return pa.schema(fields, metadata=metadata)
 
 
@@ -132,11 +138,18 @@ class SweepSummary:
     array: Any = field(repr=False, default=None)
 
     def to_dict(self) -> dict[str, Any]:
-        return {"output": str(self.output), "designs": self.designs, "statuses": self.statuses,
-                "chunks": self.chunks, "chunks_computed": self.chunks_computed,
-                "designs_computed": self.designs_computed, "elapsed_s": self.elapsed,
-                "designs_per_s": self.designs_computed / max(self.elapsed, 1e-9),
-                "spec_hash": self.spec_hash, **provenance(self.array)}
+        return {
+            "output": str(self.output),
+            "designs": self.designs,
+            "statuses": self.statuses,
+            "chunks": self.chunks,
+            "chunks_computed": self.chunks_computed,
+            "designs_computed": self.designs_computed,
+            "elapsed_s": self.elapsed,
+            "designs_per_s": self.designs_computed / max(self.elapsed, 1e-9),
+            "spec_hash": self.spec_hash,
+            **provenance(self.array),
+        }
 
 
 def parts_folder(output: Path) -> Path:
@@ -145,9 +158,15 @@ def parts_folder(output: Path) -> Path:
 
 
 def _manifest(spec: SweepSpec) -> dict[str, Any]:
-    return {"spec_hash": spec.digest(), "thermovib_version": thermovib_version(), "source": spec.source,
-            "designs": spec.size, "chunk_size": spec.chunk_size, "chunks": spec.chunks,
-            "columns": columns(spec)}
+    return {
+        "spec_hash": spec.digest(),
+        "thermovib_version": thermovib_version(),
+        "source": spec.source,
+        "designs": spec.size,
+        "chunk_size": spec.chunk_size,
+        "chunks": spec.chunks,
+        "columns": columns(spec),
+    }
 
 
 def _existing_hash(output: Path, output_format: str) -> str | None:
@@ -165,7 +184,7 @@ def _existing_hash(output: Path, output_format: str) -> str | None:
                     return None
                 if line.startswith("# spec_hash: "):
                     return line.split(":", 1)[1].strip()
-    except Exception:  # noqa: BLE001 - any unreadable file is "not ours"
+    except Exception:
         return None
     return None
 
@@ -185,8 +204,9 @@ def prepare(spec: SweepSpec, output: Path, *, overwrite: bool = False) -> tuple[
             if folder.exists():  # a run that stopped between writing the result and tidying up
                 _remove_folder(folder)
             return folder, True
-        raise InputError(f"--out = {str(output)!r}: exists and is not the result of this spec; "
-                         f"use --overwrite to replace it")
+        raise InputError(
+            f"--out = {str(output)!r}: exists and is not the result of this spec; use --overwrite to replace it"
+        )
     manifest_path = folder / MANIFEST
     if folder.exists():
         try:
@@ -195,8 +215,10 @@ def prepare(spec: SweepSpec, output: Path, *, overwrite: bool = False) -> tuple[
             recorded = None
         if recorded != digest:
             if not overwrite:
-                raise InputError(f"{folder}: holds parts of a different sweep (spec hash {str(recorded)[:12]}, this "
-                                 f"spec {digest[:12]}); use --overwrite to discard them")
+                raise InputError(
+                    f"{folder}: holds parts of a different sweep (spec hash {str(recorded)[:12]}, this "
+                    f"spec {digest[:12]}); use --overwrite to discard them"
+                )
             _remove_folder(folder)
     return folder, False
 
@@ -220,8 +242,15 @@ def _write_part(table, path: Path) -> None:
         pq.write_table(table, temporary)
 
 
-def run_sweep(spec: SweepSpec, output: str | Path | None = None, *, workers: int | None = None,
-              scheduler: str | None = None, progress: bool = True, overwrite: bool = False) -> SweepSummary:
+def run_sweep(
+    spec: SweepSpec,
+    output: str | Path | None = None,
+    *,
+    workers: int | None = None,
+    scheduler: str | None = None,
+    progress: bool = True,
+    overwrite: bool = False,
+) -> SweepSummary:
     """Run (or resume) a sweep and write one row per design to ``output``.
 
     Parameters
@@ -251,7 +280,11 @@ def run_sweep(spec: SweepSpec, output: str | Path | None = None, *, workers: int
     if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int) or workers < 1):
         raise InputError(f"--workers = {workers!r}: must be an integer >= 1")
     if output is None:
-        output = Path(Path(spec.source).stem + "." + spec.format) if spec.source != "<spec>" else Path("sweep." + spec.format)
+        output = (
+            Path(Path(spec.source).stem + "." + spec.format)
+            if spec.source != "<spec>"
+            else Path("sweep." + spec.format)
+        )
     output = Path(output)
     folder, done = prepare(spec, output, overwrite=overwrite)
     if done:
@@ -301,8 +334,9 @@ def _connect(workers: int | None, scheduler: str | None):
             return Client(scheduler, timeout="5s"), None
         except (OSError, TimeoutError, ValueError) as error:
             raise InputError(f"--scheduler = {scheduler!r}: cannot connect ({error})") from None
-    cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None,
-                           silence_logs=logging.ERROR)
+    cluster = LocalCluster(
+        n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None, silence_logs=logging.ERROR
+    )
     return Client(cluster), cluster
 
 
@@ -311,18 +345,27 @@ def _progress_bar(spec: SweepSpec, missing: list[int], enabled: bool):
     from tqdm import tqdm
 
     remaining = sum(stop - start for start, stop in map(spec.chunk_range, missing))
-    return tqdm(total=spec.size, initial=spec.size - remaining, unit="design", unit_scale=True, file=sys.stderr,
-                disable=not enabled, dynamic_ncols=True, smoothing=0.05, desc="sweep")
+    return tqdm(
+        total=spec.size,
+        initial=spec.size - remaining,
+        unit="design",
+        unit_scale=True,
+        file=sys.stderr,
+        disable=not enabled,
+        dynamic_ncols=True,
+        smoothing=0.05,
+        desc="sweep",
+    )
 
 
-def _consume(results, folder: Path, bar, merger: "_Merger") -> None:
+def _consume(results, folder: Path, bar, merger: _Merger) -> None:
     for index, table in results:
         _write_part(table, folder / _PART.format(index))
         bar.update(table.num_rows)
         merger.advance(index, table)
 
 
-def _run_dask(spec: SweepSpec, missing: list[int], folder: Path, bar, merger: "_Merger", client, cluster) -> None:
+def _run_dask(spec: SweepSpec, missing: list[int], folder: Path, bar, merger: _Merger, client, cluster) -> None:
     from dask.distributed import as_completed
 
     slots = 2 * max(len(client.scheduler_info().get("workers", {})), 1)
@@ -386,9 +429,13 @@ class _Merger:
             self.writer = pq.ParquetWriter(self.temporary, self.schema)
         else:
             units = ", ".join(f"{name} [{meta['unit'] or '-'}]" for name, meta in columns(spec).items())
-            self.stream = open(self.temporary, "wb")
-            self.stream.write((f"# thermovib {thermovib_version()} sweep of {spec.source}\n"
-                               f"# spec_hash: {spec.digest()}\n# units: {units}\n").encode())
+            self.stream = open(self.temporary, "wb")  # noqa: SIM115 - held open across advance() calls, closed in _close()
+            self.stream.write(
+                (
+                    f"# thermovib {thermovib_version()} sweep of {spec.source}\n"
+                    f"# spec_hash: {spec.digest()}\n# units: {units}\n"
+                ).encode()
+            )
             self.writer = pcsv.CSVWriter(self.stream, self.schema, write_options=pcsv.WriteOptions(include_header=True))
 
     def _path(self, index: int) -> Path:
@@ -431,14 +478,23 @@ class _Merger:
 def _summary(spec: SweepSpec, output: Path, computed: list[int], started: float) -> SweepSummary:
     import pyarrow.compute as pc
 
-    statuses = {status: 0 for status in STATUSES}
+    statuses = dict.fromkeys(STATUSES, 0)
     table = read_results(output, columns=["status"])
     counts = pc.value_counts(table.column("status"))
     for entry in counts.to_pylist():
         statuses[entry["values"]] = entry["counts"]
     designs = sum(stop - start for start, stop in map(spec.chunk_range, computed))
-    return SweepSummary(output, table.num_rows, statuses, spec.chunks, len(computed), designs,
-                        time.perf_counter() - started, spec.digest(), spec.base)
+    return SweepSummary(
+        output,
+        table.num_rows,
+        statuses,
+        spec.chunks,
+        len(computed),
+        designs,
+        time.perf_counter() - started,
+        spec.digest(),
+        spec.base,
+    )
 
 
 def read_results(path: str | Path, columns: list[str] | None = None):
@@ -455,9 +511,12 @@ def read_results(path: str | Path, columns: list[str] | None = None):
                 if not line.startswith(b"#"):
                     break
                 skip += 1
-        table = pcsv.read_csv(path, read_options=pcsv.ReadOptions(skip_rows=skip),
-                              convert_options=pcsv.ConvertOptions(strings_can_be_null=False,
-                                                                  column_types={"reason": pa.string(),
-                                                                                "status": pa.string()}))
+        table = pcsv.read_csv(
+            path,
+            read_options=pcsv.ReadOptions(skip_rows=skip),
+            convert_options=pcsv.ConvertOptions(
+                strings_can_be_null=False, column_types={"reason": pa.string(), "status": pa.string()}
+            ),
+        )
         return table.select(columns) if columns else table
     return pq.read_table(path, columns=columns)

@@ -34,6 +34,7 @@ samples in fixed blocks of :data:`SAMPLE_BLOCK` from a stream seeded by (seed, p
 block)), so memory is bounded by the range asked for and a design's values never depend on
 how a run was chunked, parallelised or interrupted.
 """
+
 from __future__ import annotations
 
 import hashlib
@@ -78,8 +79,12 @@ def spec_parameters() -> dict[str, dict[str, Any]]:
     out = {}
     for name, meta in PARAMETERS.items():
         if meta["unit"] == "rad":
-            out[f"{name}_deg"] = {"parameter": name, "unit": "deg", "scale": math.pi / 180.0,
-                                  "description": meta["description"]}
+            out[f"{name}_deg"] = {
+                "parameter": name,
+                "unit": "deg",
+                "scale": math.pi / 180.0,
+                "description": meta["description"],
+            }
         else:
             out[name] = {"parameter": name, "unit": meta["unit"], "scale": 1.0, "description": meta["description"]}
     return out
@@ -184,7 +189,10 @@ class SweepSpec:
             meta = SPEC_PARAMETERS[name]
             columns[name] = {"unit": meta["unit"], "description": meta["description"]}
         if self.axial_load == "equilibrium":
-            columns["truss.axial_load"] = {"unit": "N", "description": "central-truss axial load P = 2 b F_x (equilibrium)"}
+            columns["truss.axial_load"] = {
+                "unit": "N",
+                "description": "central-truss axial load P = 2 b F_x (equilibrium)",
+            }
         return columns
 
     def output_columns(self) -> dict[str, dict[str, str]]:
@@ -210,8 +218,11 @@ class SweepSpec:
 
     def batch(self, inputs: dict[str, np.ndarray]) -> DesignBatch:
         """The designs of :meth:`inputs` in SI units."""
-        varied = {SPEC_PARAMETERS[name]["parameter"]: values * SPEC_PARAMETERS[name]["scale"]
-                  for name, values in inputs.items() if name != "design"}
+        varied = {
+            SPEC_PARAMETERS[name]["parameter"]: values * SPEC_PARAMETERS[name]["scale"]
+            for name, values in inputs.items()
+            if name != "design"
+        }
         if not varied:
             varied = {"truss.length": np.full(len(inputs["design"]), self.base.truss.length)}
         preload = "equilibrium" if self.axial_load == "equilibrium" else None
@@ -224,11 +235,22 @@ class SweepSpec:
             "base": self.base.to_dict(),
             "analysis": self.analysis,
             # Each axis by its size, ends and the hash of its exact values (compact for huge grids).
-            "grid": [[axis.name, int(axis.values.size), float(axis.values[0]), float(axis.values[-1]),
-                      hashlib.sha256(np.ascontiguousarray(axis.values, dtype="<f8").tobytes()).hexdigest()]
-                     for axis in self.grid],
-            "monte_carlo": {"seed": self.seed, "samples": self.samples, "block": SAMPLE_BLOCK,
-                            "parameters": [[r.name, r.distribution, r.arguments] for r in self.random]},
+            "grid": [
+                [
+                    axis.name,
+                    int(axis.values.size),
+                    float(axis.values[0]),
+                    float(axis.values[-1]),
+                    hashlib.sha256(np.ascontiguousarray(axis.values, dtype="<f8").tobytes()).hexdigest(),
+                ]
+                for axis in self.grid
+            ],
+            "monte_carlo": {
+                "seed": self.seed,
+                "samples": self.samples,
+                "block": SAMPLE_BLOCK,
+                "parameters": [[r.name, r.distribution, r.arguments] for r in self.random],
+            },
             "outputs": list(self.outputs),
             "modes": self.modes,
             "chunk_size": self.chunk_size,
@@ -253,6 +275,7 @@ def _digest(spec: SweepSpec) -> str:
 # --------------------------------------------------------------------------------------------
 # Parsing
 # --------------------------------------------------------------------------------------------
+
 
 def _flatten(table: dict[str, Any], where: str, leaf_keys: set[str], control: set[str]) -> dict[str, Any]:
     """Parameter name -> definition; unquoted dotted keys (nested tables of a section) flattened."""
@@ -282,8 +305,10 @@ def _grid_axis(name: str, definition, where: str) -> GridAxis:
     if isinstance(definition, list):
         definition = {"values": definition}
     if not isinstance(definition, dict):
-        raise InputError(f"{key} = {definition!r}: must be a list of values or a table "
-                         f"{{start, stop, count}} or {{start, stop, step}}")
+        raise InputError(
+            f"{key} = {definition!r}: must be a list of values or a table "
+            f"{{start, stop, count}} or {{start, stop, step}}"
+        )
     for option in definition:
         if option not in _RANGE_KEYS:
             raise InputError(f"{key}.{option}: unknown key; allowed: {', '.join(sorted(_RANGE_KEYS))}")
@@ -297,7 +322,10 @@ def _grid_axis(name: str, definition, where: str) -> GridAxis:
     for required in ("start", "stop"):
         if required not in definition:
             raise InputError(f"{key}.{required}: missing (a range needs start, stop and count or step)")
-    start, stop = validation.number(definition["start"], f"{key}.start"), validation.number(definition["stop"], f"{key}.stop")
+    start, stop = (
+        validation.number(definition["start"], f"{key}.start"),
+        validation.number(definition["stop"], f"{key}.stop"),
+    )
     spacing = definition.get("spacing", "linear")
     if spacing not in ("linear", "log"):
         raise InputError(f"{key}.spacing = {spacing!r}: must be 'linear' or 'log'")
@@ -326,15 +354,19 @@ def _grid_axis(name: str, definition, where: str) -> GridAxis:
 def _random_parameter(name: str, definition, where: str) -> RandomParameter:
     key = f"{where}.{name}"
     if not isinstance(definition, dict) or "distribution" not in definition:
-        raise InputError(f"{key}: must be a table with distribution = "
-                         f"{' | '.join(repr(d) for d in DISTRIBUTIONS)} and its parameters")
+        raise InputError(
+            f"{key}: must be a table with distribution = "
+            f"{' | '.join(repr(d) for d in DISTRIBUTIONS)} and its parameters"
+        )
     distribution = definition["distribution"]
     if distribution not in DISTRIBUTIONS:
         raise InputError(f"{key}.distribution = {distribution!r}: must be one of {', '.join(DISTRIBUTIONS)}")
     names = DISTRIBUTIONS[distribution]
     for option in definition:
         if option != "distribution" and option not in names:
-            raise InputError(f"{key}.{option}: unknown key for a {distribution} distribution; allowed: {', '.join(names)}")
+            raise InputError(
+                f"{key}.{option}: unknown key for a {distribution} distribution; allowed: {', '.join(names)}"
+            )
     arguments = {}
     for option in names:
         if option not in definition:
@@ -352,8 +384,9 @@ def _random_parameter(name: str, definition, where: str) -> RandomParameter:
     return RandomParameter(name, distribution, arguments)
 
 
-def spec_from_mapping(data: dict[str, Any], source: str = "<spec>", *, base_dir: Path | None = None,
-                      case: str | None = None) -> SweepSpec:
+def spec_from_mapping(
+    data: dict[str, Any], source: str = "<spec>", *, base_dir: Path | None = None, case: str | None = None
+) -> SweepSpec:
     """Build a :class:`SweepSpec` from parsed TOML data, refusing anything malformed.
 
     Parameters
@@ -409,8 +442,10 @@ def _parse(data, sweep, source, base_dir, case) -> SweepSpec:
         raise InputError(f"sweep.format = {output_format!r}: must be one of {', '.join(FORMATS)}")
     axial_load = sweep.get("axial_load", "case")
     if axial_load not in AXIAL_LOAD_MODES:
-        raise InputError(f"sweep.axial_load = {axial_load!r}: must be 'case' (P as given) or "
-                         f"'equilibrium' (P = 2 b F_x of every design)")
+        raise InputError(
+            f"sweep.axial_load = {axial_load!r}: must be 'case' (P as given) or "
+            f"'equilibrium' (P = 2 b F_x of every design)"
+        )
 
     grid_table = data.get("grid", {})
     grid = []
@@ -458,9 +493,19 @@ def _parse(data, sweep, source, base_dir, case) -> SweepSpec:
             if key not in names and SPEC_PARAMETERS[key]["parameter"] not in analysis:
                 raise InputError(f"analysis.{key}: missing (needed for the outputs {', '.join(flutter)})")
 
-    spec = SweepSpec(base=base, analysis=analysis, grid=tuple(grid), random=tuple(random), seed=seed,
-                     samples=samples, outputs=tuple(outputs), modes=modes, chunk_size=chunk_size,
-                     format=output_format, axial_load=axial_load)
+    spec = SweepSpec(
+        base=base,
+        analysis=analysis,
+        grid=tuple(grid),
+        random=tuple(random),
+        seed=seed,
+        samples=samples,
+        outputs=tuple(outputs),
+        modes=modes,
+        chunk_size=chunk_size,
+        format=output_format,
+        axial_load=axial_load,
+    )
     if spec.size > 2**53:
         raise InputError(f"sweep: {spec.size:.3g} designs; at most 2^53")
     return spec
