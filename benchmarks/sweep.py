@@ -265,9 +265,7 @@ def _worker_cpu(client) -> float:
 
 def sweeps(folder: Path, designs_count: int, chunk: int) -> dict:
     """Serial, 1-worker and 2-worker run_sweep of one spec: wall seconds and CPU seconds of all processes."""
-    from dask.distributed import Client, LocalCluster
-
-    from thermovib.sweep.runner import run_sweep
+    from thermovib.sweep.runner import local_cluster, run_sweep
     from thermovib.sweep.spec import load_spec
 
     points = 100
@@ -279,13 +277,10 @@ def sweeps(folder: Path, designs_count: int, chunk: int) -> dict:
     run_sweep(spec, folder / "serial.parquet", progress=False)
     out["serial"] = {"wall_s": time.perf_counter() - wall, "cpu_s": time.process_time() - cpu}
     for workers in (1, 2):
-        with (
-            LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None) as cluster,
-            Client(cluster) as client,
-        ):
+        with local_cluster(workers) as client:
             client.run(lambda: __import__("thermovib.sweep.runner"))  # workers import thermovib before the clock
             workers_before, cpu, wall = _worker_cpu(client), time.process_time(), time.perf_counter()
-            run_sweep(spec, folder / f"dask-{workers}.parquet", scheduler=cluster.scheduler_address, progress=False)
+            run_sweep(spec, folder / f"dask-{workers}.parquet", client=client, progress=False)
             elapsed = time.perf_counter() - wall
             main_cpu = time.process_time() - cpu
             worker_cpu = _worker_cpu(client) - workers_before

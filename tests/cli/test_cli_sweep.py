@@ -148,6 +148,7 @@ def test_a_different_existing_result_is_refused(tiny, tmp_path, capsys):
 @pytest.mark.slow
 def test_unreachable_scheduler_is_exit_2_and_writes_nothing(tiny, tmp_path, capsys, monkeypatch):
     monkeypatch.chdir(tmp_path)
+    monkeypatch.setattr("thermovib.sweep.runner.CONNECT_TIMEOUT_S", 0.5)
     code, _, err = run(["sweep", str(tiny), "--scheduler", "tcp://127.0.0.1:1", "--no-progress"], capsys)
     assert code == 2 and "--scheduler = 'tcp://127.0.0.1:1': cannot connect" in err and err.count("\n") == 1
     assert sorted(os.listdir(tmp_path)) == ["tiny.toml"]

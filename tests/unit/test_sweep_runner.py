@@ -149,15 +149,15 @@ def test_interrupted_run_resumes_to_the_same_table(tmp_path, monkeypatch):
 KILL_SPEC = """
 [sweep]
 modes = 2
-chunk_size = 2000
+chunk_size = 1000
 [analysis]
 solar_angle_deg = 45.0
 damping_ratio = 0.002
 [grid]
-"truss.length" = { start = 20.0, stop = 45.0, count = 60 }
+"truss.length" = { start = 20.0, stop = 45.0, count = 20 }
 [monte_carlo]
 seed = 11
-samples = 2000
+samples = 1000
 "blanket.tension_x" = { distribution = "uniform", low = 60.0, high = 90.0 }
 """
 
@@ -226,9 +226,8 @@ def no_leaked_processes():
 
 
 @pytest.mark.slow
-def test_dask_local_cluster_and_existing_scheduler_equal_the_serial_run(tmp_path, no_leaked_processes):
-    from dask.distributed import LocalCluster
-
+def test_dask_runs_equal_the_serial_run(tmp_path, monkeypatch, no_leaked_processes):
+    """--workers, --scheduler and a kept client give the serial bytes, also when resuming around gaps."""
     spec = small_spec()
     serial = tmp_path / "serial.parquet"
     run_sweep(spec, serial, progress=False)
@@ -236,10 +235,32 @@ def test_dask_local_cluster_and_existing_scheduler_equal_the_serial_run(tmp_path
     summary = run_sweep(spec, local, workers=2, progress=False)
     assert summary.chunks_computed == spec.chunks
     assert_same_results(local, serial)
-    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
-        remote = tmp_path / "remote.parquet"
-        run_sweep(spec, remote, scheduler=cluster.scheduler_address, progress=False)
+
+    # A partial run whose missing chunks are not consecutive (parts 0 and 2 kept): the workers
+    # get runs of chunks that skip the gaps.
+    out = tmp_path / "out.parquet"
+    original = runner.compute_chunk
+    calls = {"count": 0}
+
+    def interrupt_after_three(spec, index):
+        calls["count"] += 1
+        if calls["count"] > 3:
+            raise KeyboardInterrupt
+        return original(spec, index)
+
+    monkeypatch.setattr(runner, "compute_chunk", interrupt_after_three)
+    with pytest.raises(KeyboardInterrupt):
+        run_sweep(spec, out, progress=False)
+    monkeypatch.setattr(runner, "compute_chunk", original)
+    (parts_folder(out) / "part-00000001.parquet").unlink()
+    with runner.local_cluster(2) as client:
+        remote = tmp_path / "remote.parquet"  # an existing scheduler: the tables travel back
+        run_sweep(spec, remote, scheduler=client.scheduler.address, progress=False)
+        summary = run_sweep(spec, out, client=client, progress=False)
+        assert client.status == "running"  # a client passed in stays open
     assert_same_results(remote, serial)
+    assert summary.chunks_computed == spec.chunks - 2
+    assert_same_results(out, serial)
 
 
 def test_bad_run_options(tmp_path):
@@ -248,6 +269,8 @@ def test_bad_run_options(tmp_path):
         run_sweep(spec, tmp_path / "out.parquet", workers=0)
     with pytest.raises(InputError, match="give at most one"):
         run_sweep(spec, tmp_path / "out.parquet", workers=2, scheduler="tcp://127.0.0.1:1")
+    with pytest.raises(InputError, match=r"--workers = 1\.5"), runner.local_cluster(1.5):  # type: ignore[arg-type]
+        pass
     (tmp_path / "folder").mkdir()
     with pytest.raises(InputError, match="is a folder"):
         run_sweep(spec, tmp_path / "folder")

@@ -15,17 +15,21 @@ which is renamed to ``OUT`` when the last part is in; then the folder is removed
 does not depend on the interruption, the chunk order or the number of workers: every chunk is
 a pure function of (spec, index), and the tests check that the files are byte-identical.
 
-Memory is bounded by the chunk size: designs are generated per chunk, at most two chunks per
-worker are in flight, and the result is assembled one part at a time.
+Memory is bounded by the chunk size: designs are generated per chunk, and the result is
+assembled one part at a time. On Dask, a task is a run of up to eight consecutive chunks (so the
+per-task cost is paid once per run, not once per chunk) and two tasks per worker are in flight;
+workers of a local cluster write their parts themselves and hold one chunk at a time.
 """
 
 from __future__ import annotations
 
+import contextlib
 import json
 import logging
 import os
 import sys
 import time
+from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -36,6 +40,8 @@ from thermovib.results import atomic_target, provenance, thermovib_version, writ
 from thermovib.sweep.spec import SweepSpec
 
 MANIFEST = "manifest.json"
+CONNECT_TIMEOUT_S = 5.0
+"""How long ``--scheduler`` waits for the scheduler to answer [s]."""
 _PART = "part-{:08d}.parquet"
 
 
@@ -250,6 +256,7 @@ def run_sweep(
     scheduler: str | None = None,
     progress: bool = True,
     overwrite: bool = False,
+    client: Any = None,
 ) -> SweepSummary:
     """Run (or resume) a sweep and write one row per design to ``output``.
 
@@ -268,6 +275,10 @@ def run_sweep(
         Show a progress bar (tqdm, on stderr) with the rate and the remaining time.
     overwrite : bool, optional
         Replace an existing result or parts folder of a different spec.
+    client : dask.distributed.Client, optional
+        Run the chunks on this client's cluster (for example one from :func:`local_cluster`,
+        kept across several sweeps); it stays open. If it was made from a cluster object in this
+        process, its workers write the parts themselves.
 
     Returns
     -------
@@ -275,8 +286,8 @@ def run_sweep(
     """
     _pyarrow()
     started = time.perf_counter()
-    if workers is not None and scheduler is not None:
-        raise InputError("--workers and --scheduler: give at most one")
+    if sum(option is not None for option in (workers, scheduler, client)) > 1:
+        raise InputError("--workers, --scheduler and client: give at most one")
     if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int) or workers < 1):
         raise InputError(f"--workers = {workers!r}: must be an integer >= 1")
     if output is None:
@@ -289,8 +300,11 @@ def run_sweep(
     folder, done = prepare(spec, output, overwrite=overwrite)
     if done:
         return _summary(spec, output, [], started)
-    connection = _connect(workers, scheduler) if (workers is not None or scheduler is not None) else None
-    try:
+    with contextlib.ExitStack() as stack:
+        if workers is not None:
+            client = stack.enter_context(local_cluster(workers))
+        elif scheduler is not None:
+            client = stack.enter_context(_remote(scheduler))
         if output.exists():
             output.unlink()
         folder.mkdir(parents=True, exist_ok=True)
@@ -299,45 +313,71 @@ def run_sweep(
         missing = _missing(spec, folder)
         for stray in output.parent.glob(f".{output.name}.*.tmp"):  # a result half-merged by a killed run
             stray.unlink(missing_ok=True)
-        bar = _progress_bar(spec, missing, progress)
+        bar = stack.enter_context(_progress_bar(spec, missing, progress))
         merger = _Merger(spec, folder, output)
         try:
             merger.advance()  # parts left by an interrupted run go in first
-            if connection is None:
+            if client is None:
                 _consume(((index, compute_chunk(spec, index)) for index in missing), folder, bar, merger)
             else:
-                _run_dask(spec, missing, folder, bar, merger, *connection)
+                _run_dask(spec, missing, folder, bar, merger, client)
             merger.finish()
         except BaseException:
             merger.abort()
             raise
-        finally:
-            bar.close()
-    finally:
-        if connection is not None:
-            client, cluster = connection
-            client.close()
-            if cluster is not None:
-                cluster.close()
     _remove_folder(folder)
     return _summary(spec, output, missing, started)
 
 
-def _connect(workers: int | None, scheduler: str | None):
-    """(client, cluster): a new local cluster of ``workers`` processes, or the one at ``scheduler`` (cluster None)."""
+def _distributed():
     try:
-        from dask.distributed import Client, LocalCluster
+        import dask
+        import dask.distributed
     except ImportError:
         raise InputError("--workers / --scheduler need dask[distributed]: pip install 'thermovib[sweep]'") from None
-    if scheduler is not None:
-        try:
-            return Client(scheduler, timeout="5s"), None
-        except (OSError, TimeoutError, ValueError) as error:
-            raise InputError(f"--scheduler = {scheduler!r}: cannot connect ({error})") from None
-    cluster = LocalCluster(
-        n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None, silence_logs=logging.ERROR
-    )
-    return Client(cluster), cluster
+    return dask
+
+
+@contextlib.contextmanager
+def local_cluster(workers: int) -> Iterator[Any]:
+    """A Dask client on a new cluster of ``workers`` single-threaded processes on this machine.
+
+    The workers are started with the settings the sweep engine wants (see ``_LOCAL_WORKER_CONFIG``);
+    the cluster is shut down when the ``with`` block ends. Use it to run several sweeps on one
+    cluster: ``with local_cluster(2) as client: run_sweep(spec, out, client=client)``.
+    """
+    if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
+        raise InputError(f"--workers = {workers!r}: must be an integer >= 1")
+    dask = _distributed()
+    with dask.config.set(_LOCAL_WORKER_CONFIG):
+        cluster = dask.distributed.LocalCluster(
+            n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None, silence_logs=logging.ERROR
+        )
+    with cluster, dask.distributed.Client(cluster) as client:
+        yield client
+
+
+@contextlib.contextmanager
+def _remote(scheduler: str) -> Iterator[Any]:
+    dask = _distributed()
+    try:
+        client = dask.distributed.Client(scheduler, timeout=f"{CONNECT_TIMEOUT_S}s")
+    except (OSError, TimeoutError, ValueError) as error:
+        raise InputError(f"--scheduler = {scheduler!r}: cannot connect ({error})") from None
+    with client:
+        yield client
+
+
+_LOCAL_WORKER_CONFIG = {
+    # Dask starts workers with MALLOC_TRIM_THRESHOLD_=64 KiB, which hands every freed block of the
+    # engine (8192 float64 = 64 KiB) back to the OS, so the next block page-faults afresh: the
+    # chunks ran about 40 % slower on a worker than in-process. With both thresholds at 64 MiB the
+    # blocks stay mapped (about 10 % faster than glibc's defaults in-process, too).
+    "distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": 64 * 2**20,
+    "distributed.nanny.pre-spawn-environ.MALLOC_MMAP_THRESHOLD_": 64 * 2**20,
+    # The statistical profiler samples every worker thread 100 times a second; nobody reads it here.
+    "distributed.worker.profile.enabled": False,
+}
 
 
 def _progress_bar(spec: SweepSpec, missing: list[int], enabled: bool):
@@ -365,27 +405,51 @@ def _consume(results, folder: Path, bar, merger: _Merger) -> None:
         merger.advance(index, table)
 
 
-def _run_dask(spec: SweepSpec, missing: list[int], folder: Path, bar, merger: _Merger, client, cluster) -> None:
+def _run_dask(spec: SweepSpec, missing: list[int], folder: Path, bar, merger: _Merger, client) -> None:
+    """Run the ``missing`` chunks as a few large Dask tasks of consecutive chunks.
+
+    Each task evaluates ``_GROUP`` chunks or fewer, so the scheduler, the serialisation and the
+    task's set-up are paid once per group, not once per chunk; two tasks per worker are in flight.
+    Workers of a local cluster share this file system and write their parts themselves (memory:
+    one chunk per worker); those of a remote cluster send the tables back (memory: two groups per
+    worker).
+    """
     from dask.distributed import as_completed
 
-    slots = 2 * max(len(client.scheduler_info().get("workers", {})), 1)
-    pending = iter(missing)
+    workers = max(len(client.scheduler_info().get("workers", {})), 1)
+    groups = _groups(missing, workers)
+    pending = iter(groups)
     spec_future = client.scatter(spec, broadcast=True)
-    # Workers of a local cluster share this file system and write their parts themselves;
-    # those of a remote cluster send the tables back.
-    target = str(folder) if cluster is not None else None
+    target = str(folder) if getattr(client, "cluster", None) is not None else None
     futures = as_completed()
-    for index in _take(pending, slots):
-        futures.add(client.submit(_indexed_chunk, spec_future, index, target, pure=False))
+    for group in _take(pending, 2 * workers):
+        futures.add(client.submit(_chunk_group, spec_future, group, target, pure=False))
     for future in futures:
-        index, rows, table = future.result()
+        done = future.result()
         future.release()
-        if table is not None:
-            _write_part(table, folder / _PART.format(index))
-        bar.update(rows)
-        merger.advance(index, table)
+        for index, rows, table in done:
+            if table is not None:
+                _write_part(table, folder / _PART.format(index))
+            bar.update(rows)
+            merger.advance(index, table)
         for following in _take(pending, 1):
-            futures.add(client.submit(_indexed_chunk, spec_future, following, target, pure=False))
+            futures.add(client.submit(_chunk_group, spec_future, following, target, pure=False))
+
+
+_GROUP = 8
+"""Most chunks per Dask task: large enough to amortise the per-task cost, small enough for progress."""
+
+
+def _groups(missing: list[int], workers: int) -> list[list[int]]:
+    """``missing`` cut into runs of consecutive chunks, at most ``_GROUP`` long, about four per worker."""
+    size = max(1, min(_GROUP, -(-len(missing) // (4 * workers))))
+    groups: list[list[int]] = []
+    for index in missing:
+        if groups and len(groups[-1]) < size and groups[-1][-1] == index - 1:
+            groups[-1].append(index)
+        else:
+            groups.append([index])
+    return groups
 
 
 def _take(iterator, count: int) -> list:
@@ -398,13 +462,17 @@ def _take(iterator, count: int) -> list:
     return out
 
 
-def _indexed_chunk(spec: SweepSpec, index: int, folder: str | None):
-    """Run on a worker: chunk ``index``, written to ``folder`` if given, else returned."""
-    table = compute_chunk(spec, index)
-    if folder is None:
-        return index, table.num_rows, table
-    _write_part(table, Path(folder) / _PART.format(index))
-    return index, table.num_rows, None
+def _chunk_group(spec: SweepSpec, indices: list[int], folder: str | None) -> list[tuple[int, int, Any]]:
+    """Run on a worker: (index, rows, table) of each chunk; each part written to ``folder`` if given (table None)."""
+    done = []
+    for index in indices:
+        table = compute_chunk(spec, index)
+        if folder is None:
+            done.append((index, table.num_rows, table))
+        else:
+            _write_part(table, Path(folder) / _PART.format(index))
+            done.append((index, table.num_rows, None))
+    return done
 
 
 class _Merger:
