@@ -30,6 +30,7 @@ Tolerances
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -38,7 +39,18 @@ from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 from strategies import SSF, solar_arrays
 
+from thermovib.designs import DesignBatch
+from thermovib.structure.equations import (
+    FlexuralParameters,
+    TorsionalParameters,
+    flexural_first_bound,
+    flexural_second_bound,
+    torsional_first_bound,
+    torsional_second_bound,
+)
 from thermovib.structure.modes import (
+    FLEXURAL,
+    TORSIONAL,
     beam_wavenumbers,
     flexural_eigenvalue_count,
     flexural_frequency_function,
@@ -47,6 +59,7 @@ from thermovib.structure.modes import (
     torsional_frequency_function,
     torsional_modes,
 )
+from thermovib.structure.roots import lowest_eigenvalues
 
 PROPERTY = settings(max_examples=40, deadline=None)
 FE_PROPERTY = settings(max_examples=30, deadline=None)
@@ -513,3 +526,60 @@ def test_finite_element_model_converges_from_above_at_the_hermite_rate(ssf, fami
     for mode in range(3):
         slope = -np.polyfit(np.log(elements), np.log(errors[:, mode]), 1)[0]
         assert slope >= minimum_rate
+
+
+# --------------------------------------------------------------------------------------------
+# The first root by interlacing (no eigenvalue counts) against the counted one
+# --------------------------------------------------------------------------------------------
+
+INTERLACING = {
+    "flexural": (FLEXURAL, FlexuralParameters, flexural_first_bound, flexural_second_bound, flexural_eigenvalue_count),
+    "torsional": (
+        TORSIONAL,
+        TorsionalParameters,
+        torsional_first_bound,
+        torsional_second_bound,
+        torsional_eigenvalue_count,
+    ),
+}
+
+
+@PROPERTY
+@given(st.lists(solar_arrays(), min_size=1, max_size=5), st.sampled_from(sorted(INTERLACING)))
+def test_first_root_by_interlacing_equals_the_counted_one(arrays, family):
+    """The bounds hold (the count says at most one eigenvalue below the second-root bound, at least one
+    below the first-root bound), and the uncounted first root equals the one isolated by counting
+    to 1e-13 relative (both are refined to 1e-14 of their brackets), with the same status."""
+    problem, bundle, first_bound, second_bound, count = INTERLACING[family]
+    varied = {name: [array.values()[name] for array in arrays] for name in arrays[0].values()}
+    parameters = bundle.of(DesignBatch.from_case(arrays[0], varied, preload="stated"))
+    upper, lower = first_bound(parameters), second_bound(parameters)
+    for index, array in enumerate(arrays):
+        assert count(array, float(lower[index])) <= 1
+        assert count(array, float(upper[index]) * (1 + 1e-12)) >= 1
+    fast = lowest_eigenvalues(problem, parameters, 1, upper)
+    counted = lowest_eigenvalues(replace(problem, second_bound=None), parameters, 1, upper)
+    np.testing.assert_array_equal(fast.status, counted.status)
+    np.testing.assert_array_equal(fast.multiplicity, counted.multiplicity)
+    np.testing.assert_allclose(fast.omega_rad_s, counted.omega_rad_s, rtol=1e-13, equal_nan=True)
+    assert fast.evaluations < counted.evaluations or not np.all(fast.ok)
+
+
+def test_interlacing_path_with_the_second_root_on_the_bound(ssf):
+    """Matched torsional wave speeds put the second root exactly on the bound (the rod and the string
+    vibrate with the spreader bar at rest, a double root of the constrained system): the open
+    interval below the bound holds the first root alone, which must equal the counted one."""
+    array = ssf.replace(
+        **{
+            "blanket.mass_per_area": ssf.truss.torsional_inertia_per_length
+            * ssf.blanket.tension_x
+            / ssf.truss.torsional_stiffness
+        }
+    )
+    parameters = TorsionalParameters.of_array(array)
+    bound = torsional_second_bound(parameters)
+    fast = lowest_eigenvalues(TORSIONAL, parameters, 1, torsional_first_bound(parameters))
+    counted = lowest_eigenvalues(TORSIONAL, parameters, 2, torsional_first_bound(parameters))
+    assert fast.ok.all() and counted.ok.all()
+    np.testing.assert_allclose(counted.omega_rad_s[:, 1], bound, rtol=1e-12)
+    np.testing.assert_allclose(fast.omega_rad_s[:, 0], counted.omega_rad_s[:, 0], rtol=1e-13)

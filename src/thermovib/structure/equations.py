@@ -45,6 +45,9 @@ from thermovib.designs import DesignBatch
 _CLAMPED_CLAMPED_LAMBDA_SQUARED = 4.730040744862704**2
 # First clamped-pinned beam eigenvalue lambda L (Blevins, Table 8-1).
 _CLAMPED_PINNED_LAMBDA = 3.926602312047919
+# Clamped-pinned Euler buckling: the first positive root of tan(x) = x, P_cp = (x / L)^2 EI
+# (Timoshenko and Gere, Theory of Elastic Stability, 2.4).
+_CLAMPED_PINNED_BUCKLING = 4.493409457909064
 # |sin(beta L)| below which a torsional mode's spreader bar is at rest (Eq. 17b is then 0/0).
 _TIP_AT_REST = 1e-8
 
@@ -455,6 +458,24 @@ def flexural_first_bound(p: FlexuralParameters) -> np.ndarray:
     return np.minimum(beam, math.pi / (p.length * p.slowness))
 
 
+def flexural_second_bound(p: FlexuralParameters) -> np.ndarray:
+    """A lower bound of the second flexural frequency [rad/s]: at most one lies below it (interlacing).
+
+    Holding the spreader bar (w(L) = 0) is one constraint, so the constrained system's first
+    frequency omega_c lies between the array's first and second (Rayleigh's theorem of
+    constraint): omega_1 <= omega_c <= omega_2. The constrained system is the clamped-pinned
+    truss under the compression P and the fixed-fixed blanket string, pi / (L sqrt(sigma_sb/F_x)).
+    The truss's omega^2 is a minimum of Rayleigh quotients affine in P, hence concave in P, and
+    vanishes at its buckling load P_cp = (4.4934 / L)^2 EI, so omega_cp^2(P) >= omega_cp^2(0)
+    (1 - P / P_cp) for 0 <= P <= P_cp (and >= omega_cp^2(0) for a tensile P < 0). The bound is
+    the lower of the string's and this one; 0 where P >= P_cp.
+    """
+    beam = (_CLAMPED_PINNED_LAMBDA / p.length) ** 2 * np.sqrt(p.stiffness / p.mass)
+    buckling = (_CLAMPED_PINNED_BUCKLING / p.length) ** 2 * p.stiffness
+    factor = np.clip(1.0 - p.load / buckling, 0.0, 1.0)
+    return np.minimum(beam * np.sqrt(factor), math.pi / (p.length * p.slowness))
+
+
 # --------------------------------------------------------------------------------------------
 # Torsion: Eqs. (17)-(18)
 # --------------------------------------------------------------------------------------------
@@ -495,6 +516,17 @@ def torsional_first_bound(p: TorsionalParameters) -> np.ndarray:
     string; by Rayleigh's theorem the array's first frequency is at most the lower of theirs.
     """
     return math.pi / p.length / np.maximum(p.torsion_slowness, p.slowness)
+
+
+def torsional_second_bound(p: TorsionalParameters) -> np.ndarray:
+    """A lower bound of the second torsional frequency [rad/s]: at most one lies below it.
+
+    The spreader bar held (theta(L) = 0, one constraint) leaves the fixed-fixed torsion rod and
+    the fixed-fixed rotational string; their lower first frequency omega_c satisfies
+    omega_1 <= omega_c <= omega_2 (Rayleigh's theorem of constraint), so it is both the upper
+    bound of :func:`torsional_first_bound` and this lower bound of the second frequency.
+    """
+    return torsional_first_bound(p)
 
 
 def torsional_blanket_amplitude(p: TorsionalParameters, omega):

@@ -41,17 +41,19 @@ from thermovib.structure.equations import (
     flexural_count,
     flexural_equation,
     flexural_first_bound,
+    flexural_second_bound,
     flexural_shape,
     sincos,
     torsional_blanket_amplitude,
     torsional_count,
     torsional_equation,
     torsional_first_bound,
+    torsional_second_bound,
 )
 
-FLEXURAL = root_engine.EigenProblem("flexural", flexural_count, flexural_equation)
+FLEXURAL = root_engine.EigenProblem("flexural", flexural_count, flexural_equation, flexural_second_bound)
 """The flexural family of Eqs. (15-16)."""
-TORSIONAL = root_engine.EigenProblem("torsional", torsional_count, torsional_equation)
+TORSIONAL = root_engine.EigenProblem("torsional", torsional_count, torsional_equation, torsional_second_bound)
 """The torsional family of Eqs. (17-18)."""
 
 MAX_MODES = 100_000

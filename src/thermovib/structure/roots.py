@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import enum
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
@@ -58,13 +58,32 @@ class Status(enum.IntEnum):
     COUNT_CHECK = 7
 
 
+BoundFunction = Callable[[Any], np.ndarray]
+"""B(p): a frequency per design [rad/s] below which at most one eigenvalue lies."""
+
+FIRST_TRIAL = 0.85
+"""Where in (0, B) the first trial of the interlacing path goes, as a fraction of B.
+
+The first eigenvalue lies at 0.73-0.99 of the bound over the design spaces of the benchmark;
+starting there instead of at the midpoint saves about two equation evaluations per design.
+"""
+GAP_MARGIN = 1e-12
+"""Relative amount by which a second-eigenvalue bound is lowered to cover its own rounding."""
+
+
 @dataclass(frozen=True)
 class EigenProblem:
-    """A family of natural frequencies: its eigenvalue count and cleared frequency equation."""
+    """A family of natural frequencies: its eigenvalue count and cleared frequency equation.
+
+    ``second_bound``, if given, is a proven lower bound of the second eigenvalue (from
+    interlacing); it certifies a first eigenvalue found by a sign change below it without any
+    eigenvalue count (see :func:`lowest_eigenvalues`).
+    """
 
     name: str
     count: CountFunction
     equation: EquationFunction
+    second_bound: BoundFunction | None = None
 
 
 @dataclass(frozen=True)
@@ -179,6 +198,8 @@ def lowest_eigenvalues(
     omega_limit : float, optional
         The doubling stops here [rad/s]; designs with fewer eigenvalues below it fail (LIMIT).
     """
+    if number == 1 and problem.second_bound is not None:
+        return _first_below_second_bound(problem, p, upper_guess, omega_limit)
     size = np.size(upper_guess)
     failures = _Failures(size)
     upper = np.asarray(upper_guess, dtype=float).copy()
@@ -196,6 +217,57 @@ def lowest_eigenvalues(
         pending = pending[count_upper[pending] < number]
     wanted = np.full(size, number, dtype=np.int64)
     return _certify(problem, p, upper, count_upper, wanted, failures, evaluations)
+
+
+def _first_below_second_bound(problem: EigenProblem, p: Any, upper_guess: np.ndarray, omega_limit: float) -> Roots:
+    """The first eigenvalue, certified by interlacing where possible and by counting elsewhere.
+
+    With B a lower bound of the second eigenvalue, (0, B) holds at most one eigenvalue, and
+    the cleared equation is zero in (0, omega_max) exactly at the eigenvalues; so a sign change
+    of the equation between B 1e-9 and B (1 - GAP_MARGIN) proves that the first eigenvalue is
+    there and alone, and the bracketed solver refines it. Two equation evaluations replace the
+    four eigenvalue counts of the general path. Designs without such a sign change (the first
+    eigenvalue at or above the bound, or below B 1e-9) take the general path.
+    """
+    assert problem.second_bound is not None
+    size = np.size(upper_guess)
+    high = np.asarray(problem.second_bound(p), dtype=float) * (1.0 - GAP_MARGIN)
+    low = high * 1e-9
+    with np.errstate(invalid="ignore", over="ignore"):
+        f_low, f_high = problem.equation(p, low), problem.equation(p, high)
+    bracketed = np.flatnonzero(np.isfinite(f_low) & np.isfinite(f_high) & (f_low * f_high < 0) & (high > 0))
+    found, evaluations = chandrupatla(
+        problem.equation,
+        p.take(bracketed),
+        low[bracketed],
+        high[bracketed],
+        f_low[bracketed],
+        f_high[bracketed],
+        XTOL * high[bracketed],
+        first=FIRST_TRIAL,
+    )
+    evaluations += 2 * size
+    omega = np.full(size, np.nan)
+    omega[bracketed] = found
+    rest = np.flatnonzero(np.isnan(omega))
+    multiplicity = np.ones((size, 1), dtype=np.int64)
+    status = np.zeros(size, dtype=np.int8)
+    low_out, high_out, value = np.full(size, np.nan), np.full(size, np.nan), np.full(size, np.nan)
+    if rest.size:
+        general = lowest_eigenvalues(
+            replace(problem, second_bound=None),
+            p.take(rest),
+            1,
+            np.asarray(upper_guess, dtype=float)[rest],
+            omega_limit=omega_limit,
+        )
+        omega[rest] = general.omega_rad_s[:, 0]
+        multiplicity[rest] = general.multiplicity
+        status[rest] = general.status
+        low_out[rest], high_out[rest], value[rest] = general.low, general.high, general.value
+        evaluations += general.evaluations
+    number = np.where(status == Status.OK, 1, 0)
+    return Roots(omega[:, None], multiplicity, number, status, low_out, high_out, value, evaluations)
 
 
 def eigenvalues_below(problem: EigenProblem, p: Any, omega_max: np.ndarray) -> Roots:
@@ -379,6 +451,7 @@ def chandrupatla(
     xtol: np.ndarray,
     *,
     iterations: int = ITERATIONS,
+    first: float = 0.5,
 ) -> tuple[np.ndarray, int]:
     """Roots of ``function(p, x)`` in the sign-changing brackets [low, high], elementwise.
 
@@ -388,7 +461,8 @@ def chandrupatla(
     An element is done when its bracket is below ``xtol`` or the function vanishes; the end of
     the bracket with the smaller |f| is returned. The working set is compacted only when half of
     it is done (compaction costs as much as an iteration; done elements in between are carried
-    along and ignored). Elements not done after ``iterations`` steps are NaN.
+    along and ignored). Elements not done after ``iterations`` steps are NaN. The first trial
+    point is ``low + first (high - low)``.
 
     Returns
     -------
@@ -400,7 +474,7 @@ def chandrupatla(
     a, b, c = high[index], low[index], high[index]
     fa, fb, fc = f_high[index], f_low[index], f_high[index]
     tol = xtol[index]
-    t = np.full(index.size, 0.5)
+    t = np.full(index.size, 1.0 - first)
     width = np.abs(b - a)
     width_before = np.full(index.size, np.inf)
     done = np.zeros(index.size, dtype=bool)
