@@ -436,16 +436,16 @@ def _integrated(model, array, reduction, point, coupling, time, gamma, shad, sta
         def force(h):  # Eq. (31d) with M_T = C h (Eq. 29)
             return -coupling * np.dot(curvature_weights, h)
 
+        derivative = np.empty(2 + 2 * n)
+
         def rhs(_, y):
+            # State: u, v, then the heating h of the n nodes (vibrating), then h quasi-static.
             u, v, h, hq = y[0], y[1], y[2 : 2 + n], y[2 + n :]
             uq = force(hq) / stiffness
-            return np.concatenate(
-                (
-                    [v, -damping * v - omega0**2 * u + force(h) / mass],
-                    np.cos(theta - slope * u),
-                    np.cos(theta - slope * uq),
-                )
-            )
+            derivative[0] = v
+            derivative[1] = -damping * v - omega0**2 * u + force(h) / mass
+            derivative[2:] = np.cos(theta - slope * np.array([[u], [uq]])).ravel()
+            return derivative.copy()
 
         initial = np.zeros(2 + 2 * n)
         thermal_scale = np.full(2 * n, 1.0 / omega0)
@@ -454,23 +454,22 @@ def _integrated(model, array, reduction, point, coupling, time, gamma, shad, sta
         def force(difference):  # Eqs. (28, 31d)
             return -moment_per_kelvin * np.dot(curvature_weights, difference)
 
-        def thermal_rates(u, front, difference):
-            normal_flux = flux * np.cos(theta - slope * u)  # Eq. (25)
-            front_rate, rear_rate = thermal.longeron_heating_rates(array, front, front - difference, normal_flux, shad)
-            return front_rate, front_rate - rear_rate  # Eq. (26)
+        derivative = np.empty(2 + 4 * n)
 
         def rhs(_, y):
+            # State: u, v, then four blocks of n nodes: T_f, Delta T (vibrating), T_f, Delta T (quasi-static).
             u, v = y[0], y[1]
-            front, difference = y[2 : 2 + n], y[2 + n : 2 + 2 * n]
-            front_q, difference_q = y[2 + 2 * n : 2 + 3 * n], y[2 + 3 * n :]
-            uq = force(difference_q) / stiffness
-            return np.concatenate(
-                (
-                    [v, -damping * v - omega0**2 * u + force(difference) / mass],
-                    *thermal_rates(u, front, difference),
-                    *thermal_rates(uq, front_q, difference_q),
-                )
-            )
+            blocks = y[2:].reshape(4, n)
+            front, difference = blocks[0::2], blocks[1::2]
+            uq = force(difference[1]) / stiffness
+            normal_flux = flux * np.cos(theta - slope * np.array([[u], [uq]]))  # Eq. (25)
+            front_rate, rear_rate = thermal.longeron_heating_rates(array, front, front - difference, normal_flux, shad)
+            derivative[0] = v
+            derivative[1] = -damping * v - omega0**2 * u + force(difference[0]) / mass
+            rates = derivative[2:].reshape(4, n)
+            rates[0::2] = front_rate
+            rates[1::2] = front_rate - rear_rate  # Eq. (26)
+            return derivative.copy()
 
         initial = np.concatenate(([0.0, 0.0], np.full(n, start), np.zeros(n), np.full(n, start), np.zeros(n)))
         temperature_scale = rate / omega0
