@@ -31,8 +31,9 @@ install-test: $(VENV)/.installed-test
 demo: install
 	$(BIN)/thermovib report --case ssf --out thermovib-report
 
+# One worker per core; a test file stays on one worker, so the report is built once.
 test: install-test
-	$(BIN)/python -m pytest
+	$(BIN)/python -m pytest -n auto --dist loadfile
 
 lint: $(VENV)/.installed-lint
 	$(BIN)/ruff check src tests benchmarks
