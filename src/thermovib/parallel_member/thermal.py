@@ -115,18 +115,18 @@ def radiation_temperature(designs: Designs, shadow_factor: Any = None) -> Any:
     T_R^4 = T_f,eq^4 - T_r,eq^4: the front and rear sunlit equilibria of Eq. (26) at normal
     incidence differ by T_R in the fourth power.
     """
+    return _out(designs, _equilibrium_temperature(designs, 1.0 - rear_shadow_factor(designs, shadow_factor)))
+
+
+def _equilibrium_temperature(designs: Designs, incident_fraction: Any) -> Any:
+    """(alpha f q_s / (4 sigma epsilon))^(1/4) [K]: a longeron receiving f q_s in radiative equilibrium."""
     values = _values(designs)
-    shad = rear_shadow_factor(designs, shadow_factor)
-    return _out(
-        designs,
-        (
-            values["longeron.absorptivity"]
-            * (1.0 - shad)
-            * values["sun.flux"]
-            / (4.0 * STEFAN_BOLTZMANN * values["longeron.emissivity"])
-        )
-        ** 0.25,
-    )
+    return (
+        values["longeron.absorptivity"]
+        * incident_fraction
+        * values["sun.flux"]
+        / (4.0 * STEFAN_BOLTZMANN * values["longeron.emissivity"])
+    ) ** 0.25
 
 
 def thermal_time_constant(designs: Designs, shadow_factor: Any = None) -> Any:
@@ -169,21 +169,10 @@ def thermal_moment(designs: Designs, temperature_difference: Any, cant_angle: An
 
 def sunlit_equilibrium_temperature(designs: Designs, *, shadow_factor: Any = 1.0, solar_angle: Any = 0.0) -> Any:
     """Equilibrium temperature of a longeron receiving SHAD q_s cos(theta_s) [K] (Eq. 24 at rest)."""
-    values = _values(designs)
     if isinstance(designs, SolarArray):
         solar_angle = validation.checked(solar_angle, "solar_angle", "angle", "rad")
         shadow_factor = validation.checked(shadow_factor, "shadow_factor", "shadow_factor")
-    return _out(
-        designs,
-        (
-            values["longeron.absorptivity"]
-            * shadow_factor
-            * values["sun.flux"]
-            * np.cos(solar_angle)
-            / (4.0 * STEFAN_BOLTZMANN * values["longeron.emissivity"])
-        )
-        ** 0.25,
-    )
+    return _out(designs, _equilibrium_temperature(designs, shadow_factor * np.cos(solar_angle)))
 
 
 def end_of_eclipse_temperature(designs: Designs, eclipse_duration: float = DEFAULT_ECLIPSE_DURATION) -> Any:
