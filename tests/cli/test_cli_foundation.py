@@ -85,6 +85,7 @@ def _case_with(tmp_path, edit):
     [
         (lambda t: t.replace("tension_x = 75.92", "tension_x = -75.92"), "blanket.tension_x = -75.92 N/m: must be > 0"),
         (lambda t: t.replace("[spreader_bar]", "[spreader_bar]\ncolour = 3.0"), "spreader_bar.colour: unknown key"),
+        (lambda t: t.replace("length = 32.92", "lenght = 32.92"), "truss.lenght: unknown key; did you mean 'length'?"),
         (lambda t: t.replace("axial_load = 667.2", "axial_load = 5e4"), "below the Euler buckling load"),
         (lambda t: t.replace("emissivity = 0.8", "emissivity = 1.2"), "longeron.emissivity = 1.2: must be in (0, 1]"),
         (lambda t: t.replace("mass = 76.35", 'mass = "heavy"'), "spreader_bar.mass = 'heavy': must be a number"),
@@ -159,3 +160,9 @@ def test_unwritable_output_one_line_exit_2(tmp_path, capsys, command):
     assert out == ""
     assert err.startswith("thermovib: error: ") and err.count("\n") == 1 and "Traceback" not in err
     assert set(os.listdir(tmp_path)) == before
+
+
+def test_preset_names_are_case_insensitive(capsys):
+    code, out, err = run(["modes", "--case", "SSF", "--count", "1", "--json"], capsys)
+    assert code == 0, err
+    assert json.loads(out)["case"]["name"] == "ssf"

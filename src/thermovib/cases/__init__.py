@@ -10,6 +10,7 @@ is varied. Unknown, missing and mistyped keys are refused with an
 
 from __future__ import annotations
 
+import difflib
 import math
 import tomllib
 from dataclasses import fields
@@ -43,7 +44,9 @@ def case_from_mapping(data: dict[str, Any], source: str = "<case>") -> SolarArra
         raise InputError(f"{source}: case: must be a table")
     for key, value in meta.items():
         if key not in _CASE_KEYS:
-            raise InputError(f"{source}: case.{key}: unknown key; allowed: {', '.join(sorted(_CASE_KEYS))}")
+            raise InputError(
+                f"{source}: case.{key}: unknown key;{_did_you_mean(key, _CASE_KEYS)} allowed: {', '.join(sorted(_CASE_KEYS))}"
+            )
         if not isinstance(value, str):
             raise InputError(f"{source}: case.{key} = {value!r}: must be a string")
     sections = {}
@@ -57,7 +60,9 @@ def case_from_mapping(data: dict[str, Any], source: str = "<case>") -> SolarArra
         specs = {_toml_key(spec): spec for spec in fields(kind)}
         for key in raw:
             if key not in specs:
-                raise InputError(f"{source}: {table}.{key}: unknown key; allowed: {', '.join(specs)}")
+                raise InputError(
+                    f"{source}: {table}.{key}: unknown key;{_did_you_mean(key, specs)} allowed: {', '.join(specs)}"
+                )
         values = {}
         for key, spec in specs.items():
             if key not in raw:
@@ -93,6 +98,12 @@ def case_from_mapping(data: dict[str, Any], source: str = "<case>") -> SolarArra
         raise InputError(f"{source}: {error}") from None
 
 
+def _did_you_mean(key: str, allowed) -> str:
+    """' did you mean X?' for the closest allowed key, or ''."""
+    close = difflib.get_close_matches(key, list(allowed), n=1, cutoff=0.75)
+    return f" did you mean {close[0]!r}?" if close else ""
+
+
 def load_case(name_or_path: str | Path = "ssf") -> SolarArray:
     """Load an embedded preset by name, or a TOML case file by path.
 
@@ -113,9 +124,10 @@ def load_case(name_or_path: str | Path = "ssf") -> SolarArray:
     """
     text: str
     source = str(name_or_path)
-    if isinstance(name_or_path, str) and name_or_path in preset_names():
-        text = resources.files(__name__).joinpath(f"{name_or_path}.toml").read_text(encoding="utf-8")
-        source = f"preset {name_or_path}"
+    if isinstance(name_or_path, str) and name_or_path.lower() in preset_names() and not Path(name_or_path).is_file():
+        name = name_or_path.lower()
+        text = resources.files(__name__).joinpath(f"{name}.toml").read_text(encoding="utf-8")
+        source = f"preset {name}"
     else:
         path = Path(name_or_path)
         if not path.is_file():

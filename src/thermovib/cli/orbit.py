@@ -64,7 +64,7 @@ def _run(arguments) -> int:
 
     def render(data):
         end = data["end_of_eclipse_temperature_k"]
-        eclipse = f"end of eclipse {end:.2f} K" if end is not None else "no eclipse at this beta angle"
+        eclipse = f"end of eclipse {end:.2f} K" if end is not None and end == end else "no eclipse at this beta angle"
         return (
             f"orbit {data['altitude_m'] / 1e3:.0f} km, beta {data['beta_angle_deg']:.1f} deg: period "
             f"{data['period_s'] / 60:.2f} min, eclipse {100 * data['eclipse_fraction']:.1f} %\n"
