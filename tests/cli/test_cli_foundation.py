@@ -166,3 +166,11 @@ def test_preset_names_are_case_insensitive(capsys):
     code, out, err = run(["modes", "--case", "SSF", "--count", "1", "--json"], capsys)
     assert code == 0, err
     assert json.loads(out)["case"]["name"] == "ssf"
+
+
+def test_usage_errors_name_the_command_once(capsys):
+    with pytest.raises(SystemExit) as exit_:  # argparse usage errors exit through SystemExit
+        main(["modes", "--count", "x"])
+    assert exit_.value.code == 2
+    err = capsys.readouterr().err
+    assert err == "thermovib: error: modes: argument --count: invalid int value: 'x'\n"

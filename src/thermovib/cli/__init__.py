@@ -34,7 +34,8 @@ class _Parser(argparse.ArgumentParser):
     """An ArgumentParser whose usage errors are one line and exit code 2."""
 
     def error(self, message: str) -> NoReturn:
-        self.exit(2, f"thermovib: error: {self.prog}: {message}\n")
+        command = self.prog.removeprefix("thermovib").strip()
+        self.exit(2, f"thermovib: error: {command + ': ' if command else ''}{message}\n")
 
 
 def build_parser() -> argparse.ArgumentParser:
