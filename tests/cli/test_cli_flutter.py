@@ -169,3 +169,25 @@ def test_subprocess_error_has_no_traceback():
     )
     assert process.returncode == 2
     assert process.stderr.strip() == "thermovib: error: --damping = 2: must be in (0, 1)"
+
+
+def test_preload_off_equilibrium_is_warned_about(tmp_path, capsys):
+    """F_x lowered to 60 N/m with P kept at 667.2 N: P is 26.5 % above 2 b F_x, and the single-mode
+    omega_0 drifts 11 % from the exact first flexural frequency; both are said on stderr (issue 10)."""
+    from thermovib import case_to_toml, load_case
+
+    path = tmp_path / "slack.toml"
+    path.write_text(case_to_toml(load_case("ssf")).replace("tension_x = 75.92", "tension_x = 60.0"))
+    assert main(["flutter", "--case", str(path), "--json"]) == 0
+    err = capsys.readouterr().err.splitlines()
+    assert len(err) == 2 and all(line.startswith("thermovib: warning: ") for line in err)
+    assert "differs from the blankets' pull 2 b F_x = 527.28 N by +26.5 %" in err[0]
+    assert "omega_0" in err[1] and "by +11.3 %" in err[1]
+    path.write_text(path.read_text().replace("axial_load = 667.2", 'axial_load = "equilibrium"'))
+    assert main(["flutter", "--case", str(path), "--json"]) == 0
+    assert "thermovib: warning" not in capsys.readouterr().err
+
+
+def test_ssf_gives_no_preload_warning(capsys):
+    assert main(["respond", "--duration", "200", "--json"]) == 0
+    assert capsys.readouterr().err == ""

@@ -85,9 +85,38 @@ def add_plot_option(parser: argparse.ArgumentParser, what: str) -> None:
     parser.add_argument("--plot", metavar="FILE", help=f"also save {what} to FILE (png, pdf, svg)")
 
 
+PRELOAD_TOLERANCE = 0.01
+"""Relative difference of a stated P from 2 b F_x, and of omega_0 from the first flexural frequency, above which
+the commands warn."""
+
+
 def load(arguments: argparse.Namespace) -> SolarArray:
-    """The case named by ``--case``."""
-    return load_case(arguments.case)
+    """The case named by ``--case``; a stated preload far from the blankets' pull is warned about on stderr."""
+    array = load_case(arguments.case)
+    pull = array.blanket.total_tension
+    difference = array.truss.axial_load / pull - 1.0
+    if array.preload == "stated" and abs(difference) > PRELOAD_TOLERANCE:
+        warn(
+            f"truss.axial_load = {array.truss.axial_load:.6g} N differs from the blankets' pull "
+            f"2 b F_x = {pull:.6g} N by {100 * difference:+.1f} %; the truss is then not in equilibrium "
+            f'with the blankets (write axial_load = "equilibrium" in the case file for P = 2 b F_x)'
+        )
+    return array
+
+
+def warn_reduction(reduction: Any) -> None:
+    """Warn on stderr when the single-mode omega_0 (Eq. 31) is off the exact first flexural frequency."""
+    if abs(reduction.frequency_error) > PRELOAD_TOLERANCE:
+        warn(
+            f"the single-mode omega_0 = {reduction.omega0_rad_s:.6g} rad/s differs from the exact first "
+            f"flexural frequency {reduction.first_flexural_omega_rad_s:.6g} rad/s by "
+            f"{100 * reduction.frequency_error:+.1f} %; kappa and the flutter margin inherit that error"
+        )
+
+
+def warn(message: str) -> None:
+    """One line ``thermovib: warning: ...`` on stderr."""
+    print(f"thermovib: warning: {message}", file=sys.stderr)
 
 
 def float_list(option: str) -> Callable[[str], list[float]]:

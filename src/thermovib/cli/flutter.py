@@ -16,6 +16,7 @@ from thermovib.cli._common import (
     float_list,
     load,
     table,
+    warn_reduction,
 )
 from thermovib.parallel_member.stability import stability_map
 
@@ -74,6 +75,7 @@ def _run(arguments) -> int:
         damping_ratios=arguments.damping,
         cant_angle=math.radians(arguments.cant_deg),
     )
+    warn_reduction(result.reduction)
     if arguments.plot is not None:
         result.plot().save(arguments.plot)
 

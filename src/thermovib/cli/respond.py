@@ -16,9 +16,11 @@ from thermovib.cli._common import (
     finite_float,
     load,
     table,
+    warn_reduction,
     write_table,
 )
 from thermovib.errors import InputError
+from thermovib.parallel_member.reduction import sdof_reduction
 from thermovib.parallel_member.response import MODELS, thermal_response
 
 OPTIONS = {
@@ -95,8 +97,12 @@ def _run(arguments) -> int:
     check_plot_file(arguments.plot)
     if arguments.initial_temperature_k is not None and arguments.model != "radiation":
         raise InputError("--initial-temperature-k: only used with --model radiation")
+    array = load(arguments)
+    reduction = sdof_reduction(array)
+    warn_reduction(reduction)
     response = thermal_response(
-        load(arguments),
+        array,
+        reduction=reduction,
         solar_angle=math.radians(arguments.theta_s_deg),
         damping_ratio=arguments.damping,
         duration=arguments.duration,
