@@ -191,3 +191,16 @@ def test_preload_off_equilibrium_is_warned_about(tmp_path, capsys):
 def test_ssf_gives_no_preload_warning(capsys):
     assert main(["respond", "--duration", "200", "--json"]) == 0
     assert capsys.readouterr().err == ""
+
+
+def test_check_exits_3_only_when_a_point_flutters(tmp_path, capsys):
+    assert main(["flutter", "--check", "--json"]) == 0  # SSF: every Fig. 12 point stable
+    capsys.readouterr()
+    from thermovib import case_to_toml, load_case
+
+    path = tmp_path / "long.toml"  # the 240 m truss of issue 10: some points flutter
+    path.write_text(case_to_toml(load_case("ssf")).replace("length = 32.92", "length = 240.0"))
+    assert main(["flutter", "--case", str(path), "--check", "--json"]) == 3
+    data = json.loads(capsys.readouterr().out)
+    assert not data["all_stable"] and any(point["stable"] for point in data["points"])
+    assert main(["flutter", "--case", str(path), "--json"]) == 0  # without --check the map is just reported

@@ -64,7 +64,16 @@ def register(subparsers) -> None:
         help="damping ratios zeta, comma-separated (default 0.02,0.002,0.0002)",
     )
     add_plot_option(parser, "the stability map (Fig. 12)")
+    parser.add_argument(
+        "--check",
+        action="store_true",
+        help=f"exit with code {EXIT_FLUTTER} if any point flutters (for scripts and CI gates)",
+    )
     parser.set_defaults(handler=_run, options=OPTIONS)
+
+
+EXIT_FLUTTER = 3
+"""Exit code of ``flutter --check`` when a point of the map is unstable."""
 
 
 def _run(arguments) -> int:
@@ -110,4 +119,4 @@ def _run(arguments) -> int:
         )
 
     emit(result.to_dict(), arguments.json, render)
-    return 0
+    return EXIT_FLUTTER if arguments.check and not result.all_stable else 0
