@@ -29,7 +29,7 @@ from scipy.optimize import brentq, minimize_scalar
 
 from thermovib import validation
 from thermovib.config import SolarArray
-from thermovib.errors import InputError
+from thermovib.errors import ConvergenceError, InputError
 from thermovib.plotting import cross_member as cross_plots
 from thermovib.results import Result, Table
 from thermovib.structure.forced import (
@@ -54,6 +54,7 @@ DEFAULT_FRAMES = 20
 _SECTIONS = 257
 _TIMES = 400
 _MAX_SUBDIVISIONS = 30
+_MAX_BISECTIONS = 200
 
 
 def _root(function, low: float, high: float) -> float:
@@ -241,60 +242,131 @@ class CrossShadowHistory(Result):
         gains = np.abs(basis.modal_gains(self.response.frequency_rad_s, self.response.damping_ratio))
         return float(self.response.amplitude * np.sum(gains * basis.truss_wavenumbers))
 
-    def _level_crossings(self, t: float, level: float, x: np.ndarray, values: np.ndarray, bound: float) -> list[float]:
-        def function(position: float) -> float:
-            return float(self._signed_rotation(position, t)) - level
+    def _signed_rotation_pairs(self, x: np.ndarray, times: np.ndarray) -> np.ndarray:
+        """Signed rotation theta(x_k, t_k) [rad] at paired positions [m] and times [s] (Eq. 23a)."""
+        phasor = self._sign * self.response.phasor(x, rotation=self.rotation)
+        return np.imag(phasor * np.exp(1j * self.response.frequency_rad_s * times))
 
-        roots: list[float] = []
-        stack = [(x[i], x[i + 1], values[i] - level, values[i + 1] - level, 0) for i in range(len(x) - 1)]
-        while stack:
-            left, right, f_left, f_right, depth = stack.pop()
-            if f_left == 0.0:
-                roots.append(left)
-                continue
-            if f_left * f_right < 0:
-                roots.append(_root(function, left, right))
-                continue
-            # Same sign: two roots can hide in the cell only if the slope bound allows it.
-            if abs(f_left) + abs(f_right) > bound * (right - left) or depth >= _MAX_SUBDIVISIONS:
-                continue
+    def _refined_crossings(
+        self, level: float, times: np.ndarray, left: np.ndarray, right: np.ndarray, f_left: np.ndarray
+    ) -> np.ndarray:
+        """Vectorised bisection of theta(x, t_k) = ``level`` in the brackets [left_k, right_k] [m].
+
+        Every bracket holds a sign change (f_left = theta(left) - level is of the opposite sign
+        to the value at ``right``); all brackets are halved together until narrower than
+        1e-13 max(L, 1).
+        """
+        tolerance = 1e-13 * max(self.length, 1.0)
+        left, right, f_left = left.copy(), right.copy(), f_left.copy()
+        for _ in range(_MAX_BISECTIONS):
+            active = right - left > tolerance
+            if not np.any(active):
+                return 0.5 * (left + right)
             middle = 0.5 * (left + right)
-            f_middle = function(middle)
-            stack += [(left, middle, f_left, f_middle, depth + 1), (middle, right, f_middle, f_right, depth + 1)]
-        if values[-1] == level:
-            roots.append(float(x[-1]))
-        return roots
+            f_middle = self._signed_rotation_pairs(middle, times) - level
+            if not np.all(np.isfinite(f_middle)):
+                raise ConvergenceError(f"shadow crossing of {level:.6g} rad: non-finite rotation in bisection")
+            exact = f_middle == 0.0
+            upper = np.sign(f_middle) == np.sign(f_left)
+            left = np.where(exact, middle, np.where(upper, middle, left))
+            right = np.where(exact, middle, np.where(upper, right, middle))
+            f_left = np.where(upper, f_middle, f_left)
+        raise ConvergenceError(
+            f"shadow crossing of {level:.6g} rad: bisection did not narrow the bracket below "
+            f"{tolerance:.3g} m in {_MAX_BISECTIONS} steps"
+        )
+
+    def _level_crossings_at(self, times: np.ndarray, level: float, values: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """All crossings of theta = ``level`` in [0, L] at every time: (time index, x [m]) pairs.
+
+        ``values`` is the signed rotation on :attr:`sections` at ``times`` (shape times x sections).
+        Sign changes of the grid are refined by vectorised bisection; a cell without a sign change
+        is halved (to depth 30) while a pair of roots could hide in it given the bound on
+        |d theta / dx|.
+        """
+        x = self.sections
+        bound = self._slope_bound
+        difference = values - level
+        count = len(x) - 1
+        rows = np.repeat(np.arange(len(times)), count)
+        left = np.tile(x[:-1], len(times))
+        right = np.tile(x[1:], len(times))
+        f_left = difference[:, :-1].ravel()
+        f_right = difference[:, 1:].ravel()
+        root_rows, root_x = [], []
+        for depth in range(_MAX_SUBDIVISIONS + 1):
+            if len(rows) == 0:
+                break
+            zero = f_left == 0.0
+            root_rows.append(rows[zero])
+            root_x.append(left[zero])
+            change = ~zero & (f_left * f_right < 0)
+            if np.any(change):
+                root_rows.append(rows[change])
+                root_x.append(
+                    self._refined_crossings(level, times[rows[change]], left[change], right[change], f_left[change])
+                )
+            # Same sign: two roots can hide in the cell only if the slope bound allows it.
+            hidden = ~zero & ~change & (np.abs(f_left) + np.abs(f_right) <= bound * (right - left))
+            if depth == _MAX_SUBDIVISIONS or not np.any(hidden):
+                break
+            rows, left, right, f_left, f_right = (
+                rows[hidden],
+                left[hidden],
+                right[hidden],
+                f_left[hidden],
+                f_right[hidden],
+            )
+            middle = 0.5 * (left + right)
+            f_middle = self._signed_rotation_pairs(middle, times[rows]) - level
+            rows = np.concatenate([rows, rows])
+            left, right = np.concatenate([left, middle]), np.concatenate([middle, right])
+            f_left, f_right = np.concatenate([f_left, f_middle]), np.concatenate([f_middle, f_right])
+        last = difference[:, -1] == 0.0
+        root_rows.append(np.nonzero(last)[0])
+        root_x.append(np.full(int(np.sum(last)), float(x[-1])))
+        return np.concatenate(root_rows).astype(int), np.concatenate(root_x)
+
+    def _shadowed_intervals_at(self, times) -> list[list[tuple[float, float]]]:
+        """Shadowed x-intervals [m] at each of ``times`` [s] (see :meth:`shadowed_intervals`)."""
+        times = np.atleast_1d(np.asarray(times, dtype=float))
+        values = np.imag(self._grid_phasor[None, :] * np.exp(1j * self.response.frequency_rad_s * times[:, None]))
+        low, high = self.band
+        points: list[set[float]] = [{0.0, self.length} for _ in times]
+        for level in (low, high):
+            rows, roots = self._level_crossings_at(times, level, values)
+            for row, root in zip(rows.tolist(), roots.tolist()):
+                points[row].add(root)
+        ordered = [sorted(point_set) for point_set in points]
+        pair_rows = np.concatenate([np.full(len(row_points) - 1, index) for index, row_points in enumerate(ordered)])
+        lefts = np.concatenate([row_points[:-1] for row_points in ordered])
+        rights = np.concatenate([row_points[1:] for row_points in ordered])
+        middles = self._signed_rotation_pairs(0.5 * (lefts + rights), times[pair_rows.astype(int)])
+        inside = (rights > lefts) & (low <= middles) & (middles <= high)
+        out: list[list[list[float]]] = [[] for _ in times]
+        for row, left, right, flag in zip(
+            pair_rows.astype(int).tolist(), lefts.tolist(), rights.tolist(), inside.tolist()
+        ):
+            if not flag:
+                continue
+            intervals = out[row]
+            if intervals and intervals[-1][1] == left:
+                intervals[-1][1] = right
+            else:
+                intervals.append([left, right])
+        return [[(float(a), float(b)) for a, b in intervals] for intervals in out]
 
     def shadowed_intervals(self, t: float) -> list[tuple[float, float]]:
         """Shadowed x-intervals (x_start, x_end) [m] at time ``t`` [s], possibly several or none.
 
         Every crossing of gamma +- epsilon in [0, L] is found: sign changes on a 257-point grid
-        are refined by Brent's method, and cells without a sign change are subdivided while a
+        are refined by bisection, and cells without a sign change are subdivided while a
         pair of roots could hide in them given a bound on |d theta / dx|.
         """
-        x = self.sections
-        values = np.imag(self._grid_phasor * np.exp(1j * self.response.frequency_rad_s * t))
-        low, high = self.band
-        bound = self._slope_bound
-        points = sorted(
-            {
-                0.0,
-                self.length,
-                *self._level_crossings(t, low, x, values, bound),
-                *self._level_crossings(t, high, x, values, bound),
-            }
-        )
-        intervals: list[list[float]] = []
-        for left, right in zip(points[:-1], points[1:]):
-            if right <= left:
-                continue
-            middle = float(self._signed_rotation(0.5 * (left + right), t))
-            if low <= middle <= high:
-                if intervals and intervals[-1][1] == left:
-                    intervals[-1][1] = right
-                else:
-                    intervals.append([left, right])
-        return [(float(a), float(b)) for a, b in intervals]
+        return self._shadowed_intervals_at([float(t)])[0]
+
+    def _shadowed_lengths(self, times) -> np.ndarray:
+        return np.array([sum(end - start for start, end in row) for row in self._shadowed_intervals_at(times)])
 
     def shadowed_length(self, t: float) -> float:
         """Total shadowed length at time ``t`` [m]."""
@@ -307,7 +379,7 @@ class CrossShadowHistory(Result):
         A 400-point time grid, then bounded refinement around its best point.
         """
         times = np.linspace(0.0, self.period, _TIMES, endpoint=False)
-        lengths = np.array([self.shadowed_length(t) for t in times])
+        lengths = self._shadowed_lengths(times)
         best = int(np.argmax(lengths))
         if lengths[best] <= 0:
             return 0.0, float(times[best])
@@ -337,18 +409,23 @@ class CrossShadowHistory(Result):
     def shadow_presence(self) -> float:
         """Time per period during which some section is shadowed [s] (transitions by bisection)."""
         times = np.linspace(0.0, self.period, _TIMES + 1)
-        present = np.array([bool(self.shadowed_intervals(t)) for t in times])
+        present = np.array([bool(row) for row in self._shadowed_intervals_at(times)])
         total = float(np.sum(np.diff(times)[present[:-1] & present[1:]]))
-        for index in np.nonzero(present[:-1] != present[1:])[0]:
-            left, right = times[index], times[index + 1]
-            inside_left = present[index]
-            for _ in range(44):  # T / (_TIMES 2^44): far below the resolution of the period
-                middle = 0.5 * (left + right)
-                if bool(self.shadowed_intervals(middle)) == inside_left:
-                    left = middle
-                else:
-                    right = middle
-            total += (left - times[index]) if inside_left else (times[index + 1] - right)
+        transitions = np.nonzero(present[:-1] != present[1:])[0]
+        if len(transitions) == 0:
+            return total
+        left, right = times[transitions], times[transitions + 1]
+        inside_left = present[transitions]
+        for _ in range(44):  # T / (_TIMES 2^44): far below the resolution of the period
+            middle = 0.5 * (left + right)
+            present_middle = np.array([bool(row) for row in self._shadowed_intervals_at(middle)])
+            same = present_middle == inside_left
+            left = np.where(same, middle, left)
+            right = np.where(same, right, middle)
+        for index, left_end, right_end, flag in zip(
+            transitions.tolist(), left.tolist(), right.tolist(), inside_left.tolist()
+        ):
+            total += (left_end - times[index]) if flag else (times[index + 1] - right_end)
         return total
 
     # ---- Fig. 11 frames ---------------------------------------------------------------------
@@ -356,11 +433,9 @@ class CrossShadowHistory(Result):
     @property
     def frames(self) -> list[dict[str, Any]]:
         """The T_q / frame_count frames: time and shadowed x-intervals at each."""
-        out = []
-        for k in range(self.frame_count):
-            t = k * self.period / self.frame_count
-            out.append({"index": k, "time": t, "intervals": self.shadowed_intervals(t)})
-        return out
+        times = [k * self.period / self.frame_count for k in range(self.frame_count)]
+        rows = self._shadowed_intervals_at(times)
+        return [{"index": k, "time": t, "intervals": row} for k, (t, row) in enumerate(zip(times, rows))]
 
     @staticmethod
     def _longest_cyclic_run(flags: list[bool]) -> int:
