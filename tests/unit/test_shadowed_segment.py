@@ -76,13 +76,38 @@ def test_bad_intervals_and_factors_are_refused(ssf):
         segment_temperature(ssf, [(1.0, 2.0)], 9.2, shadow_factor=1.5)
 
 
-def test_integrator_failure_raises_convergence_error(ssf, monkeypatch):
-    class Failed:
-        success, message = False, "step size too small"
-
-    monkeypatch.setattr(shadowed_segment, "solve_ivp", lambda *a, **k: Failed())
-    with pytest.raises(ConvergenceError, match=re.escape("Eq. (24) integration failed: step size too small")):
+def test_newton_failure_raises_convergence_error(ssf, monkeypatch):
+    monkeypatch.setattr(shadowed_segment, "_NEWTON_STEPS", 1)
+    with pytest.raises(ConvergenceError, match=re.escape("Newton iteration did not converge in 1 steps")):
         segment_temperature(ssf, [(1.0, 2.0)], 9.2)
+
+
+def test_closed_form_matches_a_tight_integration_of_eq_24(ssf):
+    """The closed-form Eq. (24) history agrees with DOP853 at rtol 1e-12 to 1e-9 of the drop."""
+    from scipy.integrate import solve_ivp
+
+    shadow_factor = member_shadow_factor(ssf)
+    result = segment_temperature(ssf, [(0.0, 0.5), (1.0, 1.4)], 9.2)
+    capacity = ssf.longeron_heat_capacity
+    emission = 4.0 * STEFAN_BOLTZMANN * ssf.longeron.emissivity
+    absorbed = ssf.longeron.absorptivity * ssf.sun.flux
+    reference = result.initial_temperature
+
+    def rate(t, deviation):
+        shadowed = (t % 9.2) < 0.5 or 1.0 <= (t % 9.2) < 1.4
+        flux = absorbed * (shadow_factor if shadowed else 1.0)
+        return [(flux - emission * (reference + deviation[0]) ** 4) / capacity]
+
+    times = result.first_period_time
+    expected = np.zeros_like(times)
+    for start, end in [(0.0, 0.5), (0.5, 1.0), (1.0, 1.4), (1.4, 9.2)]:
+        inside = (times > start) & (times <= end)
+        initial = expected[times <= start][-1]
+        solution = solve_ivp(
+            rate, (start, end), [initial], method="DOP853", rtol=1e-12, atol=1e-15, t_eval=times[inside]
+        )
+        expected[inside] = solution.y[0]
+    assert_allclose(result.first_period_deviation, expected, rtol=0, atol=1e-9 * result.temperature_drop)
 
 
 @pytest.fixture(scope="module")

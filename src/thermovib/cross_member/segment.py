@@ -20,9 +20,10 @@ Two readings of "the temperature drop" are computed:
   T_q, so the periodic cycle sits below T_0 by the time-averaged flux deficit, and swings by
   about the single-shadow drop.
 
-Eq. (24) is integrated for the deviation T - T_0 (well conditioned for millikelvin drops) with
-``solve_ivp`` (DOP853) over each constant-SHAD piece, and every result is recomputed at a
-100 times tighter tolerance; a disagreement raises :class:`~thermovib.errors.ConvergenceError`.
+Eq. (24) is separable over each constant-SHAD piece: the elapsed time is a closed-form
+artanh/arctan expression, written in the increment of the deviation T - T_0 (well conditioned for
+millikelvin drops) and inverted by a vectorised, safeguarded Newton iteration; if it does not
+converge, :class:`~thermovib.errors.ConvergenceError` is raised.
 """
 
 from __future__ import annotations
@@ -32,7 +33,6 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
-from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
 
 from thermovib import validation
@@ -48,7 +48,7 @@ DEFAULT_SIGNIFICANCE = 0.01
 """Moment ratio below which a cross-member thermal moment is called insignificant [-]: 1 % of the
 parallel-member thermal moment, which the paper shows produces only stable vibrations (Fig. 12)."""
 
-_RTOL = 1e-10
+_NEWTON_STEPS = 60
 _PERIODIC_RESIDUAL = 1e-9  # K
 
 
@@ -94,7 +94,22 @@ def _check_intervals(intervals, period: float) -> list[tuple[float, float]]:
 
 
 class _Segment:
-    """Eq. (24) for the deviation u = T - T_0 of one segment with a periodic shadow pattern."""
+    """Eq. (24) for the deviation u = T - T_0 of one segment with a periodic shadow pattern.
+
+    Within a piece of constant SHAD, Eq. (24) reads C dT/dt = E (T_e^4 - T^4) with C = rho c d,
+    E = 4 sigma epsilon and T_e the equilibrium of that SHAD (T_0 sunlit, T_r,eq shadowed), so
+    the time to go from T_1 to T_2 = T_1 + delta is in closed form,
+
+        t = C / (4 E T_e^3) [ln|(T_e + T) / (T_e - T)| + 2 arctan(T / T_e)] between T_1 and T_2,
+
+    written in the increment delta and the distance w_1 = T_1 - T_e from the equilibrium,
+
+        t(delta) = C / (4 E T_e^3) [log1p(delta / (2 T_e + w_1)) - log1p(delta / w_1)
+                   + 2 arctan(delta T_e / (T_e^2 + T_1 (T_1 + delta)))],
+
+    which is free of cancellation for millikelvin increments on ~300 K. It is inverted for delta
+    by a vectorised, safeguarded Newton iteration (dt/d delta = 1 / (dT/dt)).
+    """
 
     def __init__(self, array: SolarArray, intervals, period: float, shadow_factor: float):
         self.capacity = array.longeron_heat_capacity
@@ -102,10 +117,12 @@ class _Segment:
         self.absorbed = array.longeron.absorptivity * array.sun.flux
         self.reference = unshadowed_temperature(array)
         self.shadow_factor = shadow_factor
+        self.shadowed_deviation = sunlit_equilibrium_temperature(array, shadow_factor=shadow_factor) - self.reference
         self.pieces = _pieces(intervals, period)
         self.period = period
 
     def rate(self, deviation, shadowed: bool):
+        """du/dt [K/s] of Eq. (24) at the deviation u [K]."""
         # alpha q_s (SHAD - 1) - 4 sigma eps [(T0 + u)^4 - T0^4], expanded to avoid cancellation.
         reference = self.reference
         quartic = deviation * (
@@ -114,40 +131,75 @@ class _Segment:
         deficit = self.absorbed * (self.shadow_factor - 1.0) if shadowed else 0.0
         return (deficit - self.emission * quartic) / self.capacity
 
-    def period_map(self, deviation: float, rtol: float, dense: bool = False):
+    def elapsed_time(self, deviation: float, increment, shadowed: bool):
+        """Time [s] for Eq. (24) to take the deviation from ``deviation`` to ``deviation + increment`` [K]."""
+        equilibrium_deviation = self.shadowed_deviation if shadowed else 0.0
+        equilibrium = self.reference + equilibrium_deviation
+        distance = deviation - equilibrium_deviation
+        start = self.reference + deviation
+        increment = np.asarray(increment, dtype=float)
+        bracket = (
+            np.log1p(increment / (2.0 * equilibrium + distance))
+            - np.log1p(increment / distance)
+            + 2.0 * np.arctan(increment * equilibrium / (equilibrium**2 + start * (start + increment)))
+        )
+        return self.capacity / (4.0 * self.emission * equilibrium**3) * bracket
+
+    def advance(self, deviation: float, durations, shadowed: bool) -> np.ndarray:
+        """Deviations [K] after each of ``durations`` [s] of one constant-SHAD piece from ``deviation`` [K].
+
+        Raises
+        ------
+        ConvergenceError
+            If the Newton iteration does not converge.
+        """
+        durations = np.asarray(durations, dtype=float)
+        equilibrium_deviation = self.shadowed_deviation if shadowed else 0.0
+        distance = deviation - equilibrium_deviation
+        if distance == 0.0:
+            return np.full(durations.shape, float(deviation))
+        # The deviation relaxes monotonically towards the equilibrium, never reaching it:
+        # the increment lies strictly between 0 and -distance.
+        limit = -distance
+        initial_rate = float(self.rate(deviation, shadowed))
+        increment = np.clip(initial_rate * durations, min(0.0, 0.5 * limit), max(0.0, 0.5 * limit))
+        scale = max(abs(deviation), abs(distance))
+        change = np.full(durations.shape, np.inf)
+        for _ in range(_NEWTON_STEPS):
+            residual = self.elapsed_time(deviation, increment, shadowed) - durations
+            step = residual * self.rate(deviation + increment, shadowed)
+            proposal = increment - step
+            # Stay strictly inside (0, -distance): halve towards the violated end instead.
+            outside = (proposal / limit <= 0.0) | (proposal / limit >= 1.0)
+            boundary = np.where(proposal / limit <= 0.0, 0.0, limit)
+            proposal = np.where(outside, 0.5 * (increment + boundary), proposal)
+            if not np.all(np.isfinite(proposal)):
+                raise ConvergenceError("Eq. (24) closed form: non-finite Newton iterate")
+            change = np.abs(proposal - increment)
+            increment = proposal
+            if np.all(change <= 4.0 * np.finfo(float).eps * scale):
+                return deviation + increment
+        raise ConvergenceError(
+            f"Eq. (24) closed form: Newton iteration did not converge in {_NEWTON_STEPS} steps "
+            f"(last change {float(np.max(change)):.3g} K)"
+        )
+
+    def period_map(self, deviation: float, dense: bool = False):
         """Deviation after one period from ``deviation`` at the first entry; optionally the history."""
         times, values, clock = [0.0], [deviation], 0.0
         for duration, shadowed in self.pieces:
             if duration <= 0:
                 continue
-
-            def rate(_: float, u: np.ndarray, shadowed: bool = shadowed) -> list[float]:
-                return [self.rate(u[0], shadowed)]
-
-            solution = solve_ivp(
-                rate,
-                (0.0, duration),
-                [deviation],
-                method="DOP853",
-                rtol=rtol,
-                atol=rtol * 1e-3,
-                dense_output=dense,
-            )
-            if not solution.success:
-                raise ConvergenceError(f"Eq. (24) integration failed: {solution.message}")
             if dense:
                 local = np.linspace(0.0, duration, max(int(200 * duration / self.period), 8))[1:]
+                history = self.advance(deviation, local, shadowed)
                 times += list(clock + local)
-                values += list(solution.sol(local)[0])
-            deviation = float(solution.y[0, -1])
+                values += list(history)
+                deviation = float(history[-1])
+            else:
+                deviation = float(self.advance(deviation, [duration], shadowed)[0])
             clock += duration
         return deviation, (np.array(times), np.array(values))
-
-
-def _agree(coarse: float, fine: float, scale: float, what: str) -> float:
-    if abs(coarse - fine) > 1e-6 * abs(scale) + 1e-12:
-        raise ConvergenceError(f"{what}: {coarse:.12g} K at rtol {_RTOL:g} vs {fine:.12g} K at rtol {_RTOL / 100:g}")
-    return fine
 
 
 @dataclass(frozen=True)
@@ -275,36 +327,29 @@ def segment_temperature(
     origin = intervals[0][0] if intervals else 0.0
     relative = tuple((start - origin, end - origin) for start, end in intervals)
     segment = _Segment(array, intervals, period, shad)
-    first_end, (first_time, first_deviation) = segment.period_map(0.0, _RTOL, dense=True)
-    fine_end, _ = segment.period_map(0.0, _RTOL / 100)
-    drop_scale = max(abs(first_end), float(np.max(np.abs(first_deviation))))
-    _agree(first_end, fine_end, drop_scale, "temperature after one period")
+    _, (first_time, first_deviation) = segment.period_map(0.0, dense=True)
 
     if not intervals:
         periodic, contraction, residual = 0.0, 0.0, 0.0
     else:
-        lowest = sunlit_equilibrium_temperature(array, shadow_factor=shad) - segment.reference
+        lowest = segment.shadowed_deviation
 
-        def residual_at(deviation: float, rtol: float = _RTOL) -> float:
-            return segment.period_map(deviation, rtol)[0] - deviation
+        def residual_at(deviation: float) -> float:
+            return segment.period_map(deviation)[0] - deviation
 
         if not (residual_at(0.0) < 0 < residual_at(lowest)):
             raise ConvergenceError(
                 "periodic segment temperature not bracketed between T_0 and the shadowed equilibrium"
             )
         periodic = brentq(residual_at, lowest, 0.0, xtol=1e-13, rtol=1e-13, maxiter=200)
-        periodic_fine = brentq(lambda u: residual_at(u, _RTOL / 100), lowest, 0.0, xtol=1e-13, rtol=1e-13, maxiter=200)
-        periodic = _agree(periodic, periodic_fine, periodic, "periodic start temperature")
-        residual = abs(residual_at(periodic, _RTOL / 100))
+        residual = abs(residual_at(periodic))
         if residual > _PERIODIC_RESIDUAL:
             raise ConvergenceError(
                 f"periodic segment temperature: residual {residual:.3g} K > {_PERIODIC_RESIDUAL:g} K"
             )
         step = 1e-4 * max(abs(periodic), 1e-3)
-        contraction = (
-            segment.period_map(periodic + step, _RTOL / 100)[0] - segment.period_map(periodic - step, _RTOL / 100)[0]
-        ) / (2 * step)
-    _, (periodic_time, periodic_deviation) = segment.period_map(periodic, _RTOL / 100, dense=True)
+        contraction = (segment.period_map(periodic + step)[0] - segment.period_map(periodic - step)[0]) / (2 * step)
+    _, (periodic_time, periodic_deviation) = segment.period_map(periodic, dense=True)
     return SegmentTemperature(
         array=array,
         initial_temperature=segment.reference,
