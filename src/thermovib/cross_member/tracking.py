@@ -54,7 +54,7 @@ DEFAULT_FRAMES = 20
 _SECTIONS = 257
 _TIMES = 400
 _MAX_SUBDIVISIONS = 30
-_MAX_BISECTIONS = 200
+_MAX_BRACKET_STEPS = 300
 
 
 def _root(function, low: float, high: float) -> float:
@@ -248,32 +248,52 @@ class CrossShadowHistory(Result):
         return np.imag(phasor * np.exp(1j * self.response.frequency_rad_s * times))
 
     def _refined_crossings(
-        self, level: float, times: np.ndarray, left: np.ndarray, right: np.ndarray, f_left: np.ndarray
+        self,
+        level: float,
+        times: np.ndarray,
+        left: np.ndarray,
+        right: np.ndarray,
+        f_left: np.ndarray,
+        f_right: np.ndarray,
     ) -> np.ndarray:
-        """Vectorised bisection of theta(x, t_k) = ``level`` in the brackets [left_k, right_k] [m].
+        """Vectorised bracketed root of theta(x, t_k) = ``level`` in [left_k, right_k] [m].
 
-        Every bracket holds a sign change (f_left = theta(left) - level is of the opposite sign
-        to the value at ``right``); all brackets are halved together until narrower than
-        1e-13 max(L, 1).
+        Every bracket holds a sign change (f = theta - level at its ends). All brackets are
+        refined together by the Illinois method (regula falsi whose stale end value is halved),
+        with a bisection every third step so the bracket at least halves, until every bracket is
+        narrower than 1e-13 max(L, 1).
+
+        Raises
+        ------
+        ConvergenceError
+            If the rotation is not finite or a bracket does not narrow enough.
         """
         tolerance = 1e-13 * max(self.length, 1.0)
-        left, right, f_left = left.copy(), right.copy(), f_left.copy()
-        for _ in range(_MAX_BISECTIONS):
-            active = right - left > tolerance
-            if not np.any(active):
+        left, right, f_left, f_right = left.copy(), right.copy(), f_left.copy(), f_right.copy()
+        last_moved = np.zeros(len(left))  # +1: left end moved last, -1: right end
+        for step in range(_MAX_BRACKET_STEPS):
+            if not np.any(right - left > tolerance):
                 return 0.5 * (left + right)
             middle = 0.5 * (left + right)
-            f_middle = self._signed_rotation_pairs(middle, times) - level
-            if not np.all(np.isfinite(f_middle)):
-                raise ConvergenceError(f"shadow crossing of {level:.6g} rad: non-finite rotation in bisection")
-            exact = f_middle == 0.0
-            upper = np.sign(f_middle) == np.sign(f_left)
-            left = np.where(exact, middle, np.where(upper, middle, left))
-            right = np.where(exact, middle, np.where(upper, right, middle))
-            f_left = np.where(upper, f_middle, f_left)
+            with np.errstate(invalid="ignore", divide="ignore"):
+                secant = (left * f_right - right * f_left) / (f_right - f_left)
+            use_secant = (step % 3 != 2) & (secant > left) & (secant < right)
+            trial = np.where(use_secant, secant, middle)
+            f_trial = self._signed_rotation_pairs(trial, times) - level
+            if not np.all(np.isfinite(f_trial)):
+                raise ConvergenceError(f"shadow crossing of {level:.6g} rad: non-finite rotation in the bracket")
+            moves_left = np.sign(f_trial) == np.sign(f_left)
+            # Illinois: halve the value kept at an end that has not moved for two steps.
+            f_right = np.where(moves_left & (last_moved > 0), 0.5 * f_right, f_right)
+            f_left = np.where(~moves_left & (last_moved < 0), 0.5 * f_left, f_left)
+            left, f_left = np.where(moves_left, trial, left), np.where(moves_left, f_trial, f_left)
+            right, f_right = np.where(moves_left, right, trial), np.where(moves_left, f_right, f_trial)
+            last_moved = np.where(moves_left, 1.0, -1.0)
+            exact = f_trial == 0.0
+            left, right = np.where(exact, trial, left), np.where(exact, trial, right)
         raise ConvergenceError(
-            f"shadow crossing of {level:.6g} rad: bisection did not narrow the bracket below "
-            f"{tolerance:.3g} m in {_MAX_BISECTIONS} steps"
+            f"shadow crossing of {level:.6g} rad: bracket not narrowed below {tolerance:.3g} m "
+            f"in {_MAX_BRACKET_STEPS} steps"
         )
 
     def _level_crossings_at(self, times: np.ndarray, level: float, values: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -304,7 +324,9 @@ class CrossShadowHistory(Result):
             if np.any(change):
                 root_rows.append(rows[change])
                 root_x.append(
-                    self._refined_crossings(level, times[rows[change]], left[change], right[change], f_left[change])
+                    self._refined_crossings(
+                        level, times[rows[change]], left[change], right[change], f_left[change], f_right[change]
+                    )
                 )
             # Same sign: two roots can hide in the cell only if the slope bound allows it.
             hidden = ~zero & ~change & (np.abs(f_left) + np.abs(f_right) <= bound * (right - left))
