@@ -365,6 +365,13 @@ def segment_temperature(
     )
 
 
+def _first_period_drop(array: SolarArray, shadow_intervals, period: float, shadow_factor: float) -> float:
+    """:attr:`SegmentTemperature.temperature_drop` [K] without the periodic state (Eq. 24)."""
+    segment = _Segment(array, _check_intervals(shadow_intervals, period), period, shadow_factor)
+    _, (_, first_deviation) = segment.period_map(0.0, dense=True)
+    return float(-np.min(first_deviation))
+
+
 # --------------------------------------------------------------------------------------------
 # Cross-member shadowing: the worst section and the thermal moment it could produce
 # --------------------------------------------------------------------------------------------
@@ -550,13 +557,9 @@ def shadowed_segment_temperature(
         profile_x, profile_drop = np.array([]), np.array([])
     else:
         profile_x = np.linspace(innermost, array.truss.length, sections)
+        shad = _shadow_factor(array, shadow_factor)
         profile_drop = np.array(
-            [
-                segment_temperature(
-                    array, history.section_shadow_intervals(x), history.period, shadow_factor=shadow_factor
-                ).temperature_drop
-                for x in profile_x
-            ]
+            [_first_period_drop(array, history.section_shadow_intervals(x), history.period, shad) for x in profile_x]
         )
     return ShadowedSegmentTemperature(
         array, history, worst, float(worst_x), profile_x, profile_drop, float(significance)
