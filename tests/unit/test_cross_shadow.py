@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from thermovib import InputError
-from thermovib.cross_member.tracking import cross_member_shadow_history, shadow_tracking
+from thermovib import ConvergenceError, InputError
+from thermovib.cross_member.tracking import CrossShadowHistory, cross_member_shadow_history, shadow_tracking
 
 DEG = math.pi / 180
 
@@ -141,3 +141,18 @@ def test_bad_input_is_refused(ssf, arguments, message):
 def test_plot_draws_the_shadow_region(history):
     ax = history.plot().ax
     assert ax.get_xlabel() == "$t / T_q$" and len(ax.collections) == 2
+
+
+def test_non_finite_rotation_in_a_bracket_raises_convergence_error(history, monkeypatch):
+    monkeypatch.setattr(CrossShadowHistory, "_signed_rotation_pairs", lambda self, x, times: np.full(len(x), np.nan))
+    with pytest.raises(ConvergenceError, match="non-finite rotation"):
+        history.shadowed_intervals(history.peak_time)
+
+
+def test_batched_intervals_equal_one_time_at_a_time(history):
+    times = np.linspace(0.0, history.period, 7, endpoint=False)
+    batched = history._shadowed_intervals_at(times)
+    for t, row in zip(times, batched):
+        single = history.shadowed_intervals(t)
+        assert len(row) == len(single)
+        assert_allclose(np.ravel(row), np.ravel(single), rtol=0, atol=1e-12 * history.length)
