@@ -15,12 +15,13 @@ import signal
 import sys
 import tempfile
 import time
+from concurrent.futures import Future
 from pathlib import Path
 from typing import Any
 
 from thermovib.config import SolarArray
 from thermovib.errors import ConvergenceError, InputError
-from thermovib.plotting import pyplot
+from thermovib.plotting.rendering import BackgroundRenderer, RenderedFigure, RenderingError
 from thermovib.report.html import render_page
 from thermovib.report.model import Figure, ReportError, Section, Step
 from thermovib.report.steps import STEPS
@@ -50,16 +51,44 @@ def _remove_stale(target: Path) -> None:
             shutil.rmtree(candidate, ignore_errors=True)
 
 
-def _write_figure(folder: Path, item: Figure) -> dict[str, str]:
-    png, svg, data = folder / f"{item.name}.png", folder / f"{item.name}.svg", folder / f"{item.name}.csv"
-    figure = item.plot.figure
-    figure.savefig(png, dpi=110)
-    # Keep the layout the PNG computed: a second constrained-layout pass would double the cost.
-    figure.set_layout_engine("none")
-    figure.savefig(svg)
-    pyplot().close(figure)
-    data.write_text(item.table.to_csv(), encoding="utf-8", newline="")
-    return {"png": f"figures/{png.name}", "svg": f"figures/{svg.name}", "csv": f"figures/{data.name}"}
+PNG_DPI = 110
+"""Resolution of the report's PNG figures [dots per inch]."""
+
+
+def _figure_files(name: str) -> dict[str, str]:
+    return {kind: f"figures/{name}.{kind}" for kind in ("png", "svg", "csv")}
+
+
+def _write_figure(workspace: Path, item: Figure, rendered: RenderedFigure) -> None:
+    files = _figure_files(item.name)
+    (workspace / files["png"]).write_bytes(rendered.png)
+    (workspace / files["svg"]).write_bytes(rendered.svg)
+    (workspace / files["csv"]).write_text(item.table.to_csv(), encoding="utf-8", newline="")
+
+
+class _PendingFigures:
+    """Figures handed to the renderer, written to the workspace as they come back, in order."""
+
+    def __init__(self, renderer: BackgroundRenderer, workspace: Path):
+        self.renderer, self.workspace = renderer, workspace
+        self.queue: list[tuple[str, Figure, Future[RenderedFigure]]] = []
+
+    def submit(self, title: str, item: Figure) -> None:
+        try:
+            future = self.renderer.submit(item.name, item.plot)
+        except RenderingError as error:
+            raise ReportError(title, error) from error
+        self.queue.append((title, item, future))
+
+    def write(self, *, wait: bool) -> None:
+        """Write the figures drawn so far (all of them if ``wait``); a drawing error is a ReportError."""
+        while self.queue and (wait or self.queue[0][2].done()):
+            title, item, future = self.queue.pop(0)
+            try:
+                rendered = self.renderer.result(item.name, future)
+            except RenderingError as error:
+                raise ReportError(title, error) from error
+            _write_figure(self.workspace, item, rendered)
 
 
 class _Progress:
@@ -132,17 +161,25 @@ def build_report(
         context: dict[str, Any] = {}
         sections: list[Section] = []
         files: dict[str, dict[str, str]] = {}
-        for index, (key, title, function) in enumerate(steps, start=1):
+        # Figures are drawn by a second process while the next steps compute.
+        with BackgroundRenderer(png_dpi=PNG_DPI) as renderer:
+            pending = _PendingFigures(renderer, workspace)
+            for index, (key, title, function) in enumerate(steps, start=1):
+                started = time.perf_counter()
+                try:
+                    section = function(array, context)
+                except (InputError, ConvergenceError, ArithmeticError, ValueError, RuntimeError) as error:
+                    raise ReportError(title, error) from error
+                context[key] = section.results
+                for item in section.figures:
+                    pending.submit(title, item)
+                    files[item.name] = _figure_files(item.name)
+                sections.append(section)
+                pending.write(wait=False)
+                progress.step(index, title, time.perf_counter() - started)
             started = time.perf_counter()
-            try:
-                section = function(array, context)
-            except (InputError, ConvergenceError, ArithmeticError, ValueError, RuntimeError) as error:
-                raise ReportError(title, error) from error
-            context[key] = section.results
-            for item in section.figures:
-                files[item.name] = _write_figure(figures_folder, item)
-            sections.append(section)
-            progress.step(index, title, time.perf_counter() - started)
+            pending.write(wait=True)
+            progress.note(f"figures drawn in the background; waited {time.perf_counter() - started:.2f} s at the end")
         results = {
             "report": {"figures": files},
             **{section.key: section.results for section in sections},
