@@ -287,3 +287,65 @@ def test_report_bad_case_exit_2_writes_nothing(tmp_path):
     assert result.returncode == 2
     assert result.stderr.count("\n") == 1 and "Traceback" not in result.stderr
     assert list(tmp_path.iterdir()) == []
+
+
+def _undrawable_step(array, context):
+    """A step whose figure fails only when drawn: mathtext is parsed at draw time, in the renderer."""
+    from thermovib.plotting import new_axes
+    from thermovib.report.model import Figure, Section
+    from thermovib.results import Table
+
+    plot = new_axes()
+    plot.ax.plot([0.0, 1.0], [0.0, 1.0])
+    plot.ax.set_title("$\\frac{1}{$")
+    data = Table.of([("x", "", "abscissa")], [[0.0, 1.0]])
+    return Section("broken", "Broken figure", {}, [Figure("broken_figure", "broken", "-", plot, data)])
+
+
+def test_figure_drawing_error_is_one_line_and_writes_nothing(tmp_path, ssf):
+    target = tmp_path / "out"
+    with pytest.raises(ReportError) as raised:
+        build_report(ssf, target, quiet=True, steps=[("broken", "broken drawing", _undrawable_step)])
+    message = str(raised.value)
+    assert "\n" not in message
+    assert message.startswith("report step 'broken drawing' failed: RenderingError: figure 'broken_figure' could not")
+    assert "ValueError" in message
+    assert list(tmp_path.iterdir()) == []
+
+
+def _process_fields(stat: Path) -> list[str]:
+    return stat.read_text().rsplit(")", 1)[1].split()  # state, parent pid, ...
+
+
+def _running(pid: int) -> bool:
+    try:
+        return _process_fields(Path(f"/proc/{pid}/stat"))[0] != "Z"  # a zombie has exited
+    except OSError:
+        return False
+
+
+def _children(pid: int) -> set[int]:
+    children = set()
+    for stat in Path("/proc").glob("[0-9]*/stat"):
+        try:
+            fields = _process_fields(stat)
+        except OSError:
+            continue
+        if int(fields[1]) == pid:
+            children.add(int(stat.parent.name))
+    return children
+
+
+@pytest.mark.skipif(not Path("/proc/self/stat").exists(), reason="needs /proc to find the renderer process")
+def test_killed_report_leaves_no_renderer_process(tmp_path):
+    process = _start_report(tmp_path / "out")
+    deadline = time.monotonic() + 60
+    while not (workers := _children(process.pid)) and time.monotonic() < deadline:
+        time.sleep(0.05)
+    assert workers, process.communicate()
+    process.kill()
+    process.communicate(timeout=60)
+    deadline = time.monotonic() + 20
+    while (alive := {pid for pid in workers if _running(pid)}) and time.monotonic() < deadline:
+        time.sleep(0.1)
+    assert not alive, "the renderer outlived the killed report"

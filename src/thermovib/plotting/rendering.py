@@ -27,6 +27,11 @@ RENDER_TIMEOUT_S = 600.0
 """Longest wait for one figure [s] before the renderer is declared hung."""
 
 
+# Not "fork": a report interrupted by SIGINT while the worker was being forked hung (parent and
+# child both waiting) in tests/report; a spawned worker starts from a clean interpreter.
+_START_METHOD = "spawn"
+
+
 @dataclass(frozen=True)
 class RenderedFigure:
     """One figure drawn with a single layout pass: the PNG and SVG file contents."""
@@ -88,8 +93,10 @@ def _exit_with_parent(parent: int) -> None:
 
 
 def _prepare_worker(parent: int) -> None:
-    # Ctrl-C reaches the whole process group; the parent decides and stops the worker itself.
+    # Ctrl-C reaches the whole process group; the parent decides and stops the worker itself. A
+    # forked worker inherits the parent's handlers: SIGTERM (how the parent stops it) must kill.
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
     threading.Thread(target=_exit_with_parent, args=(parent,), daemon=True).start()
     pyplot()  # import matplotlib while the parent computes its first step
 
@@ -110,7 +117,7 @@ class BackgroundRenderer:
         self.png_dpi = png_dpi
         self._executor = ProcessPoolExecutor(
             max_workers=1,
-            mp_context=multiprocessing.get_context("spawn"),
+            mp_context=multiprocessing.get_context(_START_METHOD),
             initializer=_prepare_worker,
             initargs=(os.getpid(),),
         )

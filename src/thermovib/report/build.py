@@ -4,6 +4,10 @@ The report is assembled in a temporary folder next to the target and moved into 
 every analysis has succeeded, so an interrupted or failed run leaves the previous report (or
 nothing), never a half-written one. SIGTERM is turned into a clean abort for the same reason;
 temporary folders left by a SIGKILL are removed by the next run.
+
+Figures are drawn (PNG and SVG, one layout pass) by one background process while the next steps
+compute (:class:`thermovib.plotting.rendering.BackgroundRenderer`); it returns bytes and every
+file is written here, into the temporary folder, so the rules above hold for figures as well.
 """
 
 from __future__ import annotations
