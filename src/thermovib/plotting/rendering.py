@@ -26,6 +26,9 @@ from thermovib.plotting import Plot, pyplot
 RENDER_TIMEOUT_S = 600.0
 """Longest wait for one figure [s] before the renderer is declared hung."""
 
+START_TIMEOUT_S = 60.0
+"""Longest wait for the worker to start [s] when it has to be stopped."""
+
 
 # Not "fork": a report interrupted by SIGINT while the worker was being forked hung (parent and
 # child both waiting) in tests/report; a spawned worker starts from a clean interpreter.
@@ -147,9 +150,10 @@ class BackgroundRenderer:
 
     def stop(self) -> None:
         """Stop the worker now, dropping the figures not yet drawn."""
-        if self._worker_pid.done() and self._worker_pid.exception() is None:
-            with contextlib.suppress(ProcessLookupError, PermissionError):
-                os.kill(self._worker_pid.result(), signal.SIGTERM)
+        # Kill it rather than ask it to finish: a shutdown request alone could wait on a worker
+        # interrupted mid-start. Its pid is its first answer, given as soon as it has started.
+        with contextlib.suppress(Exception):
+            os.kill(self._worker_pid.result(timeout=START_TIMEOUT_S), signal.SIGTERM)
         self._executor.shutdown(wait=True, cancel_futures=True)
 
     def __enter__(self) -> BackgroundRenderer:
