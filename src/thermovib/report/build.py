@@ -23,6 +23,8 @@ from concurrent.futures import Future
 from pathlib import Path
 from typing import Any
 
+from threadpoolctl import threadpool_limits
+
 from thermovib.config import SolarArray
 from thermovib.errors import ConvergenceError, InputError
 from thermovib.plotting.rendering import BackgroundRenderer, RenderedFigure, RenderingError
@@ -165,8 +167,10 @@ def build_report(
         context: dict[str, Any] = {}
         sections: list[Section] = []
         files: dict[str, dict[str, str]] = {}
-        # Figures are drawn by a second process while the next steps compute.
-        with BackgroundRenderer(png_dpi=PNG_DPI) as renderer:
+        # Figures are drawn by a second process while the next steps compute. That process has a
+        # core to itself only if the steps use one: OpenBLAS's second thread then thrashes
+        # against it (the cross-member step took 19 s instead of 5.5 s with a busy second core).
+        with threadpool_limits(limits=1, user_api="blas"), BackgroundRenderer(png_dpi=PNG_DPI) as renderer:
             pending = _PendingFigures(renderer, workspace)
             for index, (key, title, function) in enumerate(steps, start=1):
                 started = time.perf_counter()
