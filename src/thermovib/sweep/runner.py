@@ -288,8 +288,8 @@ def run_sweep(
     started = time.perf_counter()
     if sum(option is not None for option in (workers, scheduler, client)) > 1:
         raise InputError("--workers, --scheduler and client: give at most one")
-    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int) or workers < 1):
-        raise InputError(f"--workers = {workers!r}: must be an integer >= 1")
+    if workers is not None:
+        _check_workers(workers)  # before anything is written
     if output is None:
         output = (
             Path(Path(spec.source).stem + "." + spec.format)
@@ -338,6 +338,11 @@ def _distributed():
     return dask
 
 
+def _check_workers(workers: Any) -> None:
+    if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
+        raise InputError(f"--workers = {workers!r}: must be an integer >= 1")
+
+
 @contextlib.contextmanager
 def local_cluster(workers: int) -> Iterator[Any]:
     """A Dask client on a new cluster of ``workers`` single-threaded processes on this machine.
@@ -346,8 +351,7 @@ def local_cluster(workers: int) -> Iterator[Any]:
     the cluster is shut down when the ``with`` block ends. Use it to run several sweeps on one
     cluster: ``with local_cluster(2) as client: run_sweep(spec, out, client=client)``.
     """
-    if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
-        raise InputError(f"--workers = {workers!r}: must be an integer >= 1")
+    _check_workers(workers)
     dask = _distributed()
     with dask.config.set(_LOCAL_WORKER_CONFIG):
         cluster = dask.distributed.LocalCluster(
