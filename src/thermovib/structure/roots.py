@@ -13,6 +13,10 @@ design at once:
    denominators cleared (an entire function, so no pole can be returned), and the count is
    checked on both sides of the refined root, inside the isolating interval.
 
+For the first eigenvalue alone, a family may supply a proven lower bound of its second
+eigenvalue (interlacing: :func:`lowest_eigenvalues`); a sign change of the cleared equation
+below it then certifies the root without counting, and the other designs take steps 1-3.
+
 Nothing is returned that was not certified: a design for which a step fails gets a status code
 (:class:`Status`) and the interval concerned, from which :meth:`Roots.message` words the reason;
 :meth:`Roots.raise_failures` turns it into :class:`~thermovib.errors.ConvergenceError` for the
