@@ -111,3 +111,23 @@ def test_result_protocol(analysis):
     assert all(math.isfinite(mode["discretisation_error_hz"]) for mode in data["modes"])
     errors = np.array([m["discretisation_error_hz"] / m["frequency_hz"] for m in data["modes"]])
     assert errors.max() < 3e-3 and errors[:4].max() < 1e-6
+
+
+def test_results_do_not_depend_on_earlier_eigensolves(ssf, analysis):
+    """The same case gives the same FE modes whatever ran before in the process (ARPACK's own start
+    vector comes from a seed every call advances), and a degenerate pair (the blanket halves alone,
+    in phase and in anti-phase) is listed symmetric mode first."""
+    from scipy.sparse import diags
+    from scipy.sparse.linalg import eigsh
+
+    eigsh(diags(np.arange(1.0, 60.0)), k=3)  # advances ARPACK's internal seed
+    again = model_form_comparison(ssf, count=16, mesh=MeshSpec(6, 4, 6))
+    assert [m.frequency_hz for m in again.modes] == [m.frequency_hz for m in analysis.modes]
+    assert [m.symmetric for m in again.modes] == [m.symmetric for m in analysis.modes]
+    pairs = [
+        (first, second)
+        for first, second in zip(analysis.modes, analysis.modes[1:])
+        if abs(second.frequency_hz - first.frequency_hz) <= 1e-9 * first.frequency_hz
+    ]
+    assert pairs, "the SSF blankets have degenerate in-phase / anti-phase pairs"
+    assert all(first.symmetric and not second.symmetric for first, second in pairs)

@@ -368,7 +368,12 @@ def lowest_modes(stiffness, mass, count: int) -> tuple[np.ndarray, np.ndarray]:
         )
     inverse = sparse_linalg.LinearOperator(stiffness.shape, matvec=factor.solve, dtype=float)
     try:
-        values, vectors = sparse_linalg.eigsh(stiffness, k=count, M=mass, sigma=0.0, which="LM", OPinv=inverse)
+        # A fixed start vector: ARPACK's own is drawn from a seed that every earlier call advances,
+        # so the last digits (and the order of degenerate pairs) depended on what ran before.
+        start = np.random.default_rng(size).standard_normal(size)
+        values, vectors = sparse_linalg.eigsh(
+            stiffness, k=count, M=mass, sigma=0.0, which="LM", OPinv=inverse, v0=start
+        )
     except sparse_linalg.ArpackNoConvergence as error:
         raise ConvergenceError(f"FE eigensolver (shift-invert Lanczos) did not converge: {error}") from None
     order = np.argsort(values)

@@ -44,6 +44,9 @@ REFINEMENTS = 3
 DEFAULT_MESH = MeshSpec(12, 8, 12)
 """Coarsest mesh of the default study (NX, NY, NE); the study refines it twice."""
 
+DEGENERATE_RTOL = 1e-10
+"""omega^2 of a symmetric and an antisymmetric mode that agree to this (relative) are one degenerate pair."""
+
 MAX_AXIAL_ORDER = 24
 MAX_TRANSVERSE_ORDER = 24
 
@@ -72,9 +75,21 @@ class MeshSolution:
 
     @cached_property
     def ordered(self) -> list[tuple[int, int]]:
-        """(block, index within block) of every computed mode, by increasing frequency."""
+        """(block, index within block) of every computed mode, by increasing frequency.
+
+        Modes of the two blocks whose omega^2 agree to DEGENERATE_RTOL are one degenerate pair
+        (the two blanket halves moving alone, in phase or in anti-phase): the symmetric one comes
+        first, instead of whichever rounding made lower.
+        """
         pairs = [(b, i) for b, block in enumerate(self.blocks) for i in range(block.omega_squared.size)]
-        return sorted(pairs, key=lambda pair: (self.blocks[pair[0]].omega_squared[pair[1]], pair[0]))
+        pairs.sort(key=lambda pair: (self.blocks[pair[0]].omega_squared[pair[1]], pair[0]))
+        values = [float(self.blocks[b].omega_squared[i]) for b, i in pairs]
+        for position in range(1, len(pairs)):
+            degenerate = values[position] - values[position - 1] <= DEGENERATE_RTOL * abs(values[position])
+            if degenerate and pairs[position][0] < pairs[position - 1][0]:
+                pairs[position - 1], pairs[position] = pairs[position], pairs[position - 1]
+                values[position - 1], values[position] = values[position], values[position - 1]
+        return pairs
 
     def vector(self, block: int, index: int) -> np.ndarray:
         return self.blocks[block].full_vectors[:, index]
