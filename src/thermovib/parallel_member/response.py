@@ -38,7 +38,7 @@ from scipy.integrate import solve_ivp
 from scipy.linalg import expm
 
 from thermovib import validation
-from thermovib.config import STEFAN_BOLTZMANN, SolarArray
+from thermovib.config import SolarArray
 from thermovib.designs import check_parameter
 from thermovib.environment.orbit import sunrise_temperature
 from thermovib.errors import ConvergenceError, InputError
@@ -489,29 +489,26 @@ def integrated_response(
         initial = np.zeros(2 + 2 * n)
         thermal_scale = np.full(2 * n, 1.0 / omega0)
     else:
-        moment_gain = -moment_per_kelvin  # Eqs. (28, 31d): F = -E alpha_T D A cos(gamma) / 4 sum_j w_j N_b'' Delta T_j
-        absorptivity, capacity = array.longeron.absorptivity, array.longeron_heat_capacity
-        emission = 4.0 * STEFAN_BOLTZMANN * array.longeron.emissivity
+        moment_weights = -moment_per_kelvin * curvature_weights  # Eqs. (28, 31d): F = sum_j w_j N_b'' M_T(Delta T_j)
+        heating_per_flux, cooling = thermal.balance_coefficients(array)
+        heating_gain = heating_per_flux * flux  # alpha q_s / (rho c d): heating at normal incidence [K/s]
+        compliance = 1.0 / stiffness
 
         def rhs(t, y):
-            # State: u, v, then four blocks of n nodes: T_f, Delta T (vibrating), T_f, Delta T (quasi-static).
-            blocks = y[2:].reshape(4, n)
-            front, difference = blocks[0::2], blocks[1::2]
-            forces = moment_gain * (difference @ curvature_weights)
-            absorbed = np.multiply.outer(np.array((y[0], forces[1] / stiffness)), slope)
-            np.subtract(theta, absorbed, out=absorbed)
-            np.cos(absorbed, out=absorbed)
-            absorbed *= flux  # normal flux q_n (Eq. 25)
-            if visible is not None:
-                absorbed *= visible(t)
-            absorbed *= absorptivity
-            front_rate, rear_rate = thermal.balance_rates(absorbed, front, front - difference, emission, capacity, shad)
+            # State: u, v, then T_f and Delta T at the n nodes, vibrating system then quasi-static.
+            temperatures = y[2:].reshape(2, 2, n)
+            front, difference = temperatures[:, 0], temperatures[:, 1]
+            forces = difference @ moment_weights
+            displacement = np.array((y[0], forces[1] * compliance))
+            heating = np.cos(theta - displacement[:, None] * slope)  # q_n / q_s (Eq. 25)
+            heating *= heating_gain if visible is None else heating_gain * visible(t)
+            front_rate, rear_rate = thermal.balance_rates(heating, front, front - difference, cooling, shad)
             derivative = np.empty(2 + 4 * n)
             derivative[0] = y[1]
             derivative[1] = -damping * y[1] - omega_squared * y[0] + forces[0] / mass
-            rates = derivative[2:].reshape(4, n)
-            rates[0::2] = front_rate
-            np.subtract(front_rate, rear_rate, out=rates[1::2])  # Eq. (26)
+            rates = derivative[2:].reshape(2, 2, n)
+            rates[:, 0] = front_rate
+            np.subtract(front_rate, rear_rate, out=rates[:, 1])  # Eq. (26)
             return derivative
 
         initial = np.concatenate(([0.0, 0.0], np.full(n, start), np.zeros(n), np.full(n, start), np.zeros(n)))

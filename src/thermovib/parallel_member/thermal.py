@@ -190,40 +190,46 @@ def longeron_heating_rates(array: SolarArray, front, rear, normal_flux, shadow_f
     shadow_factor : float
         SHAD of the rear longeron [-].
     """
-    longeron = array.longeron
-    absorbed = longeron.absorptivity * np.asarray(normal_flux, dtype=float)
+    heating, cooling = balance_coefficients(array)
     return balance_rates(
-        absorbed,
+        heating * np.asarray(normal_flux, dtype=float),
         np.asarray(front, dtype=float),
         np.asarray(rear, dtype=float),
-        4.0 * STEFAN_BOLTZMANN * longeron.emissivity,
-        array.longeron_heat_capacity,
+        cooling,
         shadow_factor,
     )
 
 
-def balance_rates(absorbed, front, rear, emission: float, capacity: float, shadow_factor: float):
+def balance_coefficients(array: SolarArray) -> tuple[float, float]:
+    """alpha / (rho c d) [m^2 K / J] and 4 sigma epsilon / (rho c d) [1/(K^3 s)]: the longeron
+    balances of Eq. (26) per unit normal flux and per T^4."""
+    longeron, capacity = array.longeron, array.longeron_heat_capacity
+    return longeron.absorptivity / capacity, 4.0 * STEFAN_BOLTZMANN * longeron.emissivity / capacity
+
+
+def balance_rates(heating, front, rear, cooling: float, shadow_factor: float):
     """The two longeron energy balances behind Eq. (26), on arrays as they are [K/s].
 
     dT_f/dt = (alpha q_n - 4 sigma epsilon T_f^4) / (rho c d) and
     dT_r/dt = (SHAD alpha q_n - 4 sigma epsilon T_r^4) / (rho c d): the kernel of
     :func:`longeron_heating_rates`, called as it is by the coupled model's right-hand side
-    (:func:`thermovib.parallel_member.response.integrated_response`), some 30,000 times a response.
+    (:func:`thermovib.parallel_member.response.integrated_response`), some 30,000 times a
+    response; so T^4 is two squarings (a third of the cost of a general power on small arrays).
 
     Parameters
     ----------
-    absorbed : numpy.ndarray
-        alpha q_n, the absorbed normal flux on the front longeron [W/m^2].
+    heating : numpy.ndarray
+        alpha q_n / (rho c d), the absorbed normal flux on the front longeron over its heat
+        capacity per area [K/s].
     front, rear : numpy.ndarray
         T_f, T_r [K].
-    emission : float
-        4 sigma epsilon [W/(m^2 K^4)].
-    capacity : float
-        rho c d [J/(m^2 K)].
+    cooling : float
+        4 sigma epsilon / (rho c d) [1/(K^3 s)] (see :func:`balance_coefficients`).
     shadow_factor : float
         SHAD of the rear longeron [-].
     """
-    return (absorbed - emission * front**4) / capacity, (shadow_factor * absorbed - emission * rear**4) / capacity
+    front_rate = heating - cooling * np.square(np.square(front))
+    return front_rate, shadow_factor * heating - cooling * np.square(np.square(rear))
 
 
 def check_times(time: Any) -> np.ndarray:

@@ -25,6 +25,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from functools import cached_property
 from typing import Any, Literal
 
 import numpy as np
@@ -120,12 +121,30 @@ class TorsionalModalBasis:
     def elastic_phasor(self, x, frequency, damping_ratio: float, derivative: int = 0) -> np.ndarray:
         """Theta_E^(derivative)(x) / theta_0 for excitation ``frequency`` [rad/s]; shape broadcast(frequency, x)."""
         gains = self.modal_gains(frequency, damping_ratio)
+        if gains.ndim == 1:  # one frequency: a matrix-vector product over the modes
+            return self.combine(x, gains, derivative)
+        return np.sum(gains * self.mode_shapes(x, derivative), axis=-1)
+
+    def mode_shapes(self, x, derivative: int = 0) -> np.ndarray:
+        """Gamma_n^(derivative)(x) = d^k/dx^k sin(beta_n x) at ``x`` [m], shape (..., n) [m^-derivative]."""
         x = np.asarray(x, dtype=float)[..., None]
         beta = self.truss_wavenumbers
-        shape = beta**derivative * (np.sin(beta * x) if derivative % 2 == 0 else np.cos(beta * x))
+        shape = np.sin(beta * x) if derivative % 2 == 0 else np.cos(beta * x)
+        if derivative:
+            shape *= beta**derivative
         if derivative % 4 in (2, 3):
             shape = -shape
-        return np.sum(gains * shape, axis=-1)
+        return shape
+
+    def combine(self, x, gains: np.ndarray, derivative: int = 0) -> np.ndarray:
+        """sum_n gains_n Gamma_n^(derivative)(x) for complex modal ``gains`` of shape (n,); shape of ``x``.
+
+        One real matrix product with the gains as (n, 2) columns (real, imaginary), read back as
+        complex numbers: no complex copy of the (..., n) shape array.
+        """
+        shapes = self.mode_shapes(x, derivative)
+        parts = shapes @ np.stack((gains.real, gains.imag), axis=-1)
+        return parts[..., 0] + 1j * parts[..., 1]
 
     def elastic_phasor_grid(self, x, frequencies, damping_ratio: float) -> np.ndarray:
         """Theta_E(x) / theta_0 on the grid frequencies x sections, shape (len(frequencies), len(x)).
@@ -424,10 +443,15 @@ class TorsionalResponse(Result):
         relative to the base, theta - theta_0 sin(Omega t).
         """
         check_rotation(rotation)
-        elastic = self.amplitude * self.basis.elastic_phasor(x, self.frequency_rad_s, self.damping_ratio, derivative)
+        elastic = self.basis.combine(x, self._scaled_gains, derivative)
         if rotation == "elastic" or derivative > 0:
             return elastic
         return self.amplitude + elastic
+
+    @cached_property
+    def _scaled_gains(self) -> np.ndarray:
+        """theta_0 times the modal gains at the excitation frequency (Eq. 23b), shape (n,) [rad]."""
+        return self.amplitude * self.basis.modal_gains(self.frequency_rad_s, self.damping_ratio)
 
     def amplitude_and_phase(self, x, *, rotation: Rotation = "total"):
         """A(x) [rad] and psi(x) [rad] with theta(x, t) = A sin(Omega t + psi)."""
