@@ -156,3 +156,15 @@ def test_batched_intervals_equal_one_time_at_a_time(history):
         single = history.shadowed_intervals(t)
         assert len(row) == len(single)
         assert_allclose(np.ravel(row), np.ravel(single), rtol=0, atol=1e-12 * history.length)
+
+
+@pytest.mark.parametrize("amplitude_deg, ratio", [(12.0, 0.5), (20.0, 1.5)])
+def test_shadow_presence_is_the_time_some_interval_is_shadowed(ssf, amplitude_deg, ratio):
+    """shadow_presence (found without locating crossings) against the instantaneous intervals on a
+    time grid: the grid's count of shadowed instants differs by at most one instant per transition."""
+    history = cross_member_shadow_history(ssf, amplitude=amplitude_deg * DEG, frequency_ratio=ratio, frames=1000)
+    shadowed = np.array([bool(frame["intervals"]) for frame in history.frames])
+    transitions = int(np.count_nonzero(shadowed != np.roll(shadowed, 1)))
+    step = history.period / 1000
+    assert history.shadow_presence > 0
+    assert abs(history.shadow_presence - step * np.count_nonzero(shadowed)) <= (transitions + 1e-9) * step

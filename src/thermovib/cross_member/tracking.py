@@ -431,7 +431,7 @@ class CrossShadowHistory(Result):
     def shadow_presence(self) -> float:
         """Time per period during which some section is shadowed [s] (transitions by bisection)."""
         times = np.linspace(0.0, self.period, _TIMES + 1)
-        present = np.array([bool(row) for row in self._shadowed_intervals_at(times)])
+        present = self._shadow_present_at(times)
         total = float(np.sum(np.diff(times)[present[:-1] & present[1:]]))
         transitions = np.nonzero(present[:-1] != present[1:])[0]
         if len(transitions) == 0:
@@ -440,8 +440,7 @@ class CrossShadowHistory(Result):
         inside_left = present[transitions]
         for _ in range(44):  # T / (_TIMES 2^44): far below the resolution of the period
             middle = 0.5 * (left + right)
-            present_middle = np.array([bool(row) for row in self._shadowed_intervals_at(middle)])
-            same = present_middle == inside_left
+            same = self._shadow_present_at(middle) == inside_left
             left = np.where(same, middle, left)
             right = np.where(same, right, middle)
         for index, left_end, right_end, flag in zip(
@@ -449,6 +448,41 @@ class CrossShadowHistory(Result):
         ):
             total += (left_end - times[index]) if flag else (times[index + 1] - right_end)
         return total
+
+    def _shadow_present_at(self, times: np.ndarray) -> np.ndarray:
+        """Whether some section is shadowed at each of ``times`` [s]: gamma - epsilon < theta(x, t) <
+        gamma + epsilon for some x in [0, L].
+
+        The question :meth:`shadowed_intervals` answers, without locating the crossings: a grid
+        value inside the band, or a grid cell whose ends lie on opposite sides of it, decides; a
+        cell with both ends on one side is halved (to depth 30) while the bound on |d theta / dx|
+        lets the rotation enter the band between them, as in the search for crossings.
+        """
+        values = np.imag(self._grid_phasor[None, :] * np.exp(1j * self.response.frequency_rad_s * times[:, None]))
+        low, high = self.band
+        present = np.any((values > low) & (values < high), axis=1)
+        x, bound = self.sections, self._slope_bound
+        rows = np.repeat(np.arange(len(times)), len(x) - 1)
+        left, right = np.tile(x[:-1], len(times)), np.tile(x[1:], len(times))
+        value_left, value_right = values[:, :-1].ravel(), values[:, 1:].ravel()
+        for depth in range(_MAX_SUBDIVISIONS + 1):
+            through = ((value_left <= low) & (value_right >= high)) | ((value_left >= high) & (value_right <= low))
+            present[rows[through]] = True
+            below = (value_left <= low) & (value_right <= low)
+            gap = np.where(below, 2.0 * low - value_left - value_right, value_left + value_right - 2.0 * high)
+            hidden = ~present[rows] & ~through & (gap <= bound * (right - left))
+            if depth == _MAX_SUBDIVISIONS or not np.any(hidden):
+                break
+            rows, left, right = rows[hidden], left[hidden], right[hidden]
+            value_left, value_right = value_left[hidden], value_right[hidden]
+            middle = 0.5 * (left + right)
+            value_middle = self._signed_rotation_pairs(middle, times[rows])
+            present[rows[(value_middle > low) & (value_middle < high)]] = True
+            rows = np.concatenate([rows, rows])
+            left, right = np.concatenate([left, middle]), np.concatenate([middle, right])
+            value_left = np.concatenate([value_left, value_middle])
+            value_right = np.concatenate([value_middle, value_right])
+        return present
 
     # ---- Fig. 11 frames ---------------------------------------------------------------------
 
