@@ -5,6 +5,7 @@ from __future__ import annotations
 from typing import Any
 
 import numpy as np
+from matplotlib.tri import Triangulation
 
 from thermovib.plotting import COLORBAR_MARGIN, Margins, Plot, new_axes
 
@@ -37,6 +38,15 @@ def fe_mode_fields(solution: Any, mode: Any) -> dict[str, np.ndarray]:
     }
 
 
+def _blanket_triangulations(solution: Any) -> dict[float, Triangulation]:
+    """Triangulations in (x / L, y) of the blanket points with y > 0 and of their mirror images, by
+    the sign of y: one Delaunay triangulation, mirrored (the points :func:`fe_mode_fields` maps)."""
+    x, y = solution.assembly.blanket_points
+    keep = y > 0
+    upper = Triangulation(x[keep] / solution.structure.length, y[keep])
+    return {1.0: upper, -1.0: Triangulation(upper.x, -upper.y, triangles=upper.triangles)}
+
+
 def plot_fe_mode(solution: Any, mode: Any, axes: Any = None) -> Plot:
     """One FE mode: the blankets' deflection map (left) and the truss's w(x), theta(x) (a + b) (right)."""
     margins = Margins(top=0.45, column_gap=Margins.column_gap + COLORBAR_MARGIN)  # suptitle; colourbar between
@@ -45,11 +55,11 @@ def plot_fe_mode(solution: Any, mode: Any, axes: Any = None) -> Plot:
     length = solution.structure.length
     span = solution.structure.separation + solution.structure.width
     blanket_ax, truss_ax = plot.axes[0], plot.axes[1]
+    halves = _blanket_triangulations(solution)
     for sign in (1.0, -1.0):
         keep = np.sign(fields["y_blanket_m"]) == sign
         mesh = blanket_ax.tricontourf(
-            fields["x_blanket_m"][keep] / length,
-            fields["y_blanket_m"][keep],
+            halves[sign],
             fields["w_blanket_m"][keep],
             levels=np.linspace(-1.0, 1.0, 21),
             cmap="RdBu_r",
@@ -80,14 +90,13 @@ def plot_fe_modes(solution: Any, modes: Any, axes: Any = None) -> Plot:
     modes = list(modes)
     rows = max(1, (len(modes) + 1) // 2)
     plot = new_axes(axes, figsize=(9.0, 2.4 * rows), rows=rows, columns=2, margins=Margins(row_gap=0.7))
-    length = solution.structure.length
+    halves = _blanket_triangulations(solution)  # the same points for every mode
     for ax, mode in zip(plot.axes, modes):
         fields = fe_mode_fields(solution, mode)
         for sign in (1.0, -1.0):
             keep = np.sign(fields["y_blanket_m"]) == sign
             ax.tricontourf(
-                fields["x_blanket_m"][keep] / length,
-                fields["y_blanket_m"][keep],
+                halves[sign],
                 fields["w_blanket_m"][keep],
                 levels=np.linspace(-1.0, 1.0, 21),
                 cmap="RdBu_r",
