@@ -81,3 +81,44 @@ def test_unknown_selected_set():
     array = case_from_mapping(_case('set = "warm"'), "warm.toml")
     with pytest.raises(InputError, match="no such set"):
         environment_set(array)
+
+
+def _steps_on(array, *keys):
+    from thermovib.report.model import ReportOptions
+    from thermovib.report.steps import STEPS
+
+    context = {"options": ReportOptions(quick=True), "report_name": "orbit"}
+    for key, _title, step in STEPS:
+        if key in keys:
+            section = step(array, context)
+            for figure in section.figures:
+                figure.plot.close()
+            context[key] = section.results
+    return context
+
+
+def test_report_uses_the_case_orbit_and_its_sunrise_temperature():
+    from thermovib.environment.orbit import sunrise_temperature
+
+    array = case_from_mapping(_case("[orbit]\naltitude = 6.0e5\nbeta_angle_deg = 40.0"), "orbit.toml")
+    context = _steps_on(array, "environment", "response", "eclipse_exit")
+    environment = context["environment"]
+    assert environment["altitude_m"] == 6e5 and environment["beta_angle_deg"] == pytest.approx(40.0)
+    start = sunrise_temperature(array)
+    assert environment["front_end_of_eclipse_temperature_k"] == start
+    assert context["response"]["radiation"]["initial_temperature_k"] == start
+    assert context["eclipse_exit"]["sunrise_temperature_k"] == start
+
+
+def test_report_on_an_orbit_without_night_says_where_the_response_starts():
+    from thermovib.environment.orbit import default_orbit, sunrise_temperature
+    from thermovib.report.steps import STEPS
+
+    array = case_from_mapping(_case("[orbit]\nbeta_angle_deg = 85.0"), "no-night.toml")
+    context = _steps_on(array, "environment")
+    assert math.isnan(context["environment"]["front_end_of_eclipse_temperature_k"])
+    response = dict((key, step) for key, _title, step in STEPS)["response"](array, context)
+    for figure in response.figures:
+        figure.plot.close()
+    assert response.results["radiation"]["initial_temperature_k"] == sunrise_temperature(array, default_orbit())
+    assert "has no night" in response.html

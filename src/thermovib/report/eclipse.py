@@ -15,8 +15,13 @@ from thermovib.report.model import Figure, Section
 def eclipse_exit_step(array: SolarArray, context: dict[str, Any]) -> Section:
     """The linear coupled response through the real sunrise of the case's orbit, against an instant sunrise."""
     title = "Eclipse exit: the coupled response through the real sunrise (beyond the paper)"
+    # The sunrise temperature of the case's orbit, which the environment step has solved for.
+    start = context.get("environment", {}).get("front_end_of_eclipse_temperature_k")
+    start = start if start is not None and math.isfinite(start) else None
     try:
-        result = eclipse_exit(array, rtol=1e-7)  # amplitudes to ~1e-7, far below what the section shows
+        result = eclipse_exit(
+            array, rtol=1e-7, initial_temperature=start
+        )  # amplitudes to ~1e-7, far below what the section shows
     except InputError as error:  # no umbra on the case's orbit: no sunrise
         reason = str(error)
         return Section(

@@ -16,7 +16,8 @@ from thermovib.cases import load_case
 from thermovib.config import SolarArray
 from thermovib.cross_member.segment import shadowed_segment_temperature
 from thermovib.cross_member.tracking import cross_member_shadow_history, shadow_tracking
-from thermovib.environment.orbit import default_orbit, orbit_temperature
+from thermovib.environment.orbit import case_orbit, default_orbit, orbit_temperature, sunrise_temperature
+from thermovib.errors import InputError
 from thermovib.geometry.shadow import member_shadow_factor, shadow_factor, shadow_family, shadow_profile
 from thermovib.parallel_member.response import thermal_response
 from thermovib.parallel_member.stability import stability_map
@@ -505,8 +506,8 @@ def flutter_step(array: SolarArray, context: dict[str, Any]) -> Section:
 
 
 def environment_step(array: SolarArray, context: dict[str, Any]) -> Section:
-    """Longeron temperatures over the default orbit (beyond the paper)."""
-    orbit = default_orbit()
+    """Longeron temperatures over the case's orbit (beyond the paper)."""
+    orbit = case_orbit(array)
     front = orbit_temperature(array, orbit)
     rear = orbit_temperature(array, orbit, shadow_factor=member_shadow_factor(array))
     results = {
@@ -526,10 +527,16 @@ def environment_step(array: SolarArray, context: dict[str, Any]) -> Section:
     body = (
         f"<p>Beyond the paper (Eq. 1 with Earth infrared and albedo): a {number(orbit.altitude / 1e3, 3)} km circular "
         f"orbit at &beta; = {number(math.degrees(orbit.beta_angle), 3)} deg, period {number(orbit.period / 60, 4)} min, "
-        f"{number(100 * orbit.eclipse_fraction, 3)} % in eclipse. A sunlit longeron cycles between "
-        f"{number(front.minimum_temperature, 4)} K and {number(front.maximum_temperature, 4)} K; it starts the day at "
-        f"{number(front.end_of_eclipse_temperature, 4)} K, the initial temperature of the radiation model below. "
-        "Model and assumptions: thermovib.environment.orbit.</p>"
+        f"{number(100 * orbit.eclipse_fraction, 3)} % in eclipse (the case's orbit, "
+        f"{escape(orbit.set_name)} environment set). A sunlit longeron cycles between "
+        f"{number(front.minimum_temperature, 4)} K and {number(front.maximum_temperature, 4)} K; "
+        + (
+            f"it starts the day at {number(front.end_of_eclipse_temperature, 4)} K, the initial temperature of the "
+            "radiation model below. "
+            if math.isfinite(front.end_of_eclipse_temperature)
+            else "the sun never sets on this orbit, so it has no sunrise temperature. "
+        )
+        + "Model and assumptions: thermovib.environment.orbit.</p>"
     )
     fig = Figure(
         "orbit_temperature",
@@ -554,10 +561,30 @@ RESPONSE_DAMPING_RATIO = ReportOptions().response_damping_ratio
 RESPONSE_DURATION_S = ReportOptions().response_duration_s
 
 
+def _sunrise_start(array: SolarArray, context: dict[str, Any]) -> tuple[float | None, str]:
+    """The radiation model's initial temperature [K] and what the text says of it.
+
+    The sunrise temperature of the case's orbit (solved by the environment step, or by
+    :func:`sunrise_temperature` when that step did not run); on an orbit without a night, that of
+    the default orbit (400 km, beta = 0), said in the text.
+    """
+    start = context.get("environment", {}).get("front_end_of_eclipse_temperature_k")
+    try:
+        if start is None:
+            start = sunrise_temperature(array)
+    except InputError:  # no eclipse on the case's orbit
+        start = math.nan
+    if math.isfinite(start):
+        return start, " (the sunrise temperature of the case's orbit)"
+    return sunrise_temperature(array, default_orbit()), (
+        " (the case's orbit has no night: the sunrise temperature of the default orbit, 400 km at beta = 0)"
+    )
+
+
 def response_step(array: SolarArray, context: dict[str, Any]) -> Section:
     """The coupled response after a night-to-day transition (linear and radiation models)."""
     options = options_of(context)
-    start = context.get("environment", {}).get("front_end_of_eclipse_temperature_k")
+    start, start_note = _sunrise_start(array, context)
     duration = min(options.response_duration_s, 300.0) if options.quick else options.response_duration_s
     settings: dict[str, Any] = {
         "solar_angle": math.radians(options.response_solar_angle_deg),
@@ -577,7 +604,7 @@ def response_step(array: SolarArray, context: dict[str, Any]) -> Section:
         f"<p>Night-to-day transition with parallel-member shadowing at &theta;<sub>s</sub> = "
         f"{number(options.response_solar_angle_deg, 3)} deg, &gamma; = 0, &zeta; = "
         f"{number(options.response_damping_ratio, 3)}: Eq. 33 (linear) and, beyond the paper, with longeron "
-        f"radiation (Eq. 26) in the loop from {number(radiating.initial_temperature, 4)} K. After "
+        f"radiation (Eq. 26) in the loop from {number(radiating.initial_temperature, 4)} K{start_note}. After "
         f"{number(duration, 4)} s the tip has moved {number(1e3 * linear.tip_displacement[-1], 4)} mm (linear) / "
         f"{number(1e3 * radiating.tip_displacement[-1], 4)} mm (radiation).</p>"
         f'<p class="conclusion">{escape(results["verdict"])}</p>'
