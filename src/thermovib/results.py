@@ -103,13 +103,25 @@ class Table:
         stream = io.StringIO()
         writer = csv.writer(stream, lineterminator="\n")
         writer.writerow(self.names)
-        for row in self.rows():
-            writer.writerow([_csv_cell(value) for value in row])
+        writer.writerows(zip(*(_csv_column(values) for values in self.data)))
         return stream.getvalue()
 
     def metadata(self) -> dict[str, Any]:
         """Units and descriptions of the columns (the sidecar JSON of a CSV file)."""
         return {"columns": [{"name": c.name, "unit": c.unit, "description": c.description} for c in self.columns]}
+
+
+def _csv_column(values: Any) -> list[str]:
+    """The CSV cells of one column: those of :func:`_csv_cell` of each plain value, a float or bool
+    array converted at once (a report writes some 50,000 cells)."""
+    if isinstance(values, np.ndarray) and values.ndim == 1 and values.dtype.kind == "f":
+        cells = list(map(repr, values.tolist()))
+        for index in np.flatnonzero(~np.isfinite(values)).tolist():
+            cells[index] = ""  # null, as _plain makes NaN and infinities
+        return cells
+    if isinstance(values, np.ndarray) and values.ndim == 1 and values.dtype.kind == "b":
+        return ["true" if value else "false" for value in values.tolist()]
+    return [_csv_cell(_plain(value)) for value in values]
 
 
 def _csv_cell(value: Any) -> str:
