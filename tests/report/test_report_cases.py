@@ -1,19 +1,55 @@
 """The report on the cases engineers bring: every valid case runs and its verdicts are the computed ones.
 
 Each report costs seconds, so the cases run with ``ReportOptions(quick=True)`` (coarser grids,
-shorter response): the verdicts checked here do not depend on that resolution.
+shorter response): the verdicts checked here do not depend on that resolution. Drawing the
+thirteen figures (PNG and SVG) is most of a report's cost, so it is done for the cases marked
+DRAWN, which between them take each figure through its different paths (cross-member section
+not applicable, applicable; stable and fluttering truss); the other cases create and pickle
+every figure, as the report does before handing it to the renderer, but draw none.
 """
 
 import json
 import math
+import pickle
+from concurrent.futures import Future
 
 import pytest
 
 from thermovib.parallel_member.stability import stability_map
+from thermovib.plotting.rendering import RenderedFigure
+from thermovib.report import build
 from thermovib.report.build import build_report
 from thermovib.report.model import ReportOptions
 
 QUICK = ReportOptions(quick=True)
+DRAWN = {"cant 0 deg (the geometry of Fig. 12)", "cant 20 deg", "fluttering 240 m truss"}
+
+
+class _UndrawnRenderer:
+    """The renderer's interface: each figure is pickled (as for the worker) and closed; its files are empty."""
+
+    def __init__(self, png_dpi: float):
+        self.png_dpi = png_dpi
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, kind, value, traceback):
+        return None
+
+    def submit(self, name, plot):
+        pickle.dumps(plot.figure)
+        plot.close()
+        future: Future[RenderedFigure] = Future()
+        future.set_result(RenderedFigure(png=b"", svg=b""))
+        return future
+
+    def take_back(self, name, future):
+        return None
+
+    def result(self, name, future):
+        return future.result()
+
 
 CASES = {
     "cant 0 deg (the geometry of Fig. 12)": {"truss.cant_angle": 0.0},
@@ -36,25 +72,29 @@ CASES = {
 )
 def case_report(request, ssf, tmp_path_factory):
     array = ssf.replace(**CASES[request.param])
-    folder = build_report(array, tmp_path_factory.mktemp("case") / "report", quiet=True, options=QUICK)
-    return array, folder, json.loads((folder / "results.json").read_text())
+    with pytest.MonkeyPatch.context() as patch:
+        if request.param not in DRAWN:
+            patch.setattr(build, "BackgroundRenderer", _UndrawnRenderer)
+        folder = build_report(array, tmp_path_factory.mktemp("case") / "report", quiet=True, options=QUICK)
+    return array, folder, json.loads((folder / "results.json").read_text()), request.param in DRAWN
 
 
 @pytest.mark.slow
 def test_report_completes_with_every_section(case_report):
-    _array, folder, results = case_report
+    _array, folder, results, drawn = case_report
     for key in ("inputs", "shadow", "modes", "frf", "cross_shadow", "flutter", "environment", "response"):
         section = results[key]
         assert section.get("applicable", True) or section["reason"], key
     page = (folder / "index.html").read_text()
     assert 'class="verdict"' in page and results["report"]["verdict"].startswith("Verdict for ")
     for name, files in results["report"]["figures"].items():
-        assert all((folder / path).stat().st_size > 0 for path in files.values()), name
+        assert all((folder / path).is_file() for path in files.values()), name
+        assert not drawn or all((folder / path).stat().st_size > 0 for path in files.values()), name
 
 
 @pytest.mark.slow
 def test_cross_member_section_says_why_it_does_not_apply(case_report):
-    array, folder, results = case_report
+    array, folder, results, _drawn = case_report
     cross = results["cross_shadow"]
     cant_deg = math.degrees(array.truss.cant_angle)
     if abs(cant_deg) <= QUICK.tolerance_deg:
@@ -71,7 +111,7 @@ def test_cross_member_section_says_why_it_does_not_apply(case_report):
 
 @pytest.mark.slow
 def test_flutter_verdict_counts_the_points_that_flutter(case_report):
-    array, _folder, results = case_report
+    array, _folder, results, _drawn = case_report
     angles = [math.radians(value) for value in QUICK.solar_angles_deg]
     library = stability_map(array, solar_angles=angles, damping_ratios=QUICK.damping_ratios, cant_angle=0.0)
     unstable = sum(not point.stable for point in library.points)
@@ -90,7 +130,7 @@ def test_flutter_verdict_counts_the_points_that_flutter(case_report):
 
 @pytest.mark.slow
 def test_response_verdict_follows_the_sign_of_the_rate(case_report):
-    _array, _folder, results = case_report
+    _array, _folder, results, _drawn = case_report
     rate = results["response"]["radiation"]["fitted_rate_per_s"]
     verdict = results["response"]["verdict"]
     if rate is None:
@@ -101,7 +141,7 @@ def test_response_verdict_follows_the_sign_of_the_rate(case_report):
 
 @pytest.mark.slow
 def test_variant_is_named_after_its_file_and_lists_its_changes(case_report):
-    _array, folder, results = case_report
+    _array, folder, results, _drawn = case_report
     changed = {row["field"] for row in results["inputs"]["differences_from_preset"]}
     assert results["inputs"]["derived_from_preset"] == "ssf" and changed
     assert results["report"]["name"] == "custom (variant of ssf)"
