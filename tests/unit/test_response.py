@@ -16,6 +16,11 @@ DEG = math.pi / 180
 STABLE = dict(solar_angle=80 * DEG, damping_ratio=2e-4, cant_angle=0.0)
 """The least damped Fig. 12 point at its steepest sun: the thermal coupling is largest here."""
 
+RATE_RTOL = 1e-8
+"""Integrator tolerance of the long runs whose fitted rates are checked to 1 %: at 1e-8 the tip
+history of a 1800 s radiation run is within 3e-6 of its amplitude and the fitted rate within 4e-6
+relative of an rtol 1e-12 run, four decades below what these tests resolve."""
+
 
 @pytest.fixture(scope="module")
 def reduction(ssf):
@@ -51,7 +56,7 @@ def test_stable_ssf_linear_rate_matches_the_cubic(ssf, stable_linear):
 
 @pytest.mark.slow  # a few seconds: thousands of seconds of nonlinear or radiation response
 def test_stable_ssf_nonlinear_rate_matches_the_cubic(ssf, reduction):
-    response = thermal_response(ssf, duration=3000.0, model="nonlinear", reduction=reduction, **STABLE)
+    response = thermal_response(ssf, duration=3000.0, model="nonlinear", rtol=RATE_RTOL, reduction=reduction, **STABLE)
     assert response.fitted_rate == pytest.approx(response.predicted_rate, rel=1e-2)
     damping_only = -STABLE["damping_ratio"] * response.flutter.omega0_rad_s
     assert abs(response.fitted_rate - response.predicted_rate) < 0.1 * abs(response.predicted_rate - damping_only)
@@ -61,7 +66,9 @@ def test_stable_ssf_nonlinear_rate_matches_the_cubic(ssf, reduction):
 def test_stable_ssf_radiation_rate_matches_the_cubic(ssf, reduction):
     # Radiation adds a relaxation lambda to the thermal root; to first order the pair's real part
     # -zeta omega_0 + c_0 / (2 omega_0^2) is unchanged, so Eq. (34) still predicts the decay.
-    response = thermal_response(ssf, duration=2000.0, model="radiation", nodes=8, reduction=reduction, **STABLE)
+    response = thermal_response(
+        ssf, duration=2000.0, model="radiation", nodes=8, rtol=RATE_RTOL, reduction=reduction, **STABLE
+    )
     assert response.fitted_rate == pytest.approx(response.predicted_rate, rel=1e-2)
 
 
@@ -94,7 +101,7 @@ def test_unstable_variant_also_flutters_without_linearising(unstable, reduction)
         duration=3000.0,
         model="nonlinear",
         nodes=8,
-        rtol=1e-9,
+        rtol=RATE_RTOL,
         reduction=reduction,
     )
     assert response.fitted_rate > 0
@@ -188,13 +195,22 @@ def test_gauss_nodes_converge(ssf, reduction, model):
 
 @pytest.mark.slow  # a few seconds: thousands of seconds of nonlinear or radiation response
 def test_radiation_model_temperature_difference(ssf, reduction):
-    response = thermal_response(ssf, duration=600.0, model="radiation", nodes=8, reduction=reduction, **STABLE)
+    response = thermal_response(
+        ssf, duration=600.0, model="radiation", nodes=8, rtol=RATE_RTOL, reduction=reduction, **STABLE
+    )
     without = temperature_difference_without_radiation(ssf, response.time, solar_angle=STABLE["solar_angle"])
     assert response.temperature_difference[0] == 0.0
     assert np.all(response.temperature_difference[1:] < without[1:])
     np.testing.assert_allclose(response.temperature_difference[1:50], without[1:50], rtol=1e-2)
     colder = thermal_response(
-        ssf, duration=600.0, model="radiation", nodes=8, initial_temperature=150.0, reduction=reduction, **STABLE
+        ssf,
+        duration=600.0,
+        model="radiation",
+        nodes=8,
+        initial_temperature=150.0,
+        rtol=RATE_RTOL,
+        reduction=reduction,
+        **STABLE,
     )
     assert colder.initial_temperature == 150.0
     # A colder truss radiates less, so the difference grows faster.
