@@ -117,7 +117,7 @@ def test_report_on_an_orbit_without_night_says_where_the_response_starts():
     array = case_from_mapping(_case("[orbit]\nbeta_angle_deg = 85.0"), "no-night.toml")
     context = _steps_on(array, "environment")
     assert math.isnan(context["environment"]["front_end_of_eclipse_temperature_k"])
-    response = dict((key, step) for key, _title, step in STEPS)["response"](array, context)
+    response = {key: step for key, _title, step in STEPS}["response"](array, context)
     for figure in response.figures:
         figure.plot.close()
     assert response.results["radiation"]["initial_temperature_k"] == sunrise_temperature(array, default_orbit())
