@@ -1,6 +1,7 @@
 """The background renderer and the fixed figure layout.
 
-* The worker is a script that imports matplotlib only, and draws the same PNG as this process.
+* The worker is a fork of this process (Linux) or a script that imports matplotlib only, and
+  either draws the same PNG as this process; the renderer tests run with both.
 * Figures the worker has not started can be taken back and drawn here, in any order, with the
   same errors; the rest still come from the worker.
 * Leaving the renderer ends its process, normally or by an exception.
@@ -16,7 +17,7 @@ from pathlib import Path
 
 import pytest
 
-from thermovib.plotting import Margins, new_axes, render_worker
+from thermovib.plotting import Margins, new_axes, render_worker, rendering
 from thermovib.plotting.rendering import BackgroundRenderer, RenderingError, render_figure
 
 DPI = 60
@@ -27,6 +28,23 @@ def _line_plot(title: str):
     plot.ax.plot([0.0, 1.0, 2.0], [0.0, 1.0, 0.5])
     plot.ax.set_title(title)
     return plot
+
+
+@pytest.fixture(params=["fork", "script"])
+def worker_start(request, monkeypatch):
+    """Each test with the forked worker (where this platform allows it) and with the script."""
+    if request.param == "fork" and not rendering.FORK_WORKER:
+        pytest.skip("this platform starts the worker as a script")
+    monkeypatch.setattr(rendering, "FORK_WORKER", request.param == "fork")
+    return request.param
+
+
+def test_the_worker_is_started_the_chosen_way(worker_start):
+    with BackgroundRenderer(png_dpi=DPI) as renderer:
+        renderer.result("line", renderer.submit("line", _line_plot("started")))
+        forked = isinstance(renderer._process, rendering._ForkedWorker)
+    assert forked == (worker_start == "fork")
+    assert renderer._process.returncode == 0
 
 
 def test_worker_script_imports_only_the_standard_library_and_matplotlib():
@@ -41,6 +59,7 @@ def test_worker_script_imports_only_the_standard_library_and_matplotlib():
     assert "matplotlib" in imported
 
 
+@pytest.mark.usefixtures("worker_start")
 def test_worker_draws_what_this_process_draws():
     import pickle
 
@@ -52,6 +71,7 @@ def test_worker_draws_what_this_process_draws():
     assert drawn.svg.lstrip().startswith(b"<?xml") and b"<svg" in drawn.svg
 
 
+@pytest.mark.usefixtures("worker_start")
 def test_figures_not_started_are_taken_back_and_the_rest_come_from_the_worker():
     with BackgroundRenderer(png_dpi=DPI) as renderer:
         futures = [renderer.submit(f"figure {index}", _line_plot(f"figure {index}")) for index in range(6)]
@@ -70,6 +90,7 @@ def test_figures_not_started_are_taken_back_and_the_rest_come_from_the_worker():
     assert renderer._process.returncode == 0
 
 
+@pytest.mark.usefixtures("worker_start")
 def test_a_figure_that_fails_to_draw_is_one_error_here_and_in_the_worker():
     with BackgroundRenderer(png_dpi=DPI) as renderer:
         first = renderer.submit("broken", _line_plot("$\\frac{1}{$"))
@@ -91,6 +112,7 @@ def test_a_figure_that_fails_to_draw_is_one_error_here_and_in_the_worker():
         renderer.result("blocker", blocker)
 
 
+@pytest.mark.usefixtures("worker_start")
 def test_a_renderer_given_no_figure_starts_no_process():
     """A report whose steps draw nothing pays no interpreter and matplotlib start-up."""
     with BackgroundRenderer(png_dpi=DPI) as renderer:
@@ -101,6 +123,7 @@ def test_a_renderer_given_no_figure_starts_no_process():
     assert stopped._process is None and not stopped._dispatcher.is_alive()
 
 
+@pytest.mark.usefixtures("worker_start")
 def test_leaving_by_an_exception_stops_the_worker():
     with pytest.raises(KeyboardInterrupt), BackgroundRenderer(png_dpi=DPI) as renderer:
         for index in range(3):

@@ -2,7 +2,8 @@
 
 Run as a script (``python -P .../render_worker.py``), not imported as part of thermovib: it
 needs only matplotlib, so it starts in the time matplotlib takes to import instead of paying for
-thermovib, SciPy and the command-line interface as well. The parent writes ``(pickled figure,
+thermovib, SciPy and the command-line interface as well. On Linux the caller forks instead and
+runs :func:`serve` in the child, which starts at once with matplotlib already imported. The parent writes ``(pickled figure,
 PNG resolution)`` pairs to its standard input and reads ``("ok", png, svg)`` or ``("error",
 "Type: message")`` from its standard output, one answer per figure. It ends when its standard
 input is closed (the parent finished, or died: then the pipe closes by itself) or when its parent
@@ -54,14 +55,24 @@ def _exit_with_parent(parent: int) -> None:
 
 def main() -> None:
     """Answer the figures read from standard input until it is closed."""
-    # Ctrl-C reaches the whole process group; the parent decides and stops the worker itself.
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-    threading.Thread(target=_exit_with_parent, args=(os.getppid(),), daemon=True).start()
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # before the import: see serve()
     requests, answers = sys.stdin.buffer, os.fdopen(os.dup(sys.stdout.fileno()), "wb")
     sys.stdout = sys.stderr  # nothing printed by a library can corrupt the answers
     import matplotlib
 
     matplotlib.use("Agg")
+    serve(requests, answers)
+
+
+def serve(requests: Any, answers: Any) -> None:
+    """Read ``(pickled figure, PNG resolution)`` pairs from ``requests`` and write one answer each to
+    ``answers`` until ``requests`` is closed (the worker's loop; matplotlib's backend is chosen).
+
+    Also run by a fork of the caller (:class:`thermovib.plotting.rendering.BackgroundRenderer`).
+    """
+    # Ctrl-C reaches the whole process group; the parent decides and stops the worker itself.
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    threading.Thread(target=_exit_with_parent, args=(os.getppid(),), daemon=True).start()
     import matplotlib.pyplot as plt
 
     while True:

@@ -5,18 +5,26 @@ slower: 7.1 s against 5.4 s one after the other, benchmarks/report.py machine), 
 are pickled and drawn by one worker process. The worker only returns bytes; every file is written
 by the caller, so a killed or interrupted run cannot leave files behind through the worker.
 
-The worker is a plain script that imports only matplotlib (:mod:`thermovib.plotting.render_worker`),
-started with the caller's interpreter; it talks over its standard input and output, so it also
-ends by itself when the caller dies.
+On Linux, with a non-interactive matplotlib backend (the command line's Agg), the worker is a fork
+of the caller made when the first figure is handed over: it has matplotlib imported already, so it
+costs no start-up (a fresh interpreter importing matplotlib is about 1.3 s of CPU, which the first
+figures waited for). Elsewhere (macOS, where forking a process that has loaded system frameworks
+is unsafe, and Windows) it is a plain script that imports only matplotlib
+(:mod:`thermovib.plotting.render_worker`), started with the caller's interpreter. Either talks over
+two pipes and ends by itself when the caller dies.
 """
 
 from __future__ import annotations
 
 import contextlib
+import os
 import pickle
+import signal
 import subprocess
 import sys
 import threading
+import time
+import warnings
 from collections import deque
 from concurrent.futures import CancelledError, Future
 from dataclasses import dataclass
@@ -24,6 +32,12 @@ from pathlib import Path
 from typing import Any
 
 from thermovib.plotting import Plot, pyplot, render_worker
+
+FORK_WORKER = sys.platform == "linux" and hasattr(os, "fork")
+"""Whether the worker may be a fork of the caller (see the module docstring); else the script."""
+
+NON_INTERACTIVE_BACKENDS = ("agg", "svg", "pdf", "ps", "cairo")
+"""matplotlib backends with no window system state a fork could share with its parent."""
 
 RENDER_TIMEOUT_S = 600.0
 """Longest wait for one figure [s] before the renderer is declared hung."""
@@ -81,6 +95,68 @@ def render_pickled_figure(pickled: bytes, png_dpi: float) -> RenderedFigure:
         pyplot().close(figure)
 
 
+class _ForkedWorker:
+    """The worker as a fork of this process running :func:`render_worker.serve`: the part of the
+    :class:`subprocess.Popen` interface the renderer uses (``stdin``, ``stdout``, ``kill``, ``wait``)."""
+
+    def __init__(self) -> None:
+        to_worker, requests = os.pipe()
+        answers, from_worker = os.pipe()
+        with warnings.catch_warnings():
+            # Python 3.12+ warns of forking a process with threads (OpenBLAS's pool, the
+            # dispatcher): the child takes no lock of theirs, it only unpickles and draws.
+            warnings.simplefilter("ignore", DeprecationWarning)
+            pid = os.fork()
+        if pid == 0:  # the worker: serve, and never return into the caller's code
+            code = 1
+            try:
+                os.close(requests)
+                os.close(answers)
+                signal.signal(signal.SIGTERM, signal.SIG_DFL)  # not the caller's handler
+                sys.stdout = sys.stderr  # as in the script: the caller's stdout stays the caller's
+                render_worker.serve(os.fdopen(to_worker, "rb"), os.fdopen(from_worker, "wb"))
+                code = 0
+            finally:
+                os._exit(code)
+        os.close(to_worker)
+        os.close(from_worker)
+        self.pid = pid
+        self.returncode: int | None = None
+        self.stdin = os.fdopen(requests, "wb")
+        self.stdout = os.fdopen(answers, "rb")
+
+    def kill(self) -> None:
+        if self.returncode is None:
+            with contextlib.suppress(ProcessLookupError):
+                os.kill(self.pid, signal.SIGKILL)
+
+    def poll(self) -> int | None:
+        if self.returncode is None:
+            pid, status = os.waitpid(self.pid, os.WNOHANG)
+            if pid:
+                self.returncode = os.waitstatus_to_exitcode(status)
+        return self.returncode
+
+    def wait(self, timeout: float | None = None) -> int:
+        deadline = None if timeout is None else time.monotonic() + timeout
+        while self.returncode is None:
+            pid, status = os.waitpid(self.pid, 0 if deadline is None else os.WNOHANG)
+            if pid:
+                self.returncode = os.waitstatus_to_exitcode(status)
+            elif deadline is not None and time.monotonic() > deadline:
+                raise subprocess.TimeoutExpired(f"renderer (pid {self.pid})", timeout or 0.0)
+            else:
+                time.sleep(0.01)
+        return self.returncode
+
+
+def _forkable() -> bool:
+    """Whether the worker may be forked now (Linux, and matplotlib on a non-interactive backend)."""
+    if not FORK_WORKER or "matplotlib" not in sys.modules:
+        return False
+    return sys.modules["matplotlib"].get_backend().lower() in NON_INTERACTIVE_BACKENDS
+
+
 class BackgroundRenderer:
     """One worker process that draws the figures handed to it, in order.
 
@@ -96,7 +172,7 @@ class BackgroundRenderer:
 
     def __init__(self, png_dpi: float):
         self.png_dpi = png_dpi
-        self._process: subprocess.Popen[bytes] | None = None
+        self._process: subprocess.Popen[bytes] | _ForkedWorker | None = None
         self._jobs: deque[tuple[Future[RenderedFigure], bytes]] = deque()
         self._pickled: dict[Future[RenderedFigure], bytes] = {}
         self._ready = threading.Condition()
@@ -104,14 +180,17 @@ class BackgroundRenderer:
         self._dispatcher = threading.Thread(target=self._dispatch, name="figure renderer", daemon=True)
         self._dispatcher.start()
 
-    def _start(self) -> subprocess.Popen[bytes]:
+    def _start(self) -> subprocess.Popen[bytes] | _ForkedWorker:
         """The worker process, started on the first call (with ``self._ready`` held)."""
         if self._process is None:
-            self._process = subprocess.Popen(
-                [sys.executable, "-P", str(Path(render_worker.__file__))],
-                stdin=subprocess.PIPE,
-                stdout=subprocess.PIPE,
-            )
+            if _forkable():
+                self._process = _ForkedWorker()
+            else:
+                self._process = subprocess.Popen(
+                    [sys.executable, "-P", str(Path(render_worker.__file__))],
+                    stdin=subprocess.PIPE,
+                    stdout=subprocess.PIPE,
+                )
         return self._process
 
     def _dispatch(self) -> None:
