@@ -22,7 +22,7 @@ def test_fig12_labels_are_apart(ssf):
     angles = [math.radians(value) for value in (5, 10, 20, 30, 40, 50, 60, 70, 80)]
     plot = stability_map(ssf, solar_angles=angles, damping_ratios=[0.02, 0.002], cant_angle=0.0).plot()
     axes = plot.ax
-    labels = [text for text in axes.texts if text.get_text().endswith("$^\\circ$")]
+    labels = [text for text in axes.texts if text.get_text().endswith("\u00b0")]
     assert len(labels) == len(angles)
     plot.figure.canvas.draw()
     from matplotlib.text import Text

@@ -72,7 +72,7 @@ def _label_points(axes: Any, points: list[Any]) -> None:
     heights = spread_label_heights([math.log10(point.eta) for point in ordered], LABEL_GAP * span)
     for point, height in zip(ordered, heights):
         axes.annotate(
-            f"{math.degrees(point.solar_angle):g}$^\\circ$",
+            f"{math.degrees(point.solar_angle):g}\u00b0",  # the degree sign as text: no mathtext parse per label
             (point.kappa, point.eta),
             xytext=(point.kappa * 10 ** (0.06 * span), 10**height),
             textcoords="data",
