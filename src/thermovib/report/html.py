@@ -11,7 +11,7 @@ from typing import Any
 from thermovib.config import SolarArray, field_table
 from thermovib.results import thermovib_version
 
-_STYLE = """
+STYLESHEET = """
 body { font-family: -apple-system, "Segoe UI", Roboto, Helvetica, Arial, sans-serif; margin: 0 auto;
        max-width: 1100px; padding: 1.5em; color: #1b1f24; line-height: 1.45; }
 h1 { font-size: 1.7em; margin-bottom: 0.2em; } h2 { border-bottom: 1px solid #ccd; padding-bottom: 0.2em; margin-top: 2em; }
@@ -30,6 +30,17 @@ pre { background: #f6f8fa; padding: 0.8em; overflow-x: auto; font-size: 0.85em; 
 @media (max-width: 600px) { body { padding: 0.7em; } h1 { font-size: 1.3em; } }
 .conclusion { background: #f3f7ff; border-left: 4px solid #3b6fd4; padding: 0.6em 1em; margin: 0.6em 0; }
 """
+
+
+def page_head(title: str) -> list[str]:
+    """The opening of every thermovib HTML page: charset, phone viewport, ``title``, the stylesheet."""
+    return [
+        "<!DOCTYPE html>",
+        '<html lang="en"><head><meta charset="utf-8">',
+        '<meta name="viewport" content="width=device-width, initial-scale=1">',
+        f"<title>{escape(title)}</title>",
+        f"<style>{STYLESHEET}</style></head><body>",
+    ]
 
 
 def escape(value: Any) -> str:
@@ -155,11 +166,7 @@ def render_page(
     if run.get("inputs_sha256"):
         meta.append(f"inputs SHA-256 <code>{escape(run['inputs_sha256'][:16])}</code>&hellip;")
     parts = [
-        "<!DOCTYPE html>",
-        '<html lang="en"><head><meta charset="utf-8">',
-        '<meta name="viewport" content="width=device-width, initial-scale=1">',
-        f"<title>thermovib report: {escape(title)}</title>",
-        f"<style>{_STYLE}</style></head><body>",
+        *page_head(f"thermovib report: {title}"),
         f"<h1>Thermally induced vibrations of {escape(title)}</h1>",
         f'<p class="meta">{" &middot; ".join(meta)}</p>',
         '<p class="meta">Every analysis of E. A. Thornton, G. P. Chini and D. W. Gulik (1995), '

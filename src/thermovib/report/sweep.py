@@ -29,7 +29,7 @@ from thermovib.errors import InputError
 from thermovib.plotting import Plot
 from thermovib.plotting.rendering import render_figure
 from thermovib.plotting.sweep import plot_histogram, plot_sweep_contour, plot_sweep_scatter
-from thermovib.report.html import escape, inputs_html, number, table
+from thermovib.report.html import escape, inputs_html, number, page_head, table
 from thermovib.results import thermovib_version, to_json
 from thermovib.sweep import load
 from thermovib.sweep.analysis import (
@@ -197,19 +197,6 @@ def probability_text(probability: FlutterProbability) -> str:
 # The HTML page
 # --------------------------------------------------------------------------------------------
 
-_STYLE = """
-body { font-family: -apple-system, "Segoe UI", Roboto, Helvetica, Arial, sans-serif; margin: 0 auto;
-       max-width: 1100px; padding: 1.5em; color: #1b1f24; line-height: 1.45; }
-h1 { font-size: 1.7em; margin-bottom: 0.2em; } h2 { border-bottom: 1px solid #ccd; padding-bottom: 0.2em; margin-top: 2em; }
-table { border-collapse: collapse; margin: 0.8em 0; font-size: 0.9em; }
-th, td { border: 1px solid #ccd; padding: 0.25em 0.6em; text-align: left; vertical-align: top; }
-th { background: #eef1f6; } td.num { text-align: right; font-variant-numeric: tabular-nums; }
-figure { margin: 1em 0; } figure img { max-width: 100%; border: 1px solid #e3e6ea; }
-figcaption { font-size: 0.9em; color: #444; } .meta { color: #555; font-size: 0.9em; }
-pre { background: #f6f8fa; padding: 0.8em; overflow-x: auto; font-size: 0.85em; }
-.conclusion { background: #f3f7ff; border-left: 4px solid #3b6fd4; padding: 0.6em 1em; margin: 0.6em 0; }
-"""
-
 
 def base_case(spec: dict[str, Any] | None) -> SolarArray | None:
     """The base case recorded in a result's spec (``spec["base"]``, see ``SolarArray.to_dict``), or None."""
@@ -369,10 +356,7 @@ def _page(frame: Any, data: dict[str, Any], figures: list[tuple[str, str, str, b
         inputs = "<p>This file (thermovib 0.2.0 CSV) records no spec.</p>" + inputs
     sections.append(("inputs", "Inputs and spec", inputs))
     parts = [
-        "<!DOCTYPE html>",
-        '<html lang="en"><head><meta charset="utf-8">',
-        f"<title>thermovib sweep report: {escape(Path(source).name)}</title>",
-        f"<style>{_STYLE}</style></head><body>",
+        *page_head(f"thermovib sweep report: {Path(source).name}"),
         f"<h1>Sweep {escape(Path(source).name)}</h1>",
         f'<p class="meta">thermovib {escape(thermovib_version())} &middot; {len(frame)} designs &middot; spec hash '
         f"{escape(str(data['spec_hash'])[:16])} &middot; data: summary.json and the result file itself.</p>",
