@@ -178,3 +178,15 @@ def test_no_text_of_a_report_plot_leaves_the_figure(ssf):
             assert box.x0 >= bounds.x0 - 1 and box.x1 <= bounds.x1 + 1, (name, ax.get_title(), box, bounds)
             assert box.y0 >= bounds.y0 - 1 and box.y1 <= bounds.y1 + 1, (name, ax.get_title(), box, bounds)
         plot.close()
+
+
+@pytest.mark.skipif(not rendering.FORK_WORKER, reason="this platform starts the worker as a script")
+def test_a_failed_fork_falls_back_to_the_script(monkeypatch):
+    def no_fork():
+        raise OSError("out of memory")
+
+    monkeypatch.setattr(rendering.os, "fork", no_fork)
+    with BackgroundRenderer(png_dpi=DPI) as renderer:
+        drawn = renderer.result("line", renderer.submit("line", _line_plot("fallback")))
+        assert not isinstance(renderer._process, rendering._ForkedWorker)
+    assert drawn.png[:8] == b"\x89PNG\r\n\x1a\n"

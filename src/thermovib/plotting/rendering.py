@@ -106,7 +106,12 @@ class _ForkedWorker:
             # Python 3.12+ warns of forking a process with threads (OpenBLAS's pool, the
             # dispatcher): the child takes no lock of theirs, it only unpickles and draws.
             warnings.simplefilter("ignore", DeprecationWarning)
-            pid = os.fork()
+            try:
+                pid = os.fork()
+            except OSError:
+                for descriptor in (to_worker, requests, answers, from_worker):
+                    os.close(descriptor)
+                raise
         if pid == 0:  # the worker: serve, and never return into the caller's code
             code = 1
             try:
@@ -184,8 +189,9 @@ class BackgroundRenderer:
         """The worker process, started on the first call (with ``self._ready`` held)."""
         if self._process is None:
             if _forkable():
-                self._process = _ForkedWorker()
-            else:
+                with contextlib.suppress(OSError):  # no fork (e.g. out of memory): the script
+                    self._process = _ForkedWorker()
+            if self._process is None:
                 self._process = subprocess.Popen(
                     [sys.executable, "-P", str(Path(render_worker.__file__))],
                     stdin=subprocess.PIPE,
