@@ -28,6 +28,7 @@ from thermovib.structure.equations import (
     TorsionalParameters,
     flexural_equation,
     flexural_first_bound,
+    flexural_second_bound,
     flexural_shape,
     flexural_tip,
     torsional_equation,
@@ -190,6 +191,98 @@ def test_checked_newton_certifies_or_hands_back():
     assert np.all(np.abs(root - 0.7390851332151607) < 1e-14)
     root, _ = roots.checked_newton(wrong_slope, _Scalar(), low, high, 1e-14 * high, first=0.85)
     assert np.all(np.isnan(root))  # not certified: the caller refines these by Chandrupatla
+
+
+def test_checked_secant_certifies_or_hands_back():
+    low, high = np.array([0.1, 0.1, 0.1]), np.array([1.4, 1.4, 0.5])
+
+    def equation(_, x):
+        return np.cos(x) - x
+
+    root, evaluations, bracket = roots.checked_secant(equation, _Scalar(), low, high, 1e-14 * high)
+    assert np.all(np.abs(root[:2] - 0.7390851332151607) < 1e-14)
+    assert np.isnan(root[2])  # the root 0.739 is outside (0.1, 0.5): not certified there
+    assert evaluations > 0
+    assert np.all(np.isnan(bracket[0]))  # ... and no sign change inside (0.1, 0.5) to frame it
+
+    def flat(_, x):  # no root anywhere: the chord is flat, the sign check refuses
+        return np.ones_like(x)
+
+    root, _, bracket = roots.checked_secant(flat, _Scalar(), low, high, 1e-14 * high)
+    assert np.all(np.isnan(root)) and np.all(np.isnan(bracket[0]))
+
+
+def test_checked_secant_frames_what_it_abandons(designs):
+    """Designs whose iterates head away from the root are abandoned; the sign change they saw frames it."""
+    parameters = FlexuralParameters.of(designs)
+    high = flexural_second_bound(parameters) * (1.0 - roots.GAP_MARGIN)
+    found, _, (lower, upper, f_lower, f_upper) = roots.checked_secant(
+        flexural_equation, parameters, 1e-9 * high, high, roots.XTOL * high, rtol=roots.XTOL
+    )
+    framed = np.flatnonzero(np.isfinite(lower))
+    assert framed.size and np.all(np.isnan(found[framed]))  # some (the roots far below B) are framed
+    reference = roots.lowest_eigenvalues(counting_only(FLEXURAL), parameters, 1, flexural_first_bound(parameters))
+    omega = reference.omega_rad_s[framed, 0]
+    slack = 1e-13 * omega  # the counted root is refined to 1e-14; a bracket end may be at the root itself
+    assert np.all((lower[framed] < omega + slack) & (omega - slack < upper[framed]) & (upper[framed] < high[framed]))
+    sub = parameters.take(framed)
+    assert np.array_equal(f_lower[framed], flexural_equation(sub, lower[framed]))
+    assert np.array_equal(f_upper[framed], flexural_equation(sub, upper[framed]))
+    assert np.all(f_lower[framed] * f_upper[framed] < 0)
+
+
+def test_flexural_first_root_survives_a_failed_secant(designs, monkeypatch):
+    """Designs the secant method cannot certify are refined by Chandrupatla, with the same result."""
+    monkeypatch.setattr(compiled, "ENABLED", False)
+    parameters = FlexuralParameters.of(designs)
+    monkeypatch.setattr(roots, "SECANT_TRIALS", (0.9, 0.95))
+
+    def secant_that_fails(function, p, low, high, xtol, **options):
+        found, evaluations, bracket = roots_checked_secant(function, p, low, high, xtol, **options)
+        found[::3] = np.nan  # a third handed back, as if not converged, half of them with a bracket
+        for part in bracket:
+            part[::6] = np.nan
+        return found, evaluations, bracket
+
+    roots_checked_secant = roots.checked_secant
+    monkeypatch.setattr(roots, "checked_secant", secant_that_fails)
+    found = roots.lowest_eigenvalues(FLEXURAL, parameters, 1, flexural_first_bound(parameters))
+    monkeypatch.undo()
+    monkeypatch.setattr(compiled, "ENABLED", False)
+    reference = flexural_roots(designs, 1)
+    assert np.all(found.ok)
+    assert np.max(np.abs(found.omega_rad_s / reference.omega_rad_s - 1.0)) < TOLERANCE
+
+
+@pytest.mark.parametrize("use_compiled", [False, True])
+def test_first_flexural_root_is_at_rounding_level(designs, monkeypatch, use_compiled):
+    """The secant's last step lands on the root of Eq. (16) to a few ulps, well inside the 1e-14 tolerance.
+
+    Near a blanket pole (kL close to pi) K, M and eta of Eq. (31) amplify an error of omega by
+    several hundred; a root 1e-14 off moved them by 1.6e-12 (Chandrupatla stopped anywhere in
+    its last bracket). The reference is Chandrupatla run to the rounding of omega.
+    """
+    if use_compiled and not compiled.AVAILABLE:
+        pytest.skip("numba not installed")
+    monkeypatch.setattr(compiled, "ENABLED", use_compiled)
+    parameters = FlexuralParameters.of(designs)
+    high = flexural_second_bound(parameters) * (1.0 - roots.GAP_MARGIN)
+    low = 1e-9 * high
+    exact, _ = roots.chandrupatla(
+        flexural_equation,
+        parameters,
+        low,
+        high,
+        flexural_equation(parameters, low),
+        flexural_equation(parameters, high),
+        np.zeros_like(high),
+        iterations=400,
+    )
+    error = np.abs(flexural_roots(designs, 1).omega_rad_s[:, 0] / exact - 1.0)
+    # The few the secant cannot certify (a root far below the bound, where the iterates run to
+    # the trivial zero at omega = 0) take Chandrupatla: within the tolerance.
+    assert np.mean(error < 2e-15) > 0.99
+    assert error.max() < 2e-14
 
 
 def test_torsional_first_root_survives_a_failed_newton(designs, monkeypatch):

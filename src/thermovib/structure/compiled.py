@@ -185,8 +185,116 @@ def _newton(columns, index, lower, upper, start, tol, rtol, iterations):  # prag
 
 
 @_jit
+def _secant(
+    kind, columns, index, lower, upper, start, second, tol, rtol, iterations, growth
+):  # pragma: no cover - compiled
+    """As :func:`~thermovib.structure.roots.checked_secant` for one design.
+
+    Returns (root or NaN, evaluations, bracket lower, upper, f(lower), f(upper)); the bracket is
+    NaN unless the root is NaN and the iterates framed it by a sign change.
+    """
+    previous, x = start, second
+    previous_value, value = _value(kind, columns, index, previous), _value(kind, columns, index, x)
+    evaluations = 2
+    # The lowest and highest usable iterate of each sign, with its value.
+    positive_low, positive_high, negative_low, negative_high = np.inf, -np.inf, np.inf, -np.inf
+    f_positive_low, f_positive_high, f_negative_low, f_negative_high = np.nan, np.nan, np.nan, np.nan
+    for point, point_value in ((previous, previous_value), (x, value)):
+        if math.isfinite(point_value) and point_value != 0.0 and lower < point < upper:
+            if point_value > 0.0:
+                if point < positive_low:
+                    positive_low, f_positive_low = point, point_value
+                if point > positive_high:
+                    positive_high, f_positive_high = point, point_value
+            else:
+                if point < negative_low:
+                    negative_low, f_negative_low = point, point_value
+                if point > negative_high:
+                    negative_high, f_negative_high = point, point_value
+    root = np.nan
+    last_step = np.inf
+    for iteration in range(iterations):
+        change = value - previous_value
+        step = value * (x - previous) / change if change != 0.0 else 0.0 * value
+        half = 0.5 * min(tol, rtol * abs(x))
+        size_of_step = abs(step)
+        if size_of_step <= half:
+            newton = x - step
+            beyond = newton - math.copysign(half, step)
+            far = _value(kind, columns, index, beyond)
+            evaluations += 1
+            inside = min(x, beyond) > lower and max(x, beyond) < upper
+            if inside and (value == 0.0 or far == 0.0 or (far < 0.0) != (value < 0.0)):
+                return (x if value == 0.0 else newton), evaluations, np.nan, np.nan, np.nan, np.nan
+            break
+        following = min(max(x - step, lower), upper)
+        if not size_of_step <= growth * last_step or iteration == iterations - 1:
+            evaluations += 1  # the numpy path's certifying evaluation covers every element
+            break
+        previous, previous_value, last_step = x, value, size_of_step
+        x = following
+        value = _value(kind, columns, index, x)
+        evaluations += 1
+        if math.isfinite(value) and value != 0.0 and lower < x < upper:
+            if value > 0.0:
+                if x < positive_low:
+                    positive_low, f_positive_low = x, value
+                if x > positive_high:
+                    positive_high, f_positive_high = x, value
+            else:
+                if x < negative_low:
+                    negative_low, f_negative_low = x, value
+                if x > negative_high:
+                    negative_high, f_negative_high = x, value
+    if positive_high < negative_low and math.isfinite(positive_high) and math.isfinite(negative_low):
+        return root, evaluations, positive_high, negative_low, f_positive_high, f_negative_low
+    if negative_high < positive_low and math.isfinite(negative_high) and math.isfinite(positive_low):
+        return root, evaluations, negative_high, positive_low, f_negative_high, f_positive_low
+    return root, evaluations, np.nan, np.nan, np.nan, np.nan
+
+
+@_jit
+def _chandrupatla(
+    kind, columns, index, lower, upper, f_lower, f_upper, first, tol, xtol, iterations
+):  # pragma: no cover - compiled
+    """Chandrupatla's method, as thermovib.structure.roots.chandrupatla for one element: (root or NaN, evaluations)."""
+    if f_lower == 0.0:
+        return lower, 0
+    if f_upper == 0.0:
+        return upper, 0
+    a, b, c = upper, lower, upper
+    fa, fb, fc = f_upper, f_lower, f_upper
+    t = 1.0 - first
+    width = abs(b - a)
+    width_before = np.inf
+    for iteration in range(iterations):
+        xt = a + t * (b - a)
+        ft = _value(kind, columns, index, xt)
+        if (ft > 0.0) == (fa > 0.0):
+            c, fc = a, fa
+        else:
+            c, fc = b, fb
+            b, fb = a, fa
+        a, fa = xt, ft
+        best = a if abs(fa) < abs(fb) else b  # the stopping test from the better end, as the numpy path
+        bracket = abs(b - a)
+        tlim = (_EPS2 * abs(best) + min(tol, xtol * abs(best))) / bracket
+        if tlim > 0.5 or fa == 0.0:
+            return best, iteration + 1
+        xi = (a - b) / (c - b)
+        phi = (fa - fb) / (fc - fb)
+        if phi * phi < xi and (1.0 - phi) ** 2 < 1.0 - xi and bracket <= 0.5 * width_before:
+            t = fa / (fb - fa) * fc / (fb - fc) + (c - a) / (b - a) * fa / (fc - fa) * fb / (fc - fb)
+        else:
+            t = 0.5
+        t = min(max(t, tlim), 1.0 - tlim)
+        width_before, width = width, bracket
+    return np.nan, iterations
+
+
+@_jit
 def _first_roots(  # pragma: no cover - compiled
-    kind, columns, high, first, newton_first, xtol, iterations, newton_iterations
+    kind, columns, high, first, newton_first, xtol, iterations, newton_iterations, secant_first, secant_second, growth
 ):
     """Per design: the root in (B 1e-9, B) certified by a sign change and refined by Chandrupatla (NaN if not)."""
     size = high.size
@@ -203,41 +311,39 @@ def _first_roots(  # pragma: no cover - compiled
             if math.isfinite(root):
                 roots[index] = root
                 continue
+        if kind == 0 and upper > 0.0:  # the secant method first (as the numpy path)
+            root, used, frame_low, frame_high, f_frame_low, f_frame_high = _secant(
+                kind,
+                columns,
+                index,
+                lower,
+                upper,
+                lower + secant_first * (upper - lower),
+                lower + secant_second * (upper - lower),
+                tol,
+                xtol,
+                newton_iterations,
+                growth,
+            )
+            evaluations += used
+            if math.isfinite(root):
+                roots[index] = root
+                continue
+            if math.isfinite(frame_low):  # framed by the secant's iterates: Chandrupatla there
+                root, used = _chandrupatla(
+                    kind, columns, index, frame_low, frame_high, f_frame_low, f_frame_high, 0.5, tol, xtol, iterations
+                )
+                evaluations += used
+                roots[index] = root
+                continue
         f_low = _value(kind, columns, index, lower)
         f_high = _value(kind, columns, index, upper)
         evaluations += 2
         if not (math.isfinite(f_low) and math.isfinite(f_high) and f_low * f_high < 0.0 and upper > 0.0):
             continue
-        # Chandrupatla's method, as thermovib.structure.roots.chandrupatla for one element.
-        a, b, c = upper, lower, upper
-        fa, fb, fc = f_high, f_low, f_high
-        t = 1.0 - first
-        width = abs(b - a)
-        width_before = np.inf
-        for _ in range(iterations):
-            xt = a + t * (b - a)
-            ft = _value(kind, columns, index, xt)
-            evaluations += 1
-            if (ft > 0.0) == (fa > 0.0):
-                c, fc = a, fa
-            else:
-                c, fc = b, fb
-                b, fb = a, fa
-            a, fa = xt, ft
-            best = a if abs(fa) < abs(fb) else b  # the stopping test from the better end, as the numpy path
-            bracket = abs(b - a)
-            tlim = (_EPS2 * abs(best) + min(tol, xtol * abs(best))) / bracket
-            if tlim > 0.5 or fa == 0.0:
-                roots[index] = best
-                break
-            xi = (a - b) / (c - b)
-            phi = (fa - fb) / (fc - fb)
-            if phi * phi < xi and (1.0 - phi) ** 2 < 1.0 - xi and bracket <= 0.5 * width_before:
-                t = fa / (fb - fa) * fc / (fb - fc) + (c - a) / (b - a) * fa / (fc - fa) * fb / (fc - fb)
-            else:
-                t = 0.5
-            t = min(max(t, tlim), 1.0 - tlim)
-            width_before, width = width, bracket
+        root, used = _chandrupatla(kind, columns, index, lower, upper, f_low, f_high, first, tol, xtol, iterations)
+        evaluations += used
+        roots[index] = root
     return roots, evaluations
 
 
@@ -251,6 +357,8 @@ def first_roots(
     xtol: float,
     iterations: int,
     newton_iterations: int,
+    secant_trials: tuple[float, float] = (0.9, 0.95),
+    secant_growth: float = 4.0,
 ):
     """First eigenvalue of every design below ``high`` [rad/s] (B (1 - GAP_MARGIN)), certified, or NaN.
 
@@ -260,9 +368,10 @@ def first_roots(
     p : FlexuralParameters or TorsionalParameters
     high : numpy.ndarray
         The lowered second-eigenvalue bound of every design [rad/s].
-    first, newton_first, xtol, iterations, newton_iterations
-        The first trial fractions (Chandrupatla, Newton), relative tolerance and iteration limits
-        (Chandrupatla, Newton) of the numpy path.
+    first, newton_first, xtol, iterations, newton_iterations, secant_trials, secant_growth
+        The first trial fractions (Chandrupatla, Newton), relative tolerance, iteration limits
+        (Chandrupatla; Newton and secant), the two secant starts and the secant's growth limit
+        of the numpy path.
 
     Returns
     -------
@@ -277,6 +386,16 @@ def first_roots(
         columns[row] = np.broadcast_to(np.asarray(getattr(p, name), dtype=float), (size,))
     high = np.ascontiguousarray(high, dtype=float)
     roots, evaluations = _first_roots(
-        kind, columns, high, float(first), float(newton_first), float(xtol), int(iterations), int(newton_iterations)
+        kind,
+        columns,
+        high,
+        float(first),
+        float(newton_first),
+        float(xtol),
+        int(iterations),
+        int(newton_iterations),
+        float(secant_trials[0]),
+        float(secant_trials[1]),
+        float(secant_growth),
     )
     return roots, int(evaluations)

@@ -53,7 +53,12 @@ from thermovib.structure.equations import (
 )
 
 FLEXURAL = root_engine.EigenProblem(
-    "flexural", flexural_count, flexural_equation, flexural_second_bound, compiled_kind=compiled.FLEXURAL
+    "flexural",
+    flexural_count,
+    flexural_equation,
+    flexural_second_bound,
+    compiled_kind=compiled.FLEXURAL,
+    secant=True,
 )
 """The flexural family of Eqs. (15-16)."""
 TORSIONAL = root_engine.EigenProblem(

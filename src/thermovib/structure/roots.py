@@ -76,6 +76,12 @@ NEWTON_ITERATIONS = 12
 """Most Newton steps of :func:`checked_newton` before its stragglers are handed back."""
 NEWTON_STRAGGLERS = 0.01
 """Fraction of elements :func:`checked_newton` may leave unconverged rather than step them all again."""
+SECANT_TRIALS = (0.9, 0.95)
+"""The two starting points of :func:`checked_secant` in (0, B), as fractions of B (the first
+flexural eigenvalue is at 0.74-0.99 of B over the benchmark's designs; from these, 99.6 % of
+them are certified after ten evaluations of Eq. 16, against twelve for Chandrupatla's bracket)."""
+SECANT_GROWTH = 4.0
+"""Factor by which a secant step may exceed the previous one before :func:`checked_secant` abandons the element."""
 
 FIRST_TRIAL = 0.85
 """Where in (0, B) the first trial of the interlacing path goes, as a fraction of B.
@@ -96,7 +102,9 @@ class EigenProblem:
     eigenvalue count (see :func:`lowest_eigenvalues`). ``equation_slope``, if given, returns the
     equation (the same function as ``equation``, up to rounding) and its derivative in omega;
     that first eigenvalue is then refined by :func:`checked_newton`, and by :func:`chandrupatla`
-    where Newton's root cannot be certified. ``compiled_kind`` names the family's kernel in
+    where Newton's root cannot be certified. ``secant`` (for a family without ``equation_slope``)
+    refines it by :func:`checked_secant` instead, on the equation alone, with the same
+    certification and the same fallback. ``compiled_kind`` names the family's kernel in
     :mod:`thermovib.structure.compiled`, which takes that first-eigenvalue path over when numba
     is installed.
     """
@@ -107,6 +115,7 @@ class EigenProblem:
     second_bound: BoundFunction | None = None
     equation_slope: SlopeFunction | None = None
     compiled_kind: int | None = None
+    secant: bool = False
 
 
 @dataclass(frozen=True)
@@ -264,6 +273,8 @@ def _first_below_second_bound(problem: EigenProblem, p: Any, upper_guess: np.nda
             xtol=XTOL,
             iterations=ITERATIONS,
             newton_iterations=NEWTON_ITERATIONS,
+            secant_trials=SECANT_TRIALS,
+            secant_growth=SECANT_GROWTH,
         )
     else:
         omega, evaluations = _first_by_sign_change(problem, p, high)
@@ -273,9 +284,10 @@ def _first_below_second_bound(problem: EigenProblem, p: Any, upper_guess: np.nda
 def _first_by_sign_change(problem: EigenProblem, p: Any, high: np.ndarray) -> tuple[np.ndarray, int]:
     """The root of every design with a sign change of the equation on (B 1e-9, B), refined; NaN for the others.
 
-    With ``equation_slope``, Newton runs first on every design: a root it certifies by a sign
-    change inside (B 1e-9, B) is the only eigenvalue below B, so those designs need no bracket
-    evaluations; the others are bracketed and refined by Chandrupatla.
+    With ``equation_slope``, Newton runs first on every design (with ``secant``, the secant
+    method): a root it certifies by a sign change inside (B 1e-9, B) is the only eigenvalue
+    below B, so those designs need no bracket evaluations; the others are bracketed and refined
+    by Chandrupatla.
     """
     size = high.size
     low = high * 1e-9
@@ -285,6 +297,24 @@ def _first_by_sign_change(problem: EigenProblem, p: Any, high: np.ndarray) -> tu
         omega, evaluations = checked_newton(
             problem.equation_slope, p, low, high, XTOL * high, first=NEWTON_FIRST_TRIAL, rtol=XTOL
         )
+    elif problem.secant:
+        omega, evaluations, (lower, upper, f_lower, f_upper) = checked_secant(
+            problem.equation, p, low, high, XTOL * high, rtol=XTOL
+        )
+        # Designs the secant did not certify but framed by a sign change: Chandrupatla on that bracket.
+        framed = np.flatnonzero(np.isnan(omega) & np.isfinite(lower))
+        if framed.size:
+            omega[framed], added = chandrupatla(
+                problem.equation,
+                p.take(framed),
+                lower[framed],
+                upper[framed],
+                f_lower[framed],
+                f_upper[framed],
+                XTOL * high[framed],
+                rtol=XTOL,
+            )
+            evaluations += added
     rest = np.flatnonzero(np.isnan(omega))
     if not rest.size:
         return omega, evaluations
@@ -643,15 +673,145 @@ def checked_newton(
             if iteration == iterations - 1 or np.count_nonzero(converged) >= (1.0 - NEWTON_STRAGGLERS) * size:
                 break
             x = x - step
-        newton = x - step
-        beyond = newton - np.copysign(tol, step)
-        far_value, _ = function(p, beyond)
-        evaluations += size
-        # A zero at x or at the far point is a root too (x itself, or within xtol / 2 of x_N).
-        proven = (
-            converged
-            & ((np.signbit(far_value) != np.signbit(value)) | (far_value == 0) | (value == 0))
-            & (np.minimum(x, beyond) > low)
-            & (np.maximum(x, beyond) < high)
+        root = _certified_step(lambda omega: function(p, omega)[0], x, value, step, tol, converged, low, high)
+    return root, evaluations + size
+
+
+def _certified_step(value_at, x, value, step, tol, converged, low, high):
+    """x_N = x - step where a sign change certifies it, NaN elsewhere (the last stage of the Newton and secant steps).
+
+    ``value`` is the equation at x, ``value_at(omega)`` evaluates it at the far point
+    beyond = x_N - sign(step) tol. Where |step| <= tol (``converged``), a sign change between x
+    and beyond, both inside (low, high), proves a root between them: within tol of x_N.
+    """
+    newton = x - step
+    beyond = newton - np.copysign(tol, step)
+    far_value = value_at(beyond)
+    # A zero at x or at the far point is a root too (x itself, or within tol of x_N).
+    proven = (
+        converged
+        & ((np.signbit(far_value) != np.signbit(value)) | (far_value == 0) | (value == 0))
+        & (np.minimum(x, beyond) > low)
+        & (np.maximum(x, beyond) < high)
+    )
+    return np.where(proven, np.where(value == 0, x, newton), np.nan)
+
+
+def checked_secant(
+    function: EquationFunction,
+    p: Any,
+    low: np.ndarray,
+    high: np.ndarray,
+    xtol: np.ndarray,
+    *,
+    iterations: int = NEWTON_ITERATIONS,
+    trials: tuple[float, float] = SECANT_TRIALS,
+    rtol: float = 0.0,
+) -> tuple[np.ndarray, int, tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]]:
+    """Roots of ``function(p, x)`` inside the brackets (low, high) by secant steps, each certified by a sign change.
+
+    For brackets (low, high) holding at most one root, with ``function`` of one sign below it
+    and of the other above. As :func:`checked_newton` with the derivative replaced by the slope
+    of the chord through the last two iterates (superlinear, order 1.6; one evaluation of
+    ``function`` per step, which costs less than Newton's value and derivative where the
+    derivative is dear). The iterates start at ``low + trials[i] (high - low)``. The
+    certification is Newton's: where the step is below xtol / 2, ``function`` at x_N + xtol / 2
+    beyond the new iterate x_N must have the sign opposite to the last one, both points inside
+    (low, high). A step that would leave (low, high) stops at its end; an element whose step grows
+    by more than :data:`SECANT_GROWTH` is abandoned (its iterates are heading for another zero,
+    e.g. the trivial one of Eq. 16 at omega = 0).
+
+    Returns
+    -------
+    (numpy.ndarray, int, tuple of numpy.ndarray)
+        The roots (NaN where not certified), the number of function evaluations, and for the
+        elements not certified the narrowest bracket (lower, upper, f(lower), f(upper)) inside
+        (low, high) that the iterates found (the latest below the root and the earliest above
+        it, by their signs); NaN where they found none.
+    """
+    size = np.size(low)
+    half_xtol = np.broadcast_to(0.5 * np.asarray(xtol, dtype=float), (size,))
+    span = high - low
+    previous, x = low + trials[0] * span, low + trials[1] * span
+    # Each element's iterate, value, step and tolerance are kept from the step that first
+    # converged: later steps would only wander in the rounding band of the root. When half of
+    # them are done (converged or abandoned), the others go on alone (compacted).
+    kept_x, kept_value, kept_step, kept_tol = (np.zeros(size) for _ in range(4))
+    done = np.zeros(size, dtype=bool)
+    live = np.ones(size, dtype=bool)  # neither converged nor abandoned (indexed like ``active``)
+    active, sub = np.arange(size), p
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        previous_value, value = function(p, previous), function(p, x)
+        history = [(active, previous, previous_value, live), (active, x, value, live)]
+        evaluations = 2 * size
+        last_step = np.full(size, np.inf)
+        for iteration in range(iterations):
+            change = value - previous_value
+            # Equal values (a flat chord, or both at the root) give a zero step: the sign check decides.
+            step = value * (x - previous) / np.where(change == 0, np.inf, change)
+            tol = np.minimum(half_xtol[active], 0.5 * rtol * np.abs(x)) if rtol else half_xtol[active]
+            size_of_step = np.abs(step)
+            converged = (size_of_step <= tol) & live
+            fresh = np.flatnonzero(converged)
+            if fresh.size:
+                where = active[fresh]
+                for kept, current in ((kept_x, x), (kept_value, value), (kept_step, step), (kept_tol, tol)):
+                    kept[where] = current[fresh]
+                done[where] = True
+            # A step out of (low, high) stops at its end; a step more than GROWTH times the last abandons.
+            following = np.minimum(np.maximum(x - step, low[active]), high[active])
+            live = live & ~converged & (size_of_step <= SECANT_GROWTH * last_step)
+            remaining = np.count_nonzero(live)
+            if remaining == 0 or iteration == iterations - 1:
+                break
+            if remaining <= 0.5 * active.size:
+                active, sub = active[live], sub.take(live)
+                x, value, following, size_of_step = x[live], value[live], following[live], size_of_step[live]
+                live = np.ones(remaining, dtype=bool)
+            previous, previous_value, last_step = x, value, size_of_step
+            x = following
+            value = function(sub, x)
+            history.append((active, x, value, live))
+            evaluations += active.size
+        root = _certified_step(
+            lambda omega: function(p, omega), kept_x, kept_value, kept_step, kept_tol, done, low, high
         )
-    return np.where(proven, np.where(value == 0, x, newton), np.nan), evaluations
+    return root, evaluations + size, _secant_brackets(history, np.flatnonzero(np.isnan(root)), low, high, size)
+
+
+def _secant_brackets(history, failed, low, high, size):
+    """(lower, upper, f(lower), f(upper)) from the iterates of the ``failed`` elements (see :func:`checked_secant`)."""
+    bracket = tuple(np.full(size, np.nan) for _ in range(4))
+    if not failed.size:
+        return bracket
+    position = np.full(size, -1)
+    position[failed] = np.arange(failed.size)
+    rows = []
+    for active, x, value, live in history:  # the iterates of each element until it was abandoned
+        slot = position[active]
+        chosen = (slot >= 0) & live
+        rows.append((slot[chosen], x[chosen], value[chosen]))
+    slot, x, value = (np.concatenate(part) for part in zip(*rows))
+    usable = np.isfinite(value) & (value != 0) & (x > low[failed][slot]) & (x < high[failed][slot])
+    slot, x, value = slot[usable], x[usable], value[usable]
+    positive = value > 0
+    extremes = {}
+    for sign in (True, False):
+        mine = positive == sign
+        lowest, highest = np.full(failed.size, np.inf), np.full(failed.size, -np.inf)
+        np.minimum.at(lowest, slot[mine], x[mine])
+        np.maximum.at(highest, slot[mine], x[mine])
+        extremes[sign] = (lowest, highest)
+    # With one root inside, every iterate of the sign below it lies below every one of the other sign.
+    for below in (True, False):
+        lowest_above, highest_below = extremes[not below][0], extremes[below][1]
+        framed = np.flatnonzero(highest_below < lowest_above)
+        for end, target, sign in ((0, highest_below, below), (1, lowest_above, not below)):
+            bracket[end][failed[framed]] = target[framed]
+            pick = (positive == sign) & (x == target[slot])
+            bracket[end + 2][failed[slot[pick]]] = value[pick]
+    # An element whose iterates all have one sign has no bracket (its ends stayed infinite).
+    missing = ~(np.isfinite(bracket[0]) & np.isfinite(bracket[1]))
+    for part in bracket:
+        part[missing] = np.nan
+    return bracket
