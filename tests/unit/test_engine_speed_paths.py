@@ -212,22 +212,27 @@ def test_checked_secant_certifies_or_hands_back():
     assert np.all(np.isnan(root)) and np.all(np.isnan(bracket[0]))
 
 
-def test_checked_secant_frames_what_it_abandons(designs):
+@pytest.mark.parametrize("family", ["flexural", "torsional"])
+def test_checked_secant_frames_what_it_abandons(designs, family):
     """Designs whose iterates head away from the root are abandoned; the sign change they saw frames it."""
-    parameters = FlexuralParameters.of(designs)
-    high = flexural_second_bound(parameters) * (1.0 - roots.GAP_MARGIN)
+    problem, bundle, equation, bound, second = {
+        "flexural": (FLEXURAL, FlexuralParameters, flexural_equation, flexural_first_bound, flexural_second_bound),
+        "torsional": (TORSIONAL, TorsionalParameters, torsional_equation, torsional_first_bound, torsional_first_bound),
+    }[family]
+    parameters = bundle.of(designs)
+    high = second(parameters) * (1.0 - roots.GAP_MARGIN)
     found, _, (lower, upper, f_lower, f_upper) = roots.checked_secant(
-        flexural_equation, parameters, 1e-9 * high, high, roots.XTOL * high, rtol=roots.XTOL
+        equation, parameters, 1e-9 * high, high, roots.XTOL * high, rtol=roots.XTOL
     )
     framed = np.flatnonzero(np.isfinite(lower))
-    assert framed.size and np.all(np.isnan(found[framed]))  # some (the roots far below B) are framed
-    reference = roots.lowest_eigenvalues(counting_only(FLEXURAL), parameters, 1, flexural_first_bound(parameters))
+    assert framed.size and np.all(np.isnan(found[framed]))  # some (roots far below B) are framed
+    reference = roots.lowest_eigenvalues(counting_only(problem), parameters, 1, bound(parameters))
     omega = reference.omega_rad_s[framed, 0]
     slack = 1e-13 * omega  # the counted root is refined to 1e-14; a bracket end may be at the root itself
     assert np.all((lower[framed] < omega + slack) & (omega - slack < upper[framed]) & (upper[framed] < high[framed]))
     sub = parameters.take(framed)
-    assert np.array_equal(f_lower[framed], flexural_equation(sub, lower[framed]))
-    assert np.array_equal(f_upper[framed], flexural_equation(sub, upper[framed]))
+    assert np.array_equal(f_lower[framed], equation(sub, lower[framed]))
+    assert np.array_equal(f_upper[framed], equation(sub, upper[framed]))
     assert np.all(f_lower[framed] * f_upper[framed] < 0)
 
 

@@ -77,9 +77,10 @@ NEWTON_ITERATIONS = 12
 NEWTON_STRAGGLERS = 0.01
 """Fraction of elements :func:`checked_newton` may leave unconverged rather than step them all again."""
 SECANT_TRIALS = (0.9, 0.95)
-"""The two starting points of :func:`checked_secant` in (0, B), as fractions of B (the first
-flexural eigenvalue is at 0.74-0.99 of B over the benchmark's designs; from these, 99.6 % of
-them are certified after ten evaluations of Eq. 16, against twelve for Chandrupatla's bracket)."""
+"""The two starting points of :func:`checked_secant` in (0, B), as fractions of B (over the
+benchmark's designs the first flexural eigenvalue is at 0.74-0.99 of B, the torsional one at
+0.86-0.97; from these the secant certifies them after 8.3 and 8 evaluations of Eqs. 16 and 18,
+against 12 for Chandrupatla's bracket and Newton's 5 values and derivatives for torsion)."""
 SECANT_GROWTH = 4.0
 """Factor by which a secant step may exceed the previous one before :func:`checked_secant` abandons the element."""
 
@@ -733,6 +734,7 @@ def checked_secant(
     half_xtol = np.broadcast_to(0.5 * np.asarray(xtol, dtype=float), (size,))
     span = high - low
     previous, x = low + trials[0] * span, low + trials[1] * span
+    bottom, top, half_tol = low, high, half_xtol  # (low, high) and xtol / 2 of the active elements
     # Each element's iterate, value, step and tolerance are kept from the step that first
     # converged: later steps would only wander in the rounding band of the root. When half of
     # them are done (converged or abandoned), the others go on alone (compacted).
@@ -749,7 +751,7 @@ def checked_secant(
             change = value - previous_value
             # Equal values (a flat chord, or both at the root) give a zero step: the sign check decides.
             step = value * (x - previous) / np.where(change == 0, np.inf, change)
-            tol = np.minimum(half_xtol[active], 0.5 * rtol * np.abs(x)) if rtol else half_xtol[active]
+            tol = np.minimum(half_tol, 0.5 * rtol * np.abs(x)) if rtol else half_tol
             size_of_step = np.abs(step)
             converged = (size_of_step <= tol) & live
             fresh = np.flatnonzero(converged)
@@ -759,13 +761,14 @@ def checked_secant(
                     kept[where] = current[fresh]
                 done[where] = True
             # A step out of (low, high) stops at its end; a step more than GROWTH times the last abandons.
-            following = np.minimum(np.maximum(x - step, low[active]), high[active])
+            following = np.minimum(np.maximum(x - step, bottom), top)
             live = live & ~converged & (size_of_step <= SECANT_GROWTH * last_step)
             remaining = np.count_nonzero(live)
             if remaining == 0 or iteration == iterations - 1:
                 break
             if remaining <= 0.5 * active.size:
                 active, sub = active[live], sub.take(live)
+                bottom, top, half_tol = bottom[live], top[live], half_tol[live]
                 x, value, following, size_of_step = x[live], value[live], following[live], size_of_step[live]
                 live = np.ones(remaining, dtype=bool)
             previous, previous_value, last_step = x, value, size_of_step
@@ -805,10 +808,11 @@ def _secant_brackets(history, failed, low, high, size):
     # With one root inside, every iterate of the sign below it lies below every one of the other sign.
     for below in (True, False):
         lowest_above, highest_below = extremes[not below][0], extremes[below][1]
-        framed = np.flatnonzero(highest_below < lowest_above)
+        framing = highest_below < lowest_above
+        framed = np.flatnonzero(framing)
         for end, target, sign in ((0, highest_below, below), (1, lowest_above, not below)):
             bracket[end][failed[framed]] = target[framed]
-            pick = (positive == sign) & (x == target[slot])
+            pick = framing[slot] & (positive == sign) & (x == target[slot])
             bracket[end + 2][failed[slot[pick]]] = value[pick]
     # An element whose iterates all have one sign has no bracket (its ends stayed infinite).
     missing = ~(np.isfinite(bracket[0]) & np.isfinite(bracket[1]))
