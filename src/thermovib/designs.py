@@ -104,12 +104,20 @@ class DesignBatch:
             size = int(np.broadcast_shapes(*(a.shape for a in arrays))[0]) if arrays else 1
         except ValueError:
             raise InputError("varied parameters: arrays must all have the same length") from None
-        values = {name: np.full(size, value) for name, value in base.values().items()}
+        constants = dict(base.values())
         for name, value in (("solar_angle", solar_angle), ("damping_ratio", damping_ratio)):
             if value is not None:
-                values[name] = np.full(size, float(value))
+                constants[name] = float(value)
+        names = list(constants) + [name for name in varied if name not in constants]
+        row = {name: index for index, name in enumerate(names)}
+        # One allocation and one broadcast pass for every column (separate np.full calls on
+        # arrays of a sweep's chunk size cost ten times more); each column is a contiguous row.
+        columns = np.empty((len(names), size))
+        fixed = [name for name in constants if name not in varied]
+        columns[[row[name] for name in fixed]] = np.array([constants[name] for name in fixed], dtype=float)[:, None]
         for name, array in zip(varied, arrays):
-            values[name] = np.array(np.broadcast_to(array, (size,)), dtype=float)
+            columns[row[name]] = array
+        values = dict(zip(names, columns))
         preload = base.preload if preload is None else preload
         derived: tuple[str, ...] = ()
         if preload == "equilibrium":
