@@ -150,6 +150,25 @@ def test_torsional_derivative_is_the_complex_step_of_eq_18(designs):
         assert np.max(np.abs(slope / complex_step(lambda w: torsional_equation(p, w), omega) - 1.0)) < 1e-11
 
 
+def test_flexural_equation_equals_its_tip_value_form(designs):
+    """Eq. (16) through the invariants r = P / EI, q = m_x omega^2 / EI equals it from the tip values of
+    flexural_tip, to the rounding of its largest term, below and far above the first mode."""
+    p = FlexuralParameters.of(designs)
+    for fraction in (0.3, 0.9, 3.0, 20.0):
+        omega = fraction * flexural_first_bound(p)
+        shape, slope, third = flexural_tip(p, omega, rates=False)
+        wavenumber = p.slowness * omega
+        sin_k, cos_k = np.sin(wavenumber * p.length), np.cos(wavenumber * p.length)
+        terms = (
+            sin_k * p.stiffness * third,
+            sin_k * p.load * slope,
+            sin_k * p.tip_mass * omega**2 * shape,
+            -p.tension * wavenumber * cos_k * shape,
+        )
+        scale = sum(np.abs(term) for term in terms)
+        assert np.max(np.abs(flexural_equation(p, omega) - sum(terms)) / scale) < 1e-11, fraction
+
+
 def test_flexural_equation_keeps_its_roots_for_higher_modes(ssf):
     """Eq. (16) from the collected tip values has the same roots as from the full shape, mode 1 to 8."""
     batch = monte_carlo(ssf, 200, seed=3)

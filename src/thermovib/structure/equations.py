@@ -269,15 +269,35 @@ def flexural_equation(p: FlexuralParameters, omega):
     """g_flex(omega): Eq. (16) with its denominator cleared; entire in omega, zero at the flexural frequencies.
 
     The tip values of Phi are those of :func:`flexural_tip` (the terms of :func:`flexural_shape`
-    at x = L, collected).
+    at x = L, collected), with the truss shear written through the invariants of Eq. (15d),
+    r = delta^2 - epsilon^2 = P / EI and q = delta^2 epsilon^2 = m_x omega^2 / EI:
+
+        EI Phi'''(L) + P Phi'(L) = EI [-delta (2 q + (r^2 + 2 q) cos(dL) cosh(eL)) + q r sin(dL) sinh(eL)/e],
+        Phi(L) = sqrt(r^2 + 4 q) [cosh(eL) sin(dL) - delta sinh(eL)/e cos(dL)],
+
+    the same function as from :func:`flexural_tip` (no term cancels: r^2 + 2 q = delta^4 + epsilon^4),
+    in about two thirds of the operations: the root solvers evaluate it most.
     """
-    shape, slope, third = flexural_tip(p, omega, rates=False)
-    wavenumber = p.slowness * omega
-    sin_k, cos_k = sincos(wavenumber * p.length)
-    return (
-        sin_k * (p.stiffness * third + p.load * slope + p.tip_mass * omega * omega * shape)
-        - p.tension * wavenumber * cos_k * shape
+    omega2 = omega * omega
+    ratio = p.load / p.stiffness  # r
+    inertia = p.mass / p.stiffness * omega2  # q
+    total = np.sqrt(ratio * ratio + 4.0 * inertia)  # delta^2 + epsilon^2
+    twice_delta2 = total + ratio
+    delta = np.sqrt(0.5 * twice_delta2)
+    epsilon2 = 2.0 * inertia / twice_delta2  # q / delta^2, as in beam_wavenumbers
+    epsilon = np.sqrt(epsilon2)
+    length = p.length
+    sin_d, cos_d = sincos(delta * length)
+    sinh_e, cosh_e = sinhc(epsilon, length), np.cosh(epsilon * length)
+    shape = total * (cosh_e * sin_d - delta * sinh_e * cos_d)
+    twice_inertia = 2.0 * inertia
+    shear = p.stiffness * (
+        inertia * ratio * (sin_d * sinh_e)
+        - delta * (twice_inertia + (ratio * ratio + twice_inertia) * (cos_d * cosh_e))
     )
+    wavenumber = p.slowness * omega
+    sin_k, cos_k = sincos(wavenumber * length)
+    return sin_k * (shear + p.tip_mass * omega2 * shape) - p.tension * wavenumber * cos_k * shape
 
 
 def flexural_blanket_amplitude(p: FlexuralParameters, omega, tip_shape):
