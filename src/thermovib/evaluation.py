@@ -65,7 +65,7 @@ STATUSES = ("ok", "invalid", "failed")
 """Values of the ``status`` column: valid and computed; refused by the input checks; numerical failure."""
 
 BLOCK = 8192
-"""Designs per kernel pass: keeps the working set in cache."""
+"""Most designs per kernel pass: keeps the working set in cache (a batch is cut into equal passes)."""
 
 
 def output_columns(outputs: Iterable[str], modes: int = 1) -> dict[str, dict[str, str]]:
@@ -129,8 +129,11 @@ def evaluate_designs(
     code = verdicts.invalid.astype(np.int8)
     reasons: dict[int, str] = {int(index): verdicts.reason[index] for index in np.flatnonzero(verdicts.invalid)}
     valid = np.flatnonzero(~verdicts.invalid)
-    for start in range(0, valid.size, BLOCK):
-        where = valid[start : start + BLOCK]
+    # Equal blocks of at most BLOCK designs (a short last block costs more per design).
+    blocks = -(-valid.size // BLOCK)
+    step = max(-(-valid.size // max(blocks, 1)), 1)
+    for start in range(0, valid.size, step):
+        where = valid[start : start + step]
         whole = where.size == batch.size
         if whole:
             part = batch
