@@ -74,6 +74,16 @@ def _compile() -> None:
 
 
 @_jit
+def _sincos(angle):  # pragma: no cover - compiled
+    """sin and cos from one tangent of the half angle, as :func:`thermovib.structure.equations.sincos`
+    (one libm call instead of two, and the numpy path's rounding)."""
+    half = math.tan(0.5 * angle)
+    square = half * half
+    scale = 1.0 / (1.0 + square)
+    return 2.0 * half * scale, (1.0 - square) * scale
+
+
+@_jit
 def _flexural_value(columns, index, omega):  # pragma: no cover - compiled
     """g_flex(omega) of one design; ``columns`` rows are the FlexuralParameters fields in order."""
     length, load, mass, stiffness = columns[0, index], columns[1, index], columns[2, index], columns[3, index]
@@ -83,7 +93,7 @@ def _flexural_value(columns, index, omega):  # pragma: no cover - compiled
     delta = math.sqrt((discriminant + load) / (2.0 * stiffness))
     epsilon2 = 2.0 * mass_omega2 / (discriminant + load)
     epsilon = math.sqrt(epsilon2)
-    sin_d, cos_d = math.sin(delta * length), math.cos(delta * length)
+    sin_d, cos_d = _sincos(delta * length)
     phase = epsilon * length
     square = phase * phase
     if phase < 0.1:  # Taylor series, truncation below 1e-17 relative
@@ -106,7 +116,7 @@ def _flexural_value(columns, index, omega):  # pragma: no cover - compiled
     )
     third = shear - difference * slope
     wavenumber = slowness * omega
-    sin_k, cos_k = math.sin(wavenumber * length), math.cos(wavenumber * length)
+    sin_k, cos_k = _sincos(wavenumber * length)
     return (
         sin_k * (stiffness * third + load * slope + tip_mass * omega * omega * shape)
         - tension * wavenumber * cos_k * shape
@@ -120,8 +130,8 @@ def _torsional_value(columns, index, omega):  # pragma: no cover - compiled
     tip_inertia, tension, slowness = columns[3, index], columns[4, index], columns[5, index]
     beta_l = torsion_slowness * omega * length
     wavenumber = slowness * omega
-    sin_k, cos_k = math.sin(wavenumber * length), math.cos(wavenumber * length)
-    sin_beta, cos_beta = math.sin(beta_l), math.cos(beta_l)
+    sin_k, cos_k = _sincos(wavenumber * length)
+    sin_beta, cos_beta = _sincos(beta_l)
     return (
         sin_k * (stiffness * beta_l / length * cos_beta - tip_inertia * omega * omega * sin_beta)
         + tension * wavenumber * cos_k * sin_beta
@@ -135,8 +145,8 @@ def _torsional_slope(columns, index, omega):  # pragma: no cover - compiled
     tip_inertia, tension, slowness = columns[3, index], columns[4, index], columns[5, index]
     beta = torsion_slowness * omega
     wavenumber = slowness * omega
-    sin_k, cos_k = math.sin(wavenumber * length), math.cos(wavenumber * length)
-    sin_beta, cos_beta = math.sin(beta * length), math.cos(beta * length)
+    sin_k, cos_k = _sincos(wavenumber * length)
+    sin_beta, cos_beta = _sincos(beta * length)
     inertia = tip_inertia * omega * omega
     truss = stiffness * beta * cos_beta - inertia * sin_beta
     blanket = tension * wavenumber
