@@ -5,11 +5,14 @@ of at least :data:`MIN_DESIGNS` designs (numba is imported and the kernels compi
 interlacing path of :func:`thermovib.structure.roots.lowest_eigenvalues` for the first
 eigenvalue one design at a time in compiled code: the sign change of the cleared frequency
 equation between B 1e-9 and B (1 - GAP_MARGIN), B the proven lower bound of the second
-eigenvalue, and Chandrupatla's bracketed solver to the same relative tolerance (for the
-torsional family first Newton steps, each root certified by a sign change, as in the numpy path). It certifies
-exactly what the numpy path certifies (a sign change below the bound, a bracket narrower than
-the tolerance) and agrees with it to 4e-13 on ordinary designs (see :data:`ENABLED`); designs it cannot certify come back NaN and
-take the numpy path's general route (eigenvalue counts). Without numba, or with the environment
+eigenvalue: first secant steps (flexure, the steps of the numpy path) or Newton steps (torsion),
+each root certified by a sign change within the tolerance, then Chandrupatla's bracketed solver
+to the same relative tolerance (on the secant's sign change, else on (B 1e-9, B)). It certifies
+exactly what the numpy path certifies (a sign change below the bound, within the tolerance)
+and agrees with it to 1e-13 on ordinary designs (see :data:`ENABLED`); designs it cannot
+certify come back NaN and take the numpy path's general route (eigenvalue counts). The
+kernels run one design at a time with scalar libm calls, which cost about as much as numpy's
+vectorised passes: on the benchmark the compiled path is only slightly faster. Without numba, or with the environment
 variable ``THERMOVIB_COMPILED=1`` unset, nothing here runs and the numpy kernels do all the work.
 
 The frequency equations are those of :mod:`thermovib.structure.equations` written for one

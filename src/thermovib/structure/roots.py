@@ -15,7 +15,9 @@ design at once:
 
 For the first eigenvalue alone, a family may supply a proven lower bound of its second
 eigenvalue (interlacing: :func:`lowest_eigenvalues`); a sign change of the cleared equation
-below it then certifies the root without counting, and the other designs take steps 1-3.
+below it then certifies the root without counting, and the other designs take steps 1-3. Both
+families of the array find that root by secant steps (:func:`checked_secant`), each root
+certified by a sign change within the tolerance, with Chandrupatla's method as the fallback.
 
 Nothing is returned that was not certified: a design for which a step fails gets a status code
 (:class:`Status`) and the interval concerned, from which :meth:`Roots.message` words the reason;
@@ -287,8 +289,9 @@ def _first_by_sign_change(problem: EigenProblem, p: Any, high: np.ndarray) -> tu
 
     With ``equation_slope``, Newton runs first on every design (with ``secant``, the secant
     method): a root it certifies by a sign change inside (B 1e-9, B) is the only eigenvalue
-    below B, so those designs need no bracket evaluations; the others are bracketed and refined
-    by Chandrupatla.
+    below B, so those designs need no bracket evaluations; the others are refined by
+    Chandrupatla, on the sign change the secant's iterates found where they found one, else on
+    (B 1e-9, B).
     """
     size = high.size
     low = high * 1e-9
