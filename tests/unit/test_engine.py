@@ -280,3 +280,25 @@ def test_torsional_mode_next_to_a_blanket_pole_is_not_missed(ssf):
         expected = [mode.omega_rad_s for mode in torsional_modes(batch.array(index, ssf), count=3)]
         assert_allclose(omega[index], expected, rtol=1e-12)
         assert np.all(np.diff(omega[index]) > 0)
+
+
+def test_from_case_columns_are_the_base_values_and_the_varied_arrays(ssf):
+    lengths = np.array([20.0, 30.0, 40.0])
+    batch = DesignBatch.from_case(ssf, {"truss.length": lengths, "solar_angle": [0.1, 0.2, 0.3]}, damping_ratio=0.01)
+    base = ssf.values()
+    assert list(batch.values)[: len(base)] == list(base)  # the base's order, then the new names
+    assert list(batch.values)[len(base) :] == ["damping_ratio", "solar_angle"]
+    for name, value in base.items():
+        expected = lengths if name == "truss.length" else np.full(3, value)
+        assert np.array_equal(batch[name], expected), name
+    assert np.array_equal(batch["damping_ratio"], np.full(3, 0.01))
+    assert all(column.flags.writeable and column.shape == (3,) for column in batch.values.values())
+    # With equal-sized passes, a batch larger than one pass gives the same outputs as its designs one by one.
+    many = DesignBatch.from_case(ssf, {"truss.length": np.linspace(20.0, 45.0, 9000)})
+    whole = evaluate_designs(many, ["flexural_hz", "torsional_hz"])
+    parts = [
+        evaluate_designs(many.take(slice(start, start + 1000)), ["flexural_hz", "torsional_hz"])
+        for start in range(0, 9000, 1000)
+    ]
+    for name in ("flexural_1_hz", "torsional_1_hz"):
+        assert np.array_equal(whole[name], np.concatenate([part[name] for part in parts]))
