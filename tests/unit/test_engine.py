@@ -18,6 +18,7 @@ from thermovib.errors import InputError
 from thermovib.evaluation import OUTPUTS, evaluate_designs, output_columns
 from thermovib.parallel_member.reduction import quadrature_order, reductions
 from thermovib.parallel_member.stability import flutter_groups
+from thermovib.structure import compiled
 from thermovib.structure.equations import (
     FlexuralParameters,
     TorsionalParameters,
@@ -282,7 +283,8 @@ def test_torsional_mode_next_to_a_blanket_pole_is_not_missed(ssf):
         assert np.all(np.diff(omega[index]) > 0)
 
 
-def test_from_case_columns_are_the_base_values_and_the_varied_arrays(ssf):
+def test_from_case_columns_are_the_base_values_and_the_varied_arrays(ssf, monkeypatch):
+    monkeypatch.setattr(compiled, "ENABLED", False)  # the same kernels for the whole batch and its parts
     lengths = np.array([20.0, 30.0, 40.0])
     batch = DesignBatch.from_case(ssf, {"truss.length": lengths, "solar_angle": [0.1, 0.2, 0.3]}, damping_ratio=0.01)
     base = ssf.values()
