@@ -5,7 +5,7 @@ of at least :data:`MIN_DESIGNS` designs (numba is imported and the kernels compi
 interlacing path of :func:`thermovib.structure.roots.lowest_eigenvalues` for the first
 eigenvalue one design at a time in compiled code: the sign change of the cleared frequency
 equation between B 1e-9 and B (1 - GAP_MARGIN), B the proven lower bound of the second
-eigenvalue: first secant steps (flexure, the steps of the numpy path) or Newton steps (torsion),
+eigenvalue: first secant steps (flexure) or Newton steps (torsion), the steps of the numpy path,
 each root certified by a sign change within the tolerance, then Chandrupatla's bracketed solver
 to the same relative tolerance (on the secant's sign change, else on (B 1e-9, B)). It certifies
 exactly what the numpy path certifies (a sign change below the bound, within the tolerance)

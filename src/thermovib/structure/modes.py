@@ -66,8 +66,8 @@ TORSIONAL = root_engine.EigenProblem(
     torsional_count,
     torsional_equation,
     torsional_second_bound,
-    compiled_kind=compiled.TORSIONAL,
-    secant=True,
+    equations.torsional_equation_slope,
+    compiled.TORSIONAL,
 )
 """The torsional family of Eqs. (17-18)."""
 

@@ -15,9 +15,11 @@ design at once:
 
 For the first eigenvalue alone, a family may supply a proven lower bound of its second
 eigenvalue (interlacing: :func:`lowest_eigenvalues`); a sign change of the cleared equation
-below it then certifies the root without counting, and the other designs take steps 1-3. Both
-families of the array find that root by secant steps (:func:`checked_secant`), each root
-certified by a sign change within the tolerance, with Chandrupatla's method as the fallback.
+below it then certifies the root without counting, and the other designs take steps 1-3. That
+root is found by Newton steps (:func:`checked_newton`, torsion: Eq. 18 and its derivative are
+cheap) or secant steps (:func:`checked_secant`, flexure: the derivative of Eq. 16 costs more
+than a second value), each root certified by a sign change within the tolerance, with
+Chandrupatla's method as the fallback.
 
 Nothing is returned that was not certified: a design for which a step fails gets a status code
 (:class:`Status`) and the interval concerned, from which :meth:`Roots.message` words the reason;
@@ -80,9 +82,9 @@ NEWTON_STRAGGLERS = 0.01
 """Fraction of elements :func:`checked_newton` may leave unconverged rather than step them all again."""
 SECANT_TRIALS = (0.9, 0.95)
 """The two starting points of :func:`checked_secant` in (0, B), as fractions of B (over the
-benchmark's designs the first flexural eigenvalue is at 0.74-0.99 of B, the torsional one at
-0.86-0.97; from these the secant certifies them after 8.3 and 8 evaluations of Eqs. 16 and 18,
-against 12 for Chandrupatla's bracket and Newton's 5 values and derivatives for torsion)."""
+benchmark's designs the first flexural eigenvalue is at 0.74-0.99 of B; from these the secant
+certifies it after 8.3 evaluations of Eq. 16, against 12 for Chandrupatla's bracket and 6
+values and derivatives, each 2.2 values, for Newton)."""
 SECANT_GROWTH = 4.0
 """Factor by which a secant step may exceed the previous one before :func:`checked_secant` abandons the element."""
 
