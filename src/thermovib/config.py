@@ -74,10 +74,11 @@ def static_tip_stiffness(length, flexural_stiffness, axial_load, blanket_pull):
     small = argument < 1e-3  # x^3 cos x / (3 (sin x - x cos x)) = 1 - x^2/10 + ...
     safe = np.where(small, 1.0, argument)
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        cosine = np.cos(safe)
         beam = np.where(
             small,
             3.0 * flexural_stiffness / length**3 * (1.0 - argument**2 / 10.0),
-            flexural_stiffness * safe**3 / length**3 * np.cos(safe) / (np.sin(safe) - safe * np.cos(safe)),
+            flexural_stiffness * safe**3 / length**3 * cosine / (np.sin(safe) - safe * cosine),
         )
         return beam + blanket_pull / length
 
