@@ -190,3 +190,49 @@ def test_a_failed_fork_falls_back_to_the_script(monkeypatch):
         drawn = renderer.result("line", renderer.submit("line", _line_plot("fallback")))
         assert not isinstance(renderer._process, rendering._ForkedWorker)
     assert drawn.png[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+@pytest.mark.usefixtures("worker_start")
+def test_the_worker_ends_with_its_renderer_while_another_one_runs():
+    """A forked worker must not hold the pipes of another renderer's worker open (that one would
+    never see the end of its requests)."""
+    import time
+
+    first = BackgroundRenderer(png_dpi=DPI).__enter__()
+    first.result("first", first.submit("first", _line_plot("first")))
+    with BackgroundRenderer(png_dpi=DPI) as second:
+        second.result("second", second.submit("second", _line_plot("second")))
+        started = time.monotonic()
+        first.__exit__(None, None, None)
+        assert first._process.returncode == 0 and time.monotonic() - started < 5.0
+
+
+@pytest.mark.usefixtures("worker_start")
+def test_an_ignored_sigchld_does_not_fail_the_renderer():
+    """With SIGCHLD ignored (inherited from some launchers) the system reaps the worker itself."""
+    import signal
+
+    previous = signal.signal(signal.SIGCHLD, signal.SIG_IGN)
+    try:
+        with BackgroundRenderer(png_dpi=DPI) as renderer:
+            assert renderer.result("line", renderer.submit("line", _line_plot("reaped"))).png
+        assert renderer._process.returncode == 0
+    finally:
+        signal.signal(signal.SIGCHLD, previous)
+
+
+def test_a_renderer_used_off_the_main_thread_starts_the_script(monkeypatch):
+    import threading
+
+    monkeypatch.setattr(rendering, "FORK_WORKER", True)
+    outcome = {}
+
+    def draw():
+        with BackgroundRenderer(png_dpi=DPI) as renderer:
+            outcome["png"] = renderer.result("line", renderer.submit("line", _line_plot("thread"))).png
+            outcome["forked"] = isinstance(renderer._process, rendering._ForkedWorker)
+
+    worker = threading.Thread(target=draw)
+    worker.start()
+    worker.join(timeout=120)
+    assert outcome == {"png": outcome.get("png"), "forked": False} and outcome["png"][:4] == b"\x89PNG"

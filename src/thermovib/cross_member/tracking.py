@@ -459,6 +459,8 @@ class CrossShadowHistory(Result):
         lets the rotation enter the band between them, as in the search for crossings.
         """
         values = np.imag(self._grid_phasor[None, :] * np.exp(1j * self.response.frequency_rad_s * times[:, None]))
+        if not np.all(np.isfinite(values)):
+            raise ConvergenceError("shadow presence: non-finite rotation on the section grid")
         low, high = self.band
         present = np.any((values > low) & (values < high), axis=1)
         x, bound = self.sections, self._slope_bound
@@ -477,6 +479,8 @@ class CrossShadowHistory(Result):
             value_left, value_right = value_left[hidden], value_right[hidden]
             middle = 0.5 * (left + right)
             value_middle = self._signed_rotation_pairs(middle, times[rows])
+            if not np.all(np.isfinite(value_middle)):
+                raise ConvergenceError("shadow presence: non-finite rotation inside a section cell")
             present[rows[(value_middle > low) & (value_middle < high)]] = True
             rows = np.concatenate([rows, rows])
             left, right = np.concatenate([left, middle]), np.concatenate([middle, right])

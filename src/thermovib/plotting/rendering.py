@@ -24,6 +24,7 @@ import subprocess
 import sys
 import threading
 import time
+import traceback
 import warnings
 from collections import deque
 from concurrent.futures import CancelledError, Future
@@ -95,34 +96,62 @@ def render_pickled_figure(pickled: bytes, png_dpi: float) -> RenderedFigure:
         pyplot().close(figure)
 
 
+_WORKER_ENDS: set[int] = set()
+"""This process's ends of the pipes of its live workers: a forked worker closes its copies, so
+that a worker whose caller is done sees the end of its requests even while another one runs."""
+
+_STOPPING_SIGNALS = {signal.SIGINT, signal.SIGTERM}
+
+
 class _ForkedWorker:
     """The worker as a fork of this process running :func:`render_worker.serve`: the part of the
-    :class:`subprocess.Popen` interface the renderer uses (``stdin``, ``stdout``, ``kill``, ``wait``)."""
+    :class:`subprocess.Popen` interface the renderer uses (``stdin``, ``stdout``, ``kill``,
+    ``poll``, ``wait``).
+
+    Ctrl-C and SIGTERM are blocked across the fork, so that neither can raise in the child before
+    it has left the caller's code: the child takes its own handlers, then unblocks them.
+    """
 
     def __init__(self) -> None:
-        to_worker, requests = os.pipe()
-        answers, from_worker = os.pipe()
-        with warnings.catch_warnings():
-            # Python 3.12+ warns of forking a process with threads (OpenBLAS's pool, the
-            # dispatcher): the child takes no lock of theirs, it only unpickles and draws.
-            warnings.simplefilter("ignore", DeprecationWarning)
-            try:
+        descriptors: list[int] = []
+        try:
+            for _ in range(2):
+                descriptors.extend(os.pipe())
+        except OSError:
+            for descriptor in descriptors:
+                os.close(descriptor)
+            raise
+        to_worker, requests, answers, from_worker = descriptors
+        blocked = signal.pthread_sigmask(signal.SIG_BLOCK, _STOPPING_SIGNALS)
+        try:
+            with warnings.catch_warnings():
+                # Python 3.12+ warns of forking a process with threads (OpenBLAS's pool, the
+                # dispatcher): the child takes none of their locks, it only unpickles and draws.
+                warnings.simplefilter("ignore", DeprecationWarning)
                 pid = os.fork()
-            except OSError:
-                for descriptor in (to_worker, requests, answers, from_worker):
-                    os.close(descriptor)
-                raise
+        except BaseException:
+            signal.pthread_sigmask(signal.SIG_SETMASK, blocked)
+            for descriptor in descriptors:
+                os.close(descriptor)
+            raise
         if pid == 0:  # the worker: serve, and never return into the caller's code
             code = 1
             try:
-                os.close(requests)
-                os.close(answers)
                 signal.signal(signal.SIGTERM, signal.SIG_DFL)  # not the caller's handler
+                signal.signal(signal.SIGINT, signal.SIG_IGN)  # the caller stops the worker itself
+                signal.pthread_sigmask(signal.SIG_SETMASK, blocked)
+                for descriptor in (requests, answers, *_WORKER_ENDS - {to_worker, from_worker}):
+                    with contextlib.suppress(OSError):
+                        os.close(descriptor)
                 sys.stdout = sys.stderr  # as in the script: the caller's stdout stays the caller's
                 render_worker.serve(os.fdopen(to_worker, "rb"), os.fdopen(from_worker, "wb"))
                 code = 0
+            except BaseException:
+                with contextlib.suppress(BaseException):
+                    traceback.print_exc()  # as the script would, instead of dying silently
             finally:
                 os._exit(code)
+        signal.pthread_sigmask(signal.SIG_SETMASK, blocked)
         os.close(to_worker)
         os.close(from_worker)
         self.pid = pid
@@ -137,27 +166,32 @@ class _ForkedWorker:
 
     def poll(self) -> int | None:
         if self.returncode is None:
-            pid, status = os.waitpid(self.pid, os.WNOHANG)
-            if pid:
-                self.returncode = os.waitstatus_to_exitcode(status)
+            self._reap(os.WNOHANG)
         return self.returncode
 
     def wait(self, timeout: float | None = None) -> int:
         deadline = None if timeout is None else time.monotonic() + timeout
         while self.returncode is None:
-            pid, status = os.waitpid(self.pid, 0 if deadline is None else os.WNOHANG)
-            if pid:
-                self.returncode = os.waitstatus_to_exitcode(status)
-            elif deadline is not None and time.monotonic() > deadline:
-                raise subprocess.TimeoutExpired(f"renderer (pid {self.pid})", timeout or 0.0)
-            else:
+            self._reap(0 if deadline is None else os.WNOHANG)
+            if self.returncode is None and deadline is not None:
+                if time.monotonic() > deadline:
+                    raise subprocess.TimeoutExpired(f"renderer (pid {self.pid})", timeout or 0.0)
                 time.sleep(0.01)
         return self.returncode
 
+    def _reap(self, options: int) -> None:
+        try:
+            pid, status = os.waitpid(self.pid, options)
+        except ChildProcessError:  # SIGCHLD ignored: the system reaped it (as subprocess.Popen, status 0)
+            pid, status = self.pid, 0
+        if pid:
+            self.returncode = os.waitstatus_to_exitcode(status)
+
 
 def _forkable() -> bool:
-    """Whether the worker may be forked now (Linux, and matplotlib on a non-interactive backend)."""
-    if not FORK_WORKER or "matplotlib" not in sys.modules:
+    """Whether the worker may be forked now: Linux, called from the main thread (no other thread
+    of the caller's can be inside a lock the child needs), matplotlib on a non-interactive backend."""
+    if not FORK_WORKER or "matplotlib" not in sys.modules or threading.current_thread() is not threading.main_thread():
         return False
     return sys.modules["matplotlib"].get_backend().lower() in NON_INTERACTIVE_BACKENDS
 
@@ -178,6 +212,7 @@ class BackgroundRenderer:
     def __init__(self, png_dpi: float):
         self.png_dpi = png_dpi
         self._process: subprocess.Popen[bytes] | _ForkedWorker | None = None
+        self._ends: tuple[int, ...] = ()  # this process's ends of the worker's pipes
         self._jobs: deque[tuple[Future[RenderedFigure], bytes]] = deque()
         self._pickled: dict[Future[RenderedFigure], bytes] = {}
         self._ready = threading.Condition()
@@ -189,7 +224,9 @@ class BackgroundRenderer:
         """The worker process, started on the first call (with ``self._ready`` held)."""
         if self._process is None:
             if _forkable():
-                with contextlib.suppress(OSError):  # no fork (e.g. out of memory): the script
+                with contextlib.suppress(
+                    OSError, RuntimeError
+                ):  # no fork (out of memory, Python 3.12+ refusing): the script
                     self._process = _ForkedWorker()
             if self._process is None:
                 self._process = subprocess.Popen(
@@ -197,6 +234,9 @@ class BackgroundRenderer:
                     stdin=subprocess.PIPE,
                     stdout=subprocess.PIPE,
                 )
+            assert self._process.stdin is not None and self._process.stdout is not None
+            self._ends = (self._process.stdin.fileno(), self._process.stdout.fileno())
+            _WORKER_ENDS.update(self._ends)
         return self._process
 
     def _dispatch(self) -> None:
@@ -225,6 +265,7 @@ class BackgroundRenderer:
             else:
                 future.set_exception(RuntimeError(answer[1]))
         if self._process is not None and self._process.stdin is not None:
+            _WORKER_ENDS.discard(self._ends[0])
             with contextlib.suppress(OSError):
                 self._process.stdin.close()
 
@@ -301,6 +342,16 @@ class BackgroundRenderer:
                 process.kill()
             process.wait()
         self._dispatcher.join(timeout=START_TIMEOUT_S)
+        self._release()
+
+    def _release(self) -> None:
+        """Forget the pipes of a worker that has ended (later forks need not close them) and close them."""
+        _WORKER_ENDS.difference_update(self._ends)
+        if self._process is not None:
+            for stream in (self._process.stdin, self._process.stdout):
+                if stream is not None:
+                    with contextlib.suppress(OSError):
+                        stream.close()
 
     def __enter__(self) -> BackgroundRenderer:
         return self
@@ -311,5 +362,6 @@ class BackgroundRenderer:
             self._dispatcher.join()
             if self._process is not None:
                 self._process.wait(timeout=START_TIMEOUT_S)
+            self._release()
         else:
             self.stop()
