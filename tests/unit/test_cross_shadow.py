@@ -168,3 +168,14 @@ def test_shadow_presence_is_the_time_some_interval_is_shadowed(ssf, amplitude_de
     step = history.period / 1000
     assert history.shadow_presence > 0
     assert abs(history.shadow_presence - step * np.count_nonzero(shadowed)) <= (transitions + 1e-9) * step
+
+
+@pytest.mark.parametrize("amplitude_deg, ratio", [(10.0, 1.0), (12.0, 0.5), (20.0, 1.5)])
+def test_shadow_present_is_whether_an_interval_is_shadowed(ssf, amplitude_deg, ratio):
+    """At every frame instant, some section is shadowed exactly when the frame has an interval."""
+    history = cross_member_shadow_history(ssf, amplitude=amplitude_deg * DEG, frequency_ratio=ratio, frames=700)
+    times = np.array([frame["time"] for frame in history.frames])
+    intervals = np.array([bool(frame["intervals"]) for frame in history.frames])
+    present = history.shadow_present(times)
+    assert present.shape == times.shape and 0 < np.count_nonzero(present) < len(times)
+    assert np.array_equal(present, intervals)

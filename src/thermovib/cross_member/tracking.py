@@ -431,7 +431,7 @@ class CrossShadowHistory(Result):
     def shadow_presence(self) -> float:
         """Time per period during which some section is shadowed [s] (transitions by bisection)."""
         times = np.linspace(0.0, self.period, _TIMES + 1)
-        present = self._shadow_present_at(times)
+        present = self.shadow_present(times)
         total = float(np.sum(np.diff(times)[present[:-1] & present[1:]]))
         transitions = np.nonzero(present[:-1] != present[1:])[0]
         if len(transitions) == 0:
@@ -440,7 +440,7 @@ class CrossShadowHistory(Result):
         inside_left = present[transitions]
         for _ in range(44):  # T / (_TIMES 2^44): far below the resolution of the period
             middle = 0.5 * (left + right)
-            same = self._shadow_present_at(middle) == inside_left
+            same = self.shadow_present(middle) == inside_left
             left = np.where(same, middle, left)
             right = np.where(same, right, middle)
         for index, left_end, right_end, flag in zip(
@@ -449,15 +449,16 @@ class CrossShadowHistory(Result):
             total += (left_end - times[index]) if flag else (times[index + 1] - right_end)
         return total
 
-    def _shadow_present_at(self, times: np.ndarray) -> np.ndarray:
+    def shadow_present(self, times) -> np.ndarray:
         """Whether some section is shadowed at each of ``times`` [s]: gamma - epsilon < theta(x, t) <
-        gamma + epsilon for some x in [0, L].
+        gamma + epsilon for some x in [0, L] (boolean array of the shape of ``times``, flattened).
 
         The question :meth:`shadowed_intervals` answers, without locating the crossings: a grid
         value inside the band, or a grid cell whose ends lie on opposite sides of it, decides; a
         cell with both ends on one side is halved (to depth 30) while the bound on |d theta / dx|
         lets the rotation enter the band between them, as in the search for crossings.
         """
+        times = np.atleast_1d(np.asarray(times, dtype=float)).ravel()
         values = np.imag(self._grid_phasor[None, :] * np.exp(1j * self.response.frequency_rad_s * times[:, None]))
         if not np.all(np.isfinite(values)):
             raise ConvergenceError("shadow presence: non-finite rotation on the section grid")
