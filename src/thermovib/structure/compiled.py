@@ -198,6 +198,26 @@ def _newton(columns, index, lower, upper, start, tol, rtol, iterations):  # prag
 
 
 @_jit
+def _framing(frame, point, point_value, lower, upper):  # pragma: no cover - compiled
+    """``frame`` = (lowest and highest iterate with a positive value, lowest and highest with a
+    negative one, then their four values) after the iterate ``point``, if its value is finite and
+    non-zero and it lies inside (lower, upper)."""
+    positive_low, positive_high, negative_low, negative_high, f_pl, f_ph, f_nl, f_nh = frame
+    if math.isfinite(point_value) and point_value != 0.0 and lower < point < upper:
+        if point_value > 0.0:
+            if point < positive_low:
+                positive_low, f_pl = point, point_value
+            if point > positive_high:
+                positive_high, f_ph = point, point_value
+        else:
+            if point < negative_low:
+                negative_low, f_nl = point, point_value
+            if point > negative_high:
+                negative_high, f_nh = point, point_value
+    return positive_low, positive_high, negative_low, negative_high, f_pl, f_ph, f_nl, f_nh
+
+
+@_jit
 def _secant(
     kind, columns, index, lower, upper, start, second, tol, rtol, iterations, growth
 ):  # pragma: no cover - compiled
@@ -209,21 +229,10 @@ def _secant(
     previous, x = start, second
     previous_value, value = _value(kind, columns, index, previous), _value(kind, columns, index, x)
     evaluations = 2
-    # The lowest and highest usable iterate of each sign, with its value.
-    positive_low, positive_high, negative_low, negative_high = np.inf, -np.inf, np.inf, -np.inf
-    f_positive_low, f_positive_high, f_negative_low, f_negative_high = np.nan, np.nan, np.nan, np.nan
-    for point, point_value in ((previous, previous_value), (x, value)):
-        if math.isfinite(point_value) and point_value != 0.0 and lower < point < upper:
-            if point_value > 0.0:
-                if point < positive_low:
-                    positive_low, f_positive_low = point, point_value
-                if point > positive_high:
-                    positive_high, f_positive_high = point, point_value
-            else:
-                if point < negative_low:
-                    negative_low, f_negative_low = point, point_value
-                if point > negative_high:
-                    negative_high, f_negative_high = point, point_value
+    # The lowest and highest usable iterate of each sign, with its value (see _framing).
+    frame = (np.inf, -np.inf, np.inf, -np.inf, np.nan, np.nan, np.nan, np.nan)
+    frame = _framing(frame, previous, previous_value, lower, upper)
+    frame = _framing(frame, x, value, lower, upper)
     root = np.nan
     last_step = np.inf
     for iteration in range(iterations):
@@ -248,17 +257,9 @@ def _secant(
         x = following
         value = _value(kind, columns, index, x)
         evaluations += 1
-        if math.isfinite(value) and value != 0.0 and lower < x < upper:
-            if value > 0.0:
-                if x < positive_low:
-                    positive_low, f_positive_low = x, value
-                if x > positive_high:
-                    positive_high, f_positive_high = x, value
-            else:
-                if x < negative_low:
-                    negative_low, f_negative_low = x, value
-                if x > negative_high:
-                    negative_high, f_negative_high = x, value
+        frame = _framing(frame, x, value, lower, upper)
+    positive_low, positive_high, negative_low, negative_high = frame[0], frame[1], frame[2], frame[3]
+    f_positive_low, f_positive_high, f_negative_low, f_negative_high = frame[4], frame[5], frame[6], frame[7]
     if positive_high < negative_low and math.isfinite(positive_high) and math.isfinite(negative_low):
         return root, evaluations, positive_high, negative_low, f_positive_high, f_negative_low
     if negative_high < positive_low and math.isfinite(negative_high) and math.isfinite(positive_low):
