@@ -1,6 +1,8 @@
 """Shared fixtures: the embedded SSF case."""
 
 import os
+import pickle
+from concurrent.futures import Future
 
 import pytest
 from hypothesis import settings
@@ -74,6 +76,32 @@ class _NoRenderer:
 
     def __getattr__(self, name):
         raise AssertionError(f"this test's report steps draw no figure, yet the report called renderer.{name}")
+
+
+class _UndrawnRenderer(_NoRenderer):
+    """The renderer's interface without drawing: each figure is pickled (as for the worker) and
+    closed, and its files are empty."""
+
+    def submit(self, name, plot):
+        from thermovib.plotting.rendering import RenderedFigure  # thermovib after the BLAS settings above
+
+        pickle.dumps(plot.figure)
+        plot.close()
+        future = Future()
+        future.set_result(RenderedFigure(png=b"", svg=b""))
+        return future
+
+    def take_back(self, name, future):
+        return None
+
+    def result(self, name, future):
+        return future.result()
+
+
+@pytest.fixture(scope="session")
+def undrawn_renderer():
+    """A stand-in for the report's renderer that draws nothing (see tests/report/test_report_cases.py)."""
+    return _UndrawnRenderer
 
 
 @pytest.fixture

@@ -10,45 +10,16 @@ every figure, as the report does before handing it to the renderer, but draw non
 
 import json
 import math
-import pickle
-from concurrent.futures import Future
 
 import pytest
 
 from thermovib.parallel_member.stability import stability_map
-from thermovib.plotting.rendering import RenderedFigure
 from thermovib.report import build
 from thermovib.report.build import build_report
 from thermovib.report.model import ReportOptions
 
 QUICK = ReportOptions(quick=True)
 DRAWN = {"cant 0 deg (the geometry of Fig. 12)", "cant 20 deg", "fluttering 240 m truss"}
-
-
-class _UndrawnRenderer:
-    """The renderer's interface: each figure is pickled (as for the worker) and closed; its files are empty."""
-
-    def __init__(self, png_dpi: float):
-        self.png_dpi = png_dpi
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, kind, value, traceback):
-        return None
-
-    def submit(self, name, plot):
-        pickle.dumps(plot.figure)
-        plot.close()
-        future: Future[RenderedFigure] = Future()
-        future.set_result(RenderedFigure(png=b"", svg=b""))
-        return future
-
-    def take_back(self, name, future):
-        return None
-
-    def result(self, name, future):
-        return future.result()
 
 
 CASES = {
@@ -70,11 +41,11 @@ CASES = {
     params=[pytest.param(name, marks=pytest.mark.xdist_group(f"report case: {name}")) for name in CASES],
     ids=list(CASES),
 )
-def case_report(request, ssf, tmp_path_factory):
+def case_report(request, ssf, tmp_path_factory, undrawn_renderer):
     array = ssf.replace(**CASES[request.param])
     with pytest.MonkeyPatch.context() as patch:
         if request.param not in DRAWN:
-            patch.setattr(build, "BackgroundRenderer", _UndrawnRenderer)
+            patch.setattr(build, "BackgroundRenderer", undrawn_renderer)
         folder = build_report(array, tmp_path_factory.mktemp("case") / "report", quiet=True, options=QUICK)
     return array, folder, json.loads((folder / "results.json").read_text()), request.param in DRAWN
 
