@@ -71,6 +71,21 @@ def test_worker_draws_what_this_process_draws():
     assert drawn.svg.lstrip().startswith(b"<?xml") and b"<svg" in drawn.svg
 
 
+def test_the_png_is_the_svg_drawn_at_the_chosen_resolution_and_both_are_reproducible():
+    import io
+    import pickle
+
+    import matplotlib.image
+
+    plot = _line_plot("reproducible")
+    first, second = (render_figure(pickle.loads(pickle.dumps(plot.figure)), png_dpi=DPI) for _ in range(2))
+    assert first.svg == second.svg and first.png == second.png
+    pixels = matplotlib.image.imread(io.BytesIO(first.png))
+    assert pixels.shape[:2] == (round(2.0 * DPI), round(3.0 * DPI))  # figsize (3 in, 2 in) at DPI
+    assert pixels[..., :3].min() < 0.5 and pixels[..., :3].max() == 1.0  # dark lines on the white figure
+    assert b"<text" not in first.svg  # text as outlines: the PNG needs no font
+
+
 @pytest.mark.usefixtures("worker_start")
 def test_figures_not_started_are_taken_back_and_the_rest_come_from_the_worker():
     with BackgroundRenderer(png_dpi=DPI) as renderer:
