@@ -71,7 +71,7 @@ def test_worker_draws_what_this_process_draws():
     assert drawn.svg.lstrip().startswith(b"<?xml") and b"<svg" in drawn.svg
 
 
-def test_the_png_is_the_svg_drawn_at_the_chosen_resolution_and_both_are_reproducible():
+def test_the_png_has_the_chosen_resolution_and_both_files_are_reproducible():
     import io
     import pickle
 
@@ -83,7 +83,6 @@ def test_the_png_is_the_svg_drawn_at_the_chosen_resolution_and_both_are_reproduc
     pixels = matplotlib.image.imread(io.BytesIO(first.png))
     assert pixels.shape[:2] == (round(2.0 * DPI), round(3.0 * DPI))  # figsize (3 in, 2 in) at DPI
     assert pixels[..., :3].min() < 0.5 and pixels[..., :3].max() == 1.0  # dark lines on the white figure
-    assert b"<text" not in first.svg  # text as outlines: the PNG needs no font
 
 
 @pytest.mark.usefixtures("worker_start")

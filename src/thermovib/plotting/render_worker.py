@@ -1,7 +1,7 @@
 """The renderer process: draws pickled figures to PNG and SVG, one at a time.
 
 Run as a script (``python -P .../render_worker.py``), not imported as part of thermovib: it
-needs only matplotlib and resvg, so it starts in the time matplotlib takes to import instead of paying for
+needs only matplotlib, so it starts in the time matplotlib takes to import instead of paying for
 thermovib, SciPy and the command-line interface as well. On Linux the caller forks instead and
 runs :func:`serve` in the child, which starts at once with matplotlib already imported. The parent writes ``(pickled figure,
 PNG resolution)`` pairs to its standard input and reads ``("ok", png, svg)`` or ``("error",
@@ -21,8 +21,6 @@ import threading
 import time
 from typing import Any
 
-import resvg_py
-
 
 def pin_titles(figure: Any) -> None:
     """Keep every panel title where it is instead of re-placing it at each draw.
@@ -38,27 +36,22 @@ def pin_titles(figure: Any) -> None:
             axes.set_title(title.get_text(), y=title.get_position()[1], fontsize=title.get_fontsize())
 
 
-SVG_SETTINGS: dict[Any, Any] = {"svg.fonttype": "path", "svg.hashsalt": "thermovib"}
-"""How the SVG is written: text as outlines (the PNG is drawn from it without any font) and
-element ids from a fixed salt, so that the same figure gives the same file."""
+SVG_SETTINGS: dict[Any, Any] = {"svg.hashsalt": "thermovib"}
+"""How the SVG is written: element ids from a fixed salt (with no date), so that the same figure
+gives the same file."""
 
 
 def render_figure(figure: Any, *, png_dpi: float) -> tuple[bytes, bytes]:
-    """PNG and SVG bytes of ``figure`` from one draw: the SVG, and the PNG rasterised from it.
-
-    The figure is drawn (and laid out) once, to SVG; resvg then rasterises that SVG at
-    ``png_dpi``, so the two files show the same drawing, and the PNG costs a fraction of a
-    second draw through Agg.
-    """
+    """PNG and SVG bytes of ``figure`` from one draw each (its layout engine is switched off after the PNG)."""
     import matplotlib  # not at the top: main() sets the signals first
 
     pin_titles(figure)
-    svg = io.BytesIO()
+    png, svg = io.BytesIO(), io.BytesIO()
+    figure.savefig(png, format="png", dpi=png_dpi)
+    figure.set_layout_engine("none")
     with matplotlib.rc_context(SVG_SETTINGS):
         figure.savefig(svg, format="svg", metadata={"Date": None})
-    markup = svg.getvalue()
-    png = resvg_py.svg_to_bytes(svg_string=markup.decode("utf-8"), dpi=float(png_dpi), skip_system_fonts=True)
-    return bytes(png), markup
+    return png.getvalue(), svg.getvalue()
 
 
 def _exit_with_parent(parent: int) -> None:

@@ -65,12 +65,12 @@ class RenderingError(RuntimeError):
 
 
 def render_figure(figure: Any, *, png_dpi: float) -> RenderedFigure:
-    """PNG and SVG of ``figure`` from one draw.
+    """PNG and SVG of ``figure`` from one layout pass.
 
     Parameters
     ----------
     figure : matplotlib.figure.Figure
-        The figure; it is drawn (and laid out) once, to SVG.
+        The figure; its layout engine is switched off after the PNG.
     png_dpi : float
         Resolution of the PNG [dots per inch].
 
@@ -81,8 +81,10 @@ def render_figure(figure: Any, *, png_dpi: float) -> RenderedFigure:
 
     Notes
     -----
-    The PNG is the SVG rasterised by resvg, so both files show the same drawing; the SVG holds
-    its text as outlines and no date, so the same figure gives the same bytes.
+    The PNG draw runs the layout engine once; the SVG is then drawn with that layout kept (the
+    layout is in figure-relative units, so it does not depend on the resolution).
+    The SVG holds no date and takes its element ids from a fixed salt, so the same figure gives
+    the same bytes.
     """
     return RenderedFigure(*render_worker.render_figure(figure, png_dpi=png_dpi))
 
