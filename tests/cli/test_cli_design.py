@@ -80,14 +80,14 @@ def test_critical_defaults_are_those_of_flutter(capsys):
     data = json.loads(out)
     assert data["conditions"]["solar_angle_deg"] == [pytest.approx(v) for v in (5, 10, 20, 30, 40, 50, 60, 70, 80)]
     assert data["conditions"]["damping_ratio"] == [0.02, 0.002, 0.0002]
-    assert data["conditions"]["cant_angle_deg"] == 0.0
+    assert data["conditions"]["cant_angle_deg"] is None  # each design's own, as flutter
     # The first Fig. 12 point to flutter is (80 deg, 0.0002): the smallest margin of the map.
     code, out, _ = run(["critical", "truss.length", "--theta-s-deg", "80", "--damping", "0.0002", "--json"], capsys)
     assert json.loads(out)["critical_value"] == pytest.approx(data["critical_value"], rel=1e-7)
 
 
 def test_worst_solar_angle(capsys):
-    code, out, _ = run([*DONE_WHEN[:4], "--theta-s-deg", "worst", "--json"], capsys)
+    code, out, _ = run([*DONE_WHEN[:4], "--theta-s-deg", "worst", "--cant-deg", "0", "--json"], capsys)
     assert code == 0
     worst = json.loads(out)
     assert worst["conditions"]["solar_angle_deg"] == "worst"
@@ -119,7 +119,18 @@ def test_no_crossing_is_an_answer(capsys):
 
 def test_angle_parameter_in_degrees(tmp_path, capsys):
     path = _case_file(tmp_path, **{"truss.length": 221.3})
-    args = ["critical", "solar_angle_deg", "--case", str(path), "--theta-s-deg", "80", "--damping", "0.002"]
+    args = [
+        "critical",
+        "solar_angle_deg",
+        "--case",
+        str(path),
+        "--theta-s-deg",
+        "80",
+        "--damping",
+        "0.002",
+        "--cant-deg",
+        "0",
+    ]
     code, out, _ = run([*args, "--range", "1", "89", "--json"], capsys)
     assert code == 0
     data = json.loads(out)
@@ -138,7 +149,10 @@ def test_angle_parameter_in_degrees(tmp_path, capsys):
         (["critical", "truss.length", "--damping", "1.5"], "--damping = 1.5"),
         (["critical", "truss.length", "--cant-deg", "95"], "--cant-deg = 95"),
         (["critical", "truss.length", "--criterion", "melting"], "--criterion"),
-        (["critical", "truss.cant_angle"], "default range (0.1 to 10 times the case value) is empty"),
+        (
+            ["critical", "truss.cant_angle", "--cant-deg", "0"],
+            "default range (0.1 to 10 times the case value) is empty",
+        ),
         (["critical", "truss.length", "--range", "300", "400"], "starts at an invalid design"),
         (["sensitivity", "--damping", "0"], "--damping = 0"),
         (["sensitivity", "--theta-s-deg", "worst,5"], "--theta-s-deg"),
@@ -187,3 +201,32 @@ def test_sensitivity_that_cannot_be_certified_exits_1(monkeypatch, capsys):
     code, out, err = run(["sensitivity"], capsys)
     assert code == 1 and out == ""
     assert err.startswith("thermovib: numerical failure:") and "step study" in err
+
+
+def test_critical_prints_a_critical_value_whose_case_value_is_zero(tmp_path, capsys):
+    # --cant-deg 0 makes the base value of the searched cant angle 0: no ratio to print.
+    case = _case_file(tmp_path, **{"truss.length": 200.0})
+    args = ["critical", "truss.cant_angle_deg", "--case", str(case), "--cant-deg", "0", "--range", "0", "89"]
+    code, out, err = run(args, capsys)
+    assert code == 0, err
+    code, data, _ = run([*args, "--json"], capsys)
+    data = json.loads(data)
+    assert data["base_value"] == 0.0 and data["ratio_to_base"] is None and data["critical_value"] > 0
+    assert f"= {data['critical_value']:.8g} deg (the case value is 0 deg)" in out
+
+
+def test_critical_and_sensitivity_take_the_cases_cant_angle_by_default_as_flutter_does(tmp_path, capsys):
+    case = str(_case_file(tmp_path, **{"truss.cant_angle": math.radians(40.0)}))
+    conditions = ["--theta-s-deg", "80", "--damping", "0.0005"]
+    lengths = {}
+    for cant in ([], ["--cant-deg", "40"], ["--cant-deg", "0"]):
+        code, out, err = run(["critical", "truss.length", "--case", case, *conditions, *cant, "--json"], capsys)
+        assert code == 0, err
+        lengths[tuple(cant)] = json.loads(out)["critical_value"]
+    assert lengths[()] == lengths[("--cant-deg", "40")] != lengths[("--cant-deg", "0")]
+    code, out, err = run(["sensitivity", "--case", case, *conditions, "--json"], capsys)
+    assert code == 0, err
+    assert json.loads(out)["conditions"]["cant_angle_deg"] is None  # the case's 40 deg, not 0
+    code, out, err = run(["sensitivity", "--case", case, *conditions], capsys)
+    assert code == 0, err
+    assert next(line for line in out.splitlines() if "truss.cant_angle" in line).split()[1] == "40"

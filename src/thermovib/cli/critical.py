@@ -62,8 +62,8 @@ def add_condition_options(parser: argparse.ArgumentParser) -> None:
     add_number_option(
         parser,
         "--cant-deg",
-        "truss cant angle gamma of every design [deg] (default 0 as flutter)",
-        default=0.0,
+        "truss cant angle gamma of every design [deg] (default: each design's truss.cant_angle, as flutter "
+        "and the Python API; Fig. 12 is at 0)",
         metavar="G",
     )
 
@@ -74,7 +74,7 @@ def condition_arguments(arguments: argparse.Namespace) -> dict[str, Any]:
     return {
         "solar_angles": angles if angles == WORST else [math.radians(value) for value in angles],
         "damping_ratios": arguments.damping,
-        "cant_angle": math.radians(arguments.cant_deg),
+        "cant_angle": None if arguments.cant_deg is None else math.radians(arguments.cant_deg),
     }
 
 
@@ -141,9 +141,9 @@ def _run(arguments) -> int:
         if not low < high:
             raise InputError(f"--range = {low:g} {high:g}: must have LO < HI")
         search_range = (low / scale, high / scale)
-    conditions = condition_arguments(arguments) if arguments.criterion == "flutter" else {}
-    if arguments.criterion == "buckling":
-        conditions = {"cant_angle": math.radians(arguments.cant_deg)}
+    conditions = condition_arguments(arguments)
+    if arguments.criterion == "buckling":  # only the cant angle can matter (a searched cant angle)
+        conditions = {"cant_angle": conditions["cant_angle"]}
     result = critical_value(
         load(arguments), parameter, criterion=arguments.criterion, search_range=search_range, **conditions
     )
@@ -161,10 +161,11 @@ def _render(data: dict[str, Any]) -> str:
     else:
         low, high = data["bracket"]
         margins = data["bracket_margins"]
+        ratio = data["ratio_to_base"]
+        relative = f"{ratio:.5g} x the case value" if ratio is not None else "the case value is"
         lines.append(
             f"critical {data['parameter']} = {data['critical_value']:.8g}{unit} "
-            f"({data['ratio_to_base']:.5g} x the case value {data['base_value']:.6g}{unit}); "
-            f"{data['criterion_description']}"
+            f"({relative} {data['base_value']:.6g}{unit}); {data['criterion_description']}"
         )
         lines.append(
             f"certified: margin {margins[0]:.12g} at {low:.10g}{unit}, {margins[1]:.12g} at {high:.10g}{unit} "
