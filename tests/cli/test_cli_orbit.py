@@ -102,3 +102,44 @@ def test_orbit_and_eclipse_exit_write_csv_and_plot(capsys, tmp_path):
     assert "visible_fraction" in (tmp_path / "o.csv").read_text().splitlines()[0]
     assert main(["eclipse-exit", "--plot", str(tmp_path / "e.svg")]) == 0
     assert (tmp_path / "e.svg").stat().st_size > 0
+
+
+def _case_with_environment(tmp_path, orbit: str, selected: str = "nominal") -> str:
+    path = tmp_path / "orbit-case.toml"
+    path.write_text(
+        thermovib.case_to_toml(thermovib.load_case("ssf"))
+        + f'\n[environment]\nset = "{selected}"\n\n[environment.orbit]\n{orbit}\n',
+        encoding="utf-8",
+    )
+    return str(path)
+
+
+@pytest.mark.parametrize(
+    ("orbit", "selected", "fragment"),
+    [
+        ("beta_angle_deg = 95.0", "nominal", "orbit.beta_angle = 95 deg: must be in (-90, 90) deg"),
+        ("altitude = 0.0", "nominal", "orbit.altitude = 0 m: must be > 0"),
+        ("beta_angle_deg = 10.0", "warm", "environment = 'warm': no such set"),
+    ],
+)
+def test_a_bad_environment_in_the_case_is_refused_at_load_by_every_command(tmp_path, capsys, orbit, selected, fragment):
+    case = _case_with_environment(tmp_path, orbit, selected)
+    report = tmp_path / "report"
+    for command in (["modes"], ["orbit"], ["report", "--quick", "--out", str(report)]):
+        assert main([*command, "--case", case]) == 2
+        captured = capsys.readouterr()
+        assert captured.err.startswith(f"thermovib: error: {case}: [environment]: {fragment}"), captured.err
+        assert captured.err.count("\n") == 1 and captured.out == ""
+    assert not report.exists()
+
+
+def test_an_error_in_a_value_from_the_case_names_no_option_the_user_did_not_give(tmp_path, capsys):
+    case = _case_with_environment(tmp_path, "beta_angle_deg = 80.0")
+    assert main(["eclipse-exit", "--case", case]) == 2
+    err = capsys.readouterr().err
+    assert "no eclipse at beta = 80 deg" in err and "--beta-deg" not in err
+    assert main(["respond", "--model", "radiation", "--case", case, "--duration", "10"]) == 2
+    err = capsys.readouterr().err
+    assert "no sunrise temperature" in err and "--initial-temperature-k" not in err and "None" not in err
+    assert main(["eclipse-exit", "--case", case, "--beta-deg=80"]) == 2  # given: named as typed
+    assert "--beta-deg = 80: no eclipse" in capsys.readouterr().err

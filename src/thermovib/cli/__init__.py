@@ -33,7 +33,7 @@ from thermovib.cli import (
     sweep_plot,
     sweep_report,
 )
-from thermovib.cli._common import translate
+from thermovib.cli._common import given_fields, translate
 from thermovib.errors import ConvergenceError, InputError
 from thermovib.results import thermovib_version
 from thermovib.text import escape
@@ -96,7 +96,9 @@ def main(argv: list[str] | None = None) -> int:
     try:
         return int(arguments.handler(arguments) or 0)
     except InputError as error:
-        print(f"thermovib: error: {_strip(translate(error, getattr(arguments, 'options', {})))}", file=sys.stderr)
+        options = getattr(arguments, "options", {})
+        given = given_fields(options, sys.argv[1:] if argv is None else argv)
+        print(f"thermovib: error: {_strip(translate(error, options, given))}", file=sys.stderr)
         return 2
     except ConvergenceError as error:
         print(f"thermovib: numerical failure: {error}", file=sys.stderr)

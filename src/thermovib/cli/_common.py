@@ -17,6 +17,7 @@ from typing import Any
 
 from thermovib.cases import load_case
 from thermovib.config import SolarArray
+from thermovib.environment.orbit import case_orbit
 from thermovib.errors import InputError
 from thermovib.plotting import FIGURE_FORMATS
 from thermovib.results import Table, to_json, write_atomic
@@ -45,17 +46,27 @@ class Option:
 DEGREES = 180.0 / math.pi
 
 
-def translate(error: InputError, options: Mapping[str, Option]) -> str:
+def given_fields(options: Mapping[str, Option], argv: Sequence[str]) -> set[str]:
+    """The fields of ``options`` whose flag is on the command line ``argv`` (also as ``--flag=value``
+    or a prefix argparse accepts)."""
+    written = {token.split("=", 1)[0] for token in argv if token.startswith("--") and len(token) > 2}
+    return {field for field, option in options.items() if any(option.flag.startswith(name) for name in written)}
+
+
+def translate(error: InputError, options: Mapping[str, Option], given: set[str] | None = None) -> str:
     """The message of ``error`` in the command's terms: its option, and the value in the option's unit.
 
-    Control characters echoed from the input (a key or case name, a path) are escaped.
+    ``given`` (default: all of ``options``) are the fields whose option is on the command line: an
+    error in a value the user did not give (from the case file or a default) keeps the library's
+    field name instead of naming an option. Control characters echoed from the input (a key or
+    case name, a path) are escaped.
     """
-    return escape(_translate(error, options))
+    return escape(_translate(error, options, set(options) if given is None else given))
 
 
-def _translate(error: InputError, options: Mapping[str, Option]) -> str:
+def _translate(error: InputError, options: Mapping[str, Option], given: set[str]) -> str:
     message = str(error)
-    if error.field is None or error.field not in options:
+    if error.field is None or error.field not in options or error.field not in given:
         return message
     option = options[error.field]
     allowed = error.allowed if error.allowed is not None else message.split(": ", 1)[-1]
@@ -99,8 +110,17 @@ the commands warn."""
 
 
 def load(arguments: argparse.Namespace) -> SolarArray:
-    """The case named by ``--case``; a stated preload far from the blankets' pull is warned about on stderr."""
+    """The case named by ``--case``; a stated preload far from the blankets' pull is warned about on stderr.
+
+    A case's ``[environment]`` is checked here in full (its orbit and heating set resolved), so that
+    a bad value in it is refused before any analysis runs, in the case file's terms.
+    """
     array = load_case(arguments.case)
+    if array.environment is not None:
+        try:
+            case_orbit(array)
+        except InputError as error:
+            raise InputError(f"{arguments.case}: [environment]: {error}") from None
     pull = array.blanket.total_tension
     difference = array.truss.axial_load / pull - 1.0
     if array.preload == "stated" and abs(difference) > PRELOAD_TOLERANCE:
