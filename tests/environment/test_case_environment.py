@@ -122,3 +122,11 @@ def test_report_on_an_orbit_without_night_says_where_the_response_starts():
         figure.plot.close()
     assert response.results["radiation"]["initial_temperature_k"] == sunrise_temperature(array, default_orbit())
     assert "has no night" in response.html
+
+
+def test_the_inputs_section_lists_an_environment_that_differs_from_the_preset():
+    array = case_from_mapping(_case('set = "hot"\n[orbit]\nbeta_angle_deg = 80.0'), "orbit.toml")
+    inputs = _steps_on(array, "inputs")["inputs"]
+    changed = {row["field"]: (row["preset"], row["case"]) for row in inputs["differences_from_preset"]}
+    assert changed == {"environment.set": ("nominal", "hot"), "environment.orbit.beta_angle_deg": (None, 80.0)}
+    assert _steps_on(load_case("ssf"), "inputs")["inputs"]["differences_from_preset"] == []

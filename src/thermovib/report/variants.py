@@ -13,7 +13,7 @@ from pathlib import Path
 from typing import Any
 
 from thermovib.cases import load_case, preset_names
-from thermovib.config import SECTIONS, SolarArray
+from thermovib.config import SECTIONS, Environment, SolarArray
 
 
 def _rows(array: SolarArray) -> dict[str, tuple[float, str]]:
@@ -28,6 +28,30 @@ def _rows(array: SolarArray) -> dict[str, tuple[float, str]]:
             else:
                 out[f"{section}.{spec.name}"] = (value, unit)
     return out
+
+
+def _environment_rows(array: SolarArray) -> dict[str, Any]:
+    """The case's ``[environment]`` by dotted name (``environment.orbit.beta_angle_deg``, ...), the
+    default environment (400 km, beta = 0, the nominal set) where the case states none."""
+    out: dict[str, Any] = {}
+
+    def flatten(prefix: str, value: Any) -> None:
+        if isinstance(value, dict):
+            for key, item in value.items():
+                flatten(f"{prefix}.{key}", item)
+        else:
+            out[prefix] = " / ".join(value) if isinstance(value, list) else value
+
+    flatten("environment", (array.environment or Environment()).to_dict())
+    return out
+
+
+def _environment_unit(key: str) -> str:
+    if key.endswith("_deg"):
+        return "deg"
+    if key.endswith("_m"):
+        return "m"
+    return "W/m^2" if key.endswith("_flux") else ""
 
 
 def case_differences(array: SolarArray) -> dict[str, Any]:
@@ -55,6 +79,23 @@ def case_differences(array: SolarArray) -> dict[str, Any]:
                     "change_percent": None,
                 }
             )
+        ours_environment, theirs_environment = _environment_rows(array), _environment_rows(preset)
+        for key in sorted(set(ours_environment) | set(theirs_environment)):
+            value, reference = ours_environment.get(key), theirs_environment.get(key)
+            if value != reference:
+                numeric = all(
+                    isinstance(item, (int, float)) and not isinstance(item, bool) for item in (value, reference)
+                )
+                change = 100.0 * (value / reference - 1.0) if numeric and reference != 0 else None
+                differences.append(
+                    {
+                        "field": key,
+                        "unit": _environment_unit(key),
+                        "preset": reference,
+                        "case": value,
+                        "change_percent": change,
+                    }
+                )
         rank = 0 if array.name.lower() == name else 1
         if rank == 0 or len(differences) <= len(ours) // 2:
             candidate = (rank * 1000 + len(differences), name, differences)
