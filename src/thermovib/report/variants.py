@@ -81,18 +81,18 @@ def case_differences(array: SolarArray) -> dict[str, Any]:
             )
         ours_environment, theirs_environment = _environment_rows(array), _environment_rows(preset)
         for key in sorted(set(ours_environment) | set(theirs_environment)):
-            value, reference = ours_environment.get(key), theirs_environment.get(key)
-            if value != reference:
+            stated, reference = ours_environment.get(key), theirs_environment.get(key)
+            if stated != reference:
                 numeric = all(
-                    isinstance(item, (int, float)) and not isinstance(item, bool) for item in (value, reference)
+                    isinstance(item, (int, float)) and not isinstance(item, bool) for item in (stated, reference)
                 )
-                change = 100.0 * (value / reference - 1.0) if numeric and reference != 0 else None
+                change = 100.0 * (stated / reference - 1.0) if numeric and reference != 0 else None
                 differences.append(
                     {
                         "field": key,
                         "unit": _environment_unit(key),
                         "preset": reference,
-                        "case": value,
+                        "case": stated,
                         "change_percent": change,
                     }
                 )
