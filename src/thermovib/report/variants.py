@@ -46,6 +46,12 @@ def _environment_rows(array: SolarArray) -> dict[str, Any]:
     return out
 
 
+def _change_percent(stated: Any, preset_value: Any) -> float | None:
+    """100 (stated / preset - 1) for two numbers with a non-zero preset value, else None."""
+    numbers = all(isinstance(item, (int, float)) and not isinstance(item, bool) for item in (stated, preset_value))
+    return 100.0 * (stated / preset_value - 1.0) if numbers and preset_value != 0 else None
+
+
 def _environment_unit(key: str) -> str:
     if key.endswith("_deg"):
         return "deg"
@@ -81,19 +87,15 @@ def case_differences(array: SolarArray) -> dict[str, Any]:
             )
         ours_environment, theirs_environment = _environment_rows(array), _environment_rows(preset)
         for key in sorted(set(ours_environment) | set(theirs_environment)):
-            stated, reference = ours_environment.get(key), theirs_environment.get(key)
-            if stated != reference:
-                numeric = all(
-                    isinstance(item, (int, float)) and not isinstance(item, bool) for item in (stated, reference)
-                )
-                change = 100.0 * (stated / reference - 1.0) if numeric and reference != 0 else None
+            stated, preset_value = ours_environment.get(key), theirs_environment.get(key)
+            if stated != preset_value:
                 differences.append(
                     {
                         "field": key,
                         "unit": _environment_unit(key),
-                        "preset": reference,
+                        "preset": preset_value,
                         "case": stated,
-                        "change_percent": change,
+                        "change_percent": _change_percent(stated, preset_value),
                     }
                 )
         rank = 0 if array.name.lower() == name else 1
