@@ -83,6 +83,50 @@ def static_tip_stiffness(length, flexural_stiffness, axial_load, blanket_pull):
         return beam + blanket_pull / length
 
 
+BUCKLING_ITERATIONS = 200
+"""Bisection steps of :func:`array_buckling_load` (it stops at full precision, about 55)."""
+
+
+def array_buckling_load(length: Any, flexural_stiffness: Any, blanket_pull: Any) -> np.ndarray:
+    """The axial load P_cr [N] at which the array buckles, elementwise.
+
+    Parameters
+    ----------
+    length, flexural_stiffness : array_like
+        L [m], EI [N m^2].
+    blanket_pull : array_like
+        2 b F_x [N], the blankets' force on the spreader bar.
+
+    Returns
+    -------
+    numpy.ndarray
+        The Euler load pi^2 EI / L^2 of Eq. (14) where the pull is at least that load; otherwise
+        the load at which the static tip stiffness of :func:`static_tip_stiffness`
+        vanishes (found by bisection on (0, pi^2 EI / L^2) to full precision).
+
+    Notes
+    -----
+    At P = pi^2 EI / L^2 the tip stiffness is (2 b F_x - P) / L, so for a pull below the Euler load
+    it changes sign inside (0, P_Euler); in equilibrium (P = 2 b F_x) the two loads coincide,
+    which is why :class:`thermovib.config.SolarArray` checks both relations.
+    """
+    length, stiffness, pull = np.broadcast_arrays(
+        *(np.asarray(value, dtype=float) for value in (length, flexural_stiffness, blanket_pull))
+    )
+    euler = euler_buckling_load(stiffness, length)
+    low, high = np.zeros_like(euler), np.array(euler, copy=True)
+    active = pull < euler
+    for _ in range(BUCKLING_ITERATIONS):
+        if not active.any():
+            break
+        middle = 0.5 * (low + high)
+        positive = static_tip_stiffness(length, stiffness, middle, pull) > 0
+        low = np.where(active & positive, middle, low)
+        high = np.where(active & ~positive, middle, high)
+        active &= (high - low) > 4e-16 * high
+    return np.where(pull < euler, 0.5 * (low + high), euler)
+
+
 def _pull(values: Values):
     return 2.0 * values["blanket.width"] * values["blanket.tension_x"]
 
@@ -402,6 +446,19 @@ class SolarArray:
         return float(
             static_tip_stiffness(truss.length, truss.flexural_stiffness, truss.axial_load, self.blanket.total_tension)
         )
+
+    @property
+    def buckling_load(self) -> float:
+        """The axial load P_cr [N] at which the array buckles under its preload rule.
+
+        With ``preload = "equilibrium"`` load and pull grow together (P = 2 b F_x) and P_cr is the
+        Euler load of Eq. (14); with ``"stated"`` P grows at the case's pull and P_cr is
+        :func:`array_buckling_load`, below the Euler load wherever the pull is.
+        """
+        truss = self.truss
+        if self.preload == "equilibrium":
+            return truss.euler_buckling_load
+        return float(array_buckling_load(truss.length, truss.flexural_stiffness, self.blanket.total_tension))
 
     @property
     def longeron_heat_capacity(self) -> float:

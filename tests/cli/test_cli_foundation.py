@@ -184,3 +184,15 @@ def test_an_unwritable_path_is_named_with_its_control_characters_escaped(tmp_pat
     code, _, err = run(["respond", "--duration", "10", "--csv", str(target)], capsys)
     assert code == 2 and err.count("\n") == 1 and err.startswith("thermovib: error: ")
     assert "\x1b" not in err and "no" in err and "such" in err
+
+
+def test_modes_says_where_a_stated_preload_buckles_the_array_beside_the_euler_load(capsys):
+    code, out, _ = run(["modes", "--count", "1"], capsys)
+    assert code == 0
+    euler, governing = out.strip().splitlines()[-2:]
+    assert euler.startswith("Euler buckling load P_cr = 43905.3 N (Eq. 14)")
+    code, data, _ = run(["modes", "--count", "1", "--json"], capsys)
+    data = json.loads(data)
+    assert data["buckling_load_n"] < data["euler_buckling_load_n"]  # SSF's stated P at its pull
+    assert governing.startswith(f"the array buckles at P = {data['buckling_load_n']:.6g} N")
+    assert governing.endswith(f"P is {100 * data['buckling_load_ratio']:.3f} % of it")

@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 from thermovib import InputError, flutter_point
-from thermovib.config import euler_buckling_load, static_tip_stiffness
-from thermovib.design.critical import CERTIFIED_WIDTH, array_buckling_load, critical_value
+from thermovib.config import array_buckling_load, euler_buckling_load, static_tip_stiffness
+from thermovib.design.critical import CERTIFIED_WIDTH, critical_value
 
 THETA_80 = math.radians(80.0)
 
@@ -173,6 +173,18 @@ def test_array_buckling_load_is_euler_or_the_static_limit():
     for pull, load in zip(pulls[:3], loads[:3]):
         assert static_tip_stiffness(length, stiffness, load * (1 - 1e-9), pull) > 0
         assert static_tip_stiffness(length, stiffness, load * (1 + 1e-9), pull) < 0
+
+
+@pytest.mark.parametrize("preload", ["stated", "equilibrium"])
+def test_the_cases_buckling_load_is_where_critical_finds_the_array_buckling(ssf, preload):
+    array = ssf.replace(**{"truss.axial_load": 11000.0}) if preload == "stated" else ssf.replace(preload=preload)
+    found = critical_value(array, "truss.axial_load" if preload == "stated" else "truss.length", criterion="buckling")
+    if preload == "stated":  # P grows at the case's pull: the static limit, far below the Euler load
+        low, high = found.bracket
+        assert low <= array.buckling_load <= high and array.buckling_load < 0.3 * array.truss.euler_buckling_load
+    else:  # P = 2 b F_x: the Euler load of Eq. (14)
+        assert array.buckling_load == array.truss.euler_buckling_load
+        assert found.margin_at_base == pytest.approx(array.buckling_load / array.truss.axial_load, rel=1e-12)
 
 
 def test_result_protocol_and_plot(ssf, length_80, tmp_path):

@@ -33,8 +33,19 @@ def _run(arguments) -> int:
         return (
             table(["family", "index", "frequency [Hz]", "period [s]", "blanket (m, n)"], rows)
             + f"\nEuler buckling load P_cr = {data['euler_buckling_load_n']:.6g} N (Eq. 14); "
-            f"P = {data['axial_load_n']:.6g} N is {100 * data['load_ratio']:.3f} % of it"
+            f"P = {data['axial_load_n']:.6g} N is {100 * data['load_ratio']:.3f} % of it\n" + _governing(data)
         )
 
     emit(result.to_dict(), arguments.json, render)
     return 0
+
+
+def _governing(data) -> str:
+    """Where the array buckles under its preload rule, beside the Euler load of Eq. (14)."""
+    ratio = f"P is {100 * data['buckling_load_ratio']:.3f} % of it"
+    if data["case"]["preload"] == "equilibrium":
+        return f"the array buckles at the Euler load (P = 2 b F_x grows with it); {ratio}"
+    return (
+        f"the array buckles at P = {data['buckling_load_n']:.6g} N (stated preload at the blankets' pull: the "
+        f"static tip stiffness vanishes there); {ratio}"
+    )

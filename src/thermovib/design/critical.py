@@ -43,7 +43,7 @@ from typing import Any
 import numpy as np
 
 from thermovib import validation
-from thermovib.config import RELATIONS, SolarArray, case_checks, euler_buckling_load, static_tip_stiffness
+from thermovib.config import RELATIONS, SolarArray, array_buckling_load, case_checks, euler_buckling_load
 from thermovib.design.conditions import Conditions, condition_outputs
 from thermovib.designs import ANALYSIS_PARAMETERS, PARAMETERS, DesignBatch, check_parameter
 from thermovib.errors import ConvergenceError, InputError
@@ -74,50 +74,8 @@ CERTIFIED_WIDTH = 1e-6
 MAX_PASSES = 60
 """Refinement passes before giving up (ConvergenceError)."""
 
-_BUCKLING_ITERATIONS = 200
-
 MarginFunction = Callable[[np.ndarray], tuple[np.ndarray, np.ndarray, np.ndarray]]
 """values [SI] -> (margin [-], status, reason) of the candidate designs."""
-
-
-def array_buckling_load(length: Any, flexural_stiffness: Any, blanket_pull: Any) -> np.ndarray:
-    """The axial load P_cr [N] at which the array buckles, elementwise.
-
-    Parameters
-    ----------
-    length, flexural_stiffness : array_like
-        L [m], EI [N m^2].
-    blanket_pull : array_like
-        2 b F_x [N], the blankets' force on the spreader bar.
-
-    Returns
-    -------
-    numpy.ndarray
-        The Euler load pi^2 EI / L^2 of Eq. (14) where the pull is at least that load; otherwise
-        the load at which the static tip stiffness of :func:`thermovib.config.static_tip_stiffness`
-        vanishes (found by bisection on (0, pi^2 EI / L^2) to full precision).
-
-    Notes
-    -----
-    At P = pi^2 EI / L^2 the tip stiffness is (2 b F_x - P) / L, so for a pull below the Euler load
-    it changes sign inside (0, P_Euler); in equilibrium (P = 2 b F_x) the two loads coincide,
-    which is why :class:`thermovib.config.SolarArray` checks both relations.
-    """
-    length, stiffness, pull = np.broadcast_arrays(
-        *(np.asarray(value, dtype=float) for value in (length, flexural_stiffness, blanket_pull))
-    )
-    euler = euler_buckling_load(stiffness, length)
-    low, high = np.zeros_like(euler), np.array(euler, copy=True)
-    active = pull < euler
-    for _ in range(_BUCKLING_ITERATIONS):
-        if not active.any():
-            break
-        middle = 0.5 * (low + high)
-        positive = static_tip_stiffness(length, stiffness, middle, pull) > 0
-        low = np.where(active & positive, middle, low)
-        high = np.where(active & ~positive, middle, high)
-        active &= (high - low) > 4e-16 * high
-    return np.where(pull < euler, 0.5 * (low + high), euler)
 
 
 @dataclass(frozen=True)

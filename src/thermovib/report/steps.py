@@ -102,6 +102,8 @@ def modes_step(array: SolarArray, context: dict[str, Any]) -> Section:
         "euler_buckling_load_n": data["euler_buckling_load_n"],
         "buckling_loads_n": data["buckling_loads_n"],
         "load_ratio": data["load_ratio"],
+        "buckling_load_n": data["buckling_load_n"],
+        "buckling_load_ratio": data["buckling_load_ratio"],
         "flexural_hz": result.flexural.frequencies_hz.tolist(),
         "torsional_hz": result.torsional.frequencies_hz.tolist(),
         "blanket_hz": result.blanket.frequencies_hz.tolist(),
@@ -143,7 +145,14 @@ def modes_step(array: SolarArray, context: dict[str, Any]) -> Section:
         table(["family", "index", "frequency [Hz]", "period [s]", "blanket mode"], rows, numeric={1, 2, 3})
         + f"<p>Euler buckling load P<sub>cr</sub> = {number(results['euler_buckling_load_n'], 6)} N (Eq. 14); "
         f"P = {number(array.truss.axial_load)} N is {number(100 * results['load_ratio'], 3)} % of it. "
-        f"Below 0.3 Hz: {results['count_below_0_3_hz']['flexural']} flexural, "
+        + (
+            "The array buckles at that load (P = 2 b F_x grows with it). "
+            if array.preload == "equilibrium"
+            else f"With the stated preload at the blankets' pull the array buckles sooner, at P = "
+            f"{number(results['buckling_load_n'], 6)} N (the static tip stiffness vanishes there): P is "
+            f"{number(100 * results['buckling_load_ratio'], 3)} % of it. "
+        )
+        + f"Below 0.3 Hz: {results['count_below_0_3_hz']['flexural']} flexural, "
         f"{results['count_below_0_3_hz']['torsional']} torsional and "
         f"{results['count_below_0_3_hz']['blanket_with_multiplicity']} blanket modes "
         f"({results['count_below_0_3_hz']['blanket_pairs']} distinct (m, n)). Roots of Eqs. 16 and 18 are "
@@ -714,7 +723,8 @@ def conclusions_step(array: SolarArray, context: dict[str, Any]) -> Section:
             f"{counts['blanket_with_multiplicity']} blanket modes lie below 0.3 Hz; the first flexural "
             f"({flexural:.4f} Hz) and torsional ({torsional:.4f} Hz) frequencies differ by "
             f"{100 * abs(flexural - torsional) / flexural:.2f} %. P is {100 * modes['load_ratio']:.2f} % of the "
-            "Euler buckling load."
+            f"Euler buckling load and {100 * modes['buckling_load_ratio']:.2f} % of the load at which the array "
+            "buckles."
         )
         verdict.append(f"first flexural frequency {flexural:.4g} Hz, first torsional {torsional:.4g} Hz")
     if cross:

@@ -763,6 +763,8 @@ class FreeVibration(Result):
             "buckling_loads_n": list(self.buckling_loads),
             "axial_load_n": self.axial_load,
             "load_ratio": self.axial_load / self.buckling_loads[0],
+            "buckling_load_n": self.array.buckling_load,
+            "buckling_load_ratio": self.axial_load / self.array.buckling_load,
         }
 
     def details(self) -> dict[str, Any]:
