@@ -179,3 +179,25 @@ def test_shadow_present_is_whether_an_interval_is_shadowed(ssf, amplitude_deg, r
     present = history.shadow_present(times)
     assert present.shape == times.shape and 0 < np.count_nonzero(present) < len(times)
     assert np.array_equal(present, intervals)
+
+
+def test_a_soft_truss_is_tracked_without_the_cells_multiplying_at_each_halving(ssf, monkeypatch):
+    # With GJ = 30 N m^2 (500 modes in the series) the transitions of the shadow presence are
+    # tangencies of theta(x) to the band edge, where the slope bound alone let about 1.4 times as
+    # many cells through each halving (75,000 at depth 22, minutes per command). The curvature
+    # bound keeps them to a fixed number; the presence must still agree with the frames.
+    history = cross_member_shadow_history(ssf.replace(**{"truss.torsional_stiffness": 30.0}))
+    evaluated = []
+    original = CrossShadowHistory._signed_rotation_pairs
+
+    def counted(self, x, times):
+        evaluated.append(len(x))
+        return original(self, x, times)
+
+    monkeypatch.setattr(CrossShadowHistory, "_signed_rotation_pairs", counted)
+    presence = history.shadow_presence
+    assert sum(evaluated) < 50_000 and max(evaluated, default=0) < 5_000
+    times = np.linspace(0.0, history.period, 801)[:-1]
+    shadowed = [bool(intervals) for intervals in history._shadowed_intervals_at(times)]
+    assert presence == pytest.approx(history.period * np.mean(shadowed), abs=2 * history.period / 800)
+    assert np.array_equal(history.shadow_present(times), shadowed)

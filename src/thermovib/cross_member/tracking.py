@@ -242,6 +242,19 @@ class CrossShadowHistory(Result):
         gains = np.abs(basis.modal_gains(self.response.frequency_rad_s, self.response.damping_ratio))
         return float(self.response.amplitude * np.sum(gains * basis.truss_wavenumbers))
 
+    @cached_property
+    def _curvature_bound(self) -> float:
+        """An upper bound of |d^2 theta / dx^2| over all x and t [rad/m^2].
+
+        Inside a cell of width h the rotation then stays within C h^2 / 8 of the chord between its
+        ends (C this bound). Near a tangency to a level (where the slope bound alone keeps every
+        cell within sqrt(h) of the touching point, so that their number grows with each halving)
+        this keeps the cells that can hide a crossing to a fixed number.
+        """
+        basis = self.response.basis
+        gains = np.abs(basis.modal_gains(self.response.frequency_rad_s, self.response.damping_ratio))
+        return float(self.response.amplitude * np.sum(gains * basis.truss_wavenumbers**2))
+
     def _signed_rotation_pairs(self, x: np.ndarray, times: np.ndarray) -> np.ndarray:
         """Signed rotation theta(x_k, t_k) [rad] at paired positions [m] and times [s] (Eq. 23a)."""
         phasor = self._sign * self.response.phasor(x, rotation=self.rotation)
@@ -301,11 +314,11 @@ class CrossShadowHistory(Result):
 
         ``values`` is the signed rotation on :attr:`sections` at ``times`` (shape times x sections).
         Sign changes of the grid are refined by vectorised bisection; a cell without a sign change
-        is halved (to depth 30) while a pair of roots could hide in it given the bound on
-        |d theta / dx|.
+        is halved (to depth 30) while a pair of roots could hide in it given the bounds on
+        |d theta / dx| and |d^2 theta / dx^2|.
         """
         x = self.sections
-        bound = self._slope_bound
+        bound, curvature = self._slope_bound, self._curvature_bound
         difference = values - level
         count = len(x) - 1
         rows = np.repeat(np.arange(len(times)), count)
@@ -328,8 +341,15 @@ class CrossShadowHistory(Result):
                         level, times[rows[change]], left[change], right[change], f_left[change], f_right[change]
                     )
                 )
-            # Same sign: two roots can hide in the cell only if the slope bound allows it.
-            hidden = ~zero & ~change & (np.abs(f_left) + np.abs(f_right) <= bound * (right - left))
+            # Same sign: two roots can hide in the cell only if both the slope and the curvature
+            # bounds allow it.
+            width = right - left
+            hidden = (
+                ~zero
+                & ~change
+                & (np.abs(f_left) + np.abs(f_right) <= bound * width)
+                & (np.minimum(np.abs(f_left), np.abs(f_right)) <= curvature * width**2 / 8.0)
+            )
             if depth == _MAX_SUBDIVISIONS or not np.any(hidden):
                 break
             rows, left, right, f_left, f_right = (
@@ -455,8 +475,9 @@ class CrossShadowHistory(Result):
 
         The question :meth:`shadowed_intervals` answers, without locating the crossings: a grid
         value inside the band, or a grid cell whose ends lie on opposite sides of it, decides; a
-        cell with both ends on one side is halved (to depth 30) while the bound on |d theta / dx|
-        lets the rotation enter the band between them, as in the search for crossings.
+        cell with both ends on one side is halved (to depth 30) while the bounds on |d theta / dx|
+        and |d^2 theta / dx^2| let the rotation enter the band between them, as in the search for
+        crossings.
         """
         times = np.atleast_1d(np.asarray(times, dtype=float)).ravel()
         values = np.imag(self._grid_phasor[None, :] * np.exp(1j * self.response.frequency_rad_s * times[:, None]))
@@ -464,7 +485,7 @@ class CrossShadowHistory(Result):
             raise ConvergenceError("shadow presence: non-finite rotation on the section grid")
         low, high = self.band
         present = np.any((values > low) & (values < high), axis=1)
-        x, bound = self.sections, self._slope_bound
+        x, bound, curvature = self.sections, self._slope_bound, self._curvature_bound
         rows = np.repeat(np.arange(len(times)), len(x) - 1)
         left, right = np.tile(x[:-1], len(times)), np.tile(x[1:], len(times))
         value_left, value_right = values[:, :-1].ravel(), values[:, 1:].ravel()
@@ -473,7 +494,11 @@ class CrossShadowHistory(Result):
             present[rows[through]] = True
             below = (value_left <= low) & (value_right <= low)
             gap = np.where(below, 2.0 * low - value_left - value_right, value_left + value_right - 2.0 * high)
-            hidden = ~present[rows] & ~through & (gap <= bound * (right - left))
+            nearest = np.where(
+                below, low - np.maximum(value_left, value_right), np.minimum(value_left, value_right) - high
+            )
+            width = right - left
+            hidden = ~present[rows] & ~through & (gap <= bound * width) & (nearest <= curvature * width**2 / 8.0)
             if depth == _MAX_SUBDIVISIONS or not np.any(hidden):
                 break
             rows, left, right = rows[hidden], left[hidden], right[hidden]
