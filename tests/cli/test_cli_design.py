@@ -230,3 +230,9 @@ def test_critical_and_sensitivity_take_the_cases_cant_angle_by_default_as_flutte
     code, out, err = run(["sensitivity", "--case", case, *conditions], capsys)
     assert code == 0, err
     assert next(line for line in out.splitlines() if "truss.cant_angle" in line).split()[1] == "40"
+
+
+def test_the_worst_solar_angle_is_written_as_such_not_in_degrees(capsys):
+    code, out, err = run(["critical", "truss.length", "--theta-s-deg", "worst", "--damping", "0.0005"], capsys)
+    assert code == 0, err
+    assert "theta_s = worst (the most severe in (0, 90) deg)," in out and "worst deg" not in out

@@ -130,3 +130,12 @@ def test_the_inputs_section_lists_an_environment_that_differs_from_the_preset():
     changed = {row["field"]: (row["preset"], row["case"]) for row in inputs["differences_from_preset"]}
     assert changed == {"environment.set": ("nominal", "hot"), "environment.orbit.beta_angle_deg": (None, 80.0)}
     assert _steps_on(load_case("ssf"), "inputs")["inputs"]["differences_from_preset"] == []
+
+
+def test_the_paper_comparison_names_the_settings_that_switch_it_off():
+    from thermovib.report.model import ReportOptions
+    from thermovib.report.steps import comparison_step
+
+    section = comparison_step(load_case("ssf"), {"options": ReportOptions(quick=True, response_duration_s=600.0)})
+    assert section.results["applicable"] is False
+    assert "differ from the paper's (response_duration_s, quick; see results.json" in section.results["reason"]

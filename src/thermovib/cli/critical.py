@@ -176,10 +176,8 @@ def _render(data: dict[str, Any]) -> str:
     )
     conditions = data["conditions"]
     if conditions["used"]:
-        angles = conditions["solar_angle_deg"]
-        shown = angles if isinstance(angles, str) else ",".join(f"{value:g}" for value in angles)
         lines.append(
-            f"conditions: theta_s = {shown} deg, zeta = {','.join(f'{v:g}' for v in conditions['damping_ratio'])}, "
+            f"conditions: theta_s = {angles_text(conditions)}, zeta = {','.join(f'{v:g}' for v in conditions['damping_ratio'])}, "
             f"gamma = {cant_text(conditions)}; {conditions['rule']}"
         )
     lines.append(f"preload: {data['preload']}")
@@ -191,6 +189,14 @@ def _render(data: dict[str, Any]) -> str:
         if data["range"][side]:
             lines.append(f"{side.replace('_', ' ')}: {data['range'][side]}")
     return "\n".join(line for line in lines if line)
+
+
+def angles_text(conditions: dict[str, Any]) -> str:
+    """The solar angles of a conditions dict as text: ``5,10,20 deg``, or ``worst`` (the most severe)."""
+    angles = conditions["solar_angle_deg"]
+    if isinstance(angles, str):
+        return f"{angles} (the most severe in (0, 90) deg)"
+    return ",".join(f"{value:g}" for value in angles) + " deg"
 
 
 def cant_text(conditions: dict[str, Any]) -> str:

@@ -13,7 +13,7 @@ from thermovib.cli._common import (
     load,
     table,
 )
-from thermovib.cli.critical import OPTIONS, add_condition_options, cant_text, condition_arguments
+from thermovib.cli.critical import OPTIONS, add_condition_options, angles_text, cant_text, condition_arguments
 from thermovib.design.conditions import OUTPUTS
 from thermovib.design.sensitivity import sensitivities
 from thermovib.plotting.design import OUTPUT_LABELS
@@ -70,8 +70,6 @@ def _cell(value: Any) -> str:
 
 def _render(data: dict[str, Any]) -> str:
     conditions = data["conditions"]
-    angles = conditions["solar_angle_deg"]
-    shown = angles if isinstance(angles, str) else ",".join(f"{value:g}" for value in angles)
     check = data["method"]["check"]
     rows = [
         (
@@ -85,7 +83,7 @@ def _render(data: dict[str, Any]) -> str:
     notes = [f"  {row['parameter']}: {row['reason']}" for row in data["sensitivities"] if row["reason"]]
     return "\n".join(
         [
-            f"d ln(output) / d ln(parameter) at theta_s = {shown} deg, zeta = "
+            f"d ln(output) / d ln(parameter) at theta_s = {angles_text(conditions)}, zeta = "
             f"{','.join(f'{v:g}' for v in conditions['damping_ratio'])}, gamma = {cant_text(conditions)}; "
             f"preload {data['preload']}",
             f"method: {data['method']['name']}, steps {', '.join(f'{h:g}' for h in data['method']['steps'])}; "

@@ -28,7 +28,7 @@ def register(subparsers) -> None:
         description="Draw the output --color of the sweep result RESULT (Parquet or CSV from `thermovib sweep`) "
         "against --x (and --y). Two grid axes of a grid without Monte Carlo give a filled contour, anything "
         "else a scatter; the flutter boundary margin = 1 (Eq. 37) is drawn where the result has margin. "
-        "For a Monte Carlo sweep the probability of flutter over the valid designs is printed with its 95 %% "
+        "For a Monte Carlo sweep the probability of flutter over the valid designs is printed with its 95 % "
         "Wilson interval.",
     )
     parser.add_argument("result", metavar="RESULT", help="sweep result file (.parquet or .csv)")

@@ -8,6 +8,7 @@ key), the figures with the data behind them, and the HTML body.
 from __future__ import annotations
 
 import math
+from dataclasses import fields
 from typing import Any
 
 import numpy as np
@@ -656,10 +657,15 @@ def comparison_step(array: SolarArray, context: dict[str, Any]) -> Section:
             "is no value-by-value comparison (run the report on the ssf preset for it)"
         )
         return not_applicable("paper_comparison", title, reason, {"rows": []})
-    if options_of(context) != ReportOptions():
+    options, paper = options_of(context), ReportOptions()
+    if options != paper:
+        changed = [
+            item.name for item in fields(ReportOptions) if getattr(options, item.name) != getattr(paper, item.name)
+        ]
         reason = (
-            "the report's analysis settings differ from the paper's (see results.json, report.options), so its "
-            "numbers are not the published ones; run the report without setting options for the comparison"
+            f"the report's analysis settings differ from the paper's ({', '.join(changed)}; see results.json, "
+            "report.options), so its numbers are not the published ones; run the report without them for the "
+            "comparison"
         )
         return not_applicable("paper_comparison", title, reason, {"rows": []})
     rows = compare_with_paper(context)
