@@ -71,10 +71,16 @@ def test_flutter_text_and_options(capsys):
     code, out, _ = run(["flutter", "--theta-s-deg=-10,0,45", "--damping", "0.01", "--cant-deg", "10"], capsys)
     assert code == 0
     assert "all points stable" in out and "inf" in out
+    text = out
     code, out, _ = run(["flutter", "--theta-s-deg=-10,45", "--damping", "0.01", "--cant-deg", "10", "--json"], capsys)
     data = json.loads(out)
     negative, positive = data["points"]
     assert negative["margin"] is None and negative["stable"] is True and negative["eta"] < 0
+    # Stable against flutter, but its real root is positive: marked, and the footnote gives that root.
+    assert negative["divergent"] and not positive["divergent"]
+    rows = text.splitlines()[4:7]  # after the K, SHAD, header and rule lines: theta_s = -10, 0, 45
+    assert [row.split()[5] for row in rows] == ["stable*", "stable", "stable"], text
+    assert f"positive (up to {negative['thermal_root_per_s']:.3g} 1/s)" in text
     code, out, _ = run(["flutter", "--theta-s-deg", "45", "--damping", "0.01", "--cant-deg", "0", "--json"], capsys)
     aligned = json.loads(out)["points"][0]
     assert positive["eta"] == pytest.approx(aligned["eta"] * math.cos(math.radians(10)), rel=1e-12)

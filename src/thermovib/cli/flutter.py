@@ -99,7 +99,7 @@ def _run(arguments) -> int:
                     f"{point['eta']:.5g}",
                     f"{point['eta_critical']:.5g}",
                     margin,
-                    "stable" if point["stable"] else "FLUTTER",
+                    ("stable*" if point["divergent"] else "stable") if point["stable"] else "FLUTTER",
                     f"{point['growth_rate_per_s']:.5g}",
                 )
             )
@@ -116,7 +116,21 @@ def _run(arguments) -> int:
                 if data["all_stable"]
                 else "\nTHERMAL FLUTTER at the points marked FLUTTER"
             )
+            + _drift_note(data["points"])
         )
 
     emit(result.to_dict(), arguments.json, render)
     return EXIT_FLUTTER if arguments.check and not result.all_stable else 0
+
+
+def _drift_note(points) -> str:
+    """The footnote of the points marked ``stable*``: eta < 0, no flutter, but a positive real root."""
+    drifting = [point for point in points if point["divergent"]]
+    if not drifting:
+        return ""
+    fastest = max(point["thermal_root_per_s"] for point in drifting)
+    return (
+        "\n* eta < 0: no thermal flutter (Eq. 37), but the real root of Eq. (34) is positive "
+        f"(up to {fastest:.3g} 1/s): a slow, non-oscillatory drift of the quasi-static deflection, which the "
+        "paper's criterion does not address"
+    )
