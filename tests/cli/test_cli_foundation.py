@@ -196,3 +196,43 @@ def test_modes_says_where_a_stated_preload_buckles_the_array_beside_the_euler_lo
     assert data["buckling_load_n"] < data["euler_buckling_load_n"]  # SSF's stated P at its pull
     assert governing.startswith(f"the array buckles at P = {data['buckling_load_n']:.6g} N")
     assert governing.endswith(f"P is {100 * data['buckling_load_ratio']:.3f} % of it")
+
+
+def _ssf_text() -> str:
+    from thermovib import case_to_toml, load_case
+
+    return case_to_toml(load_case("ssf"))
+
+
+@pytest.mark.parametrize(
+    ("args", "text", "expected"),
+    [
+        (["respond", "--duration", "1e7"], None, "--duration = 1e+07 s: gives 36870606 samples, more than 2000000"),
+        (["respond", "--duration", "10", "--csv", "{tmp}"], None, "--csv = {tmp}: Is a directory"),
+        (
+            ["modes", "--case", "{case}"],
+            lambda text: text.replace("axial_load = 667.2", 'axial_load = "Equilibrium"'),
+            "truss.axial_load = 'Equilibrium': must be a number or \"equilibrium\" (P = 2 b F_x)",
+        ),
+        (
+            ["modes", "--case", "{case}"],
+            lambda text: text + "\n[environment.orbit]\nfoo = 1\n",
+            "thermovib: error: {case}: environment.orbit.foo: unknown key",  # the file named once
+        ),
+    ],
+)
+def test_messages_name_what_the_user_wrote(tmp_path, capsys, args, text, expected):
+    case = tmp_path / "case.toml"
+    if text is not None:
+        case.write_text(text(_ssf_text()), encoding="utf-8")
+    filled = [item.format(tmp=tmp_path, case=case) for item in args]
+    code, out, err = run(filled, capsys)
+    assert code == 2 and out == "" and err.count("\n") == 1, err
+    assert expected.format(tmp=tmp_path, case=case) in err
+
+
+def test_an_empty_item_of_a_list_option_is_refused(capsys):
+    with pytest.raises(SystemExit) as exit_:
+        main(["flutter", "--theta-s-deg", "10,,20"])
+    assert exit_.value.code == 2
+    assert "--theta-s-deg = '10,,20': must be comma-separated numbers" in capsys.readouterr().err

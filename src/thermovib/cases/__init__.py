@@ -77,7 +77,8 @@ def case_from_mapping(data: dict[str, Any], source: str = "<case>") -> SolarArra
                 preload = "equilibrium"
                 continue
             if isinstance(value, bool) or not isinstance(value, (int, float)):
-                raise InputError(f"{source}: {table}.{key} = {validation.shown(value)}: must be a number")
+                allowed = ' or "equilibrium" (P = 2 b F_x)' if table == "truss" and key == "axial_load" else ""
+                raise InputError(f"{source}: {table}.{key} = {validation.shown(value)}: must be a number{allowed}")
             try:
                 number = validation.number(value, f"{table}.{key}")  # a 400-digit integer is refused, not an overflow
             except InputError as error:
@@ -104,8 +105,9 @@ def case_from_mapping(data: dict[str, Any], source: str = "<case>") -> SolarArra
             preload=preload,
             environment=Environment.from_mapping(data["environment"], source) if "environment" in data else None,
         )
-    except InputError as error:
-        raise InputError(f"{source}: {error}") from None
+    except InputError as error:  # the environment's own errors already name the file
+        message = str(error)
+        raise InputError(message if message.startswith(f"{source}: ") else f"{source}: {message}") from None
 
 
 def _did_you_mean(key: str, allowed) -> str:

@@ -110,6 +110,9 @@ def main(argv: list[str] | None = None) -> int:
         return 0
     except OSError as error:  # an output (or input) path that cannot be written or read
         where = f"{escape(str(error.filename))}: " if error.filename else ""
+        option = _option_of_path(arguments, error.filename)
+        if option is not None:
+            where = f"{option} = {where}"
         print(f"thermovib: error: {where}{error.strerror or error}", file=sys.stderr)
         return 2
     except Exception as error:
@@ -122,6 +125,16 @@ def main(argv: list[str] | None = None) -> int:
             file=sys.stderr,
         )
         return 1
+
+
+def _option_of_path(arguments: argparse.Namespace, path: object) -> str | None:
+    """The option (``--csv``) whose value is ``path``, if one is."""
+    if path is None:
+        return None
+    for name, value in vars(arguments).items():
+        if isinstance(value, str) and value and value == str(path):
+            return "--" + name.replace("_", "-")
+    return None
 
 
 def run() -> None:

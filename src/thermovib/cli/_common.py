@@ -152,7 +152,7 @@ def float_list(option: str) -> Callable[[str], list[float]]:
 
     def parse(text: str) -> list[float]:
         try:
-            values = [float(item) for item in text.split(",") if item.strip()]
+            values = [float(item) for item in text.split(",")]  # an empty item ("10,,20") is an error too
         except ValueError:
             raise argparse.ArgumentTypeError(f"{option} = {text!r}: must be comma-separated numbers") from None
         if not values or not all(math.isfinite(v) for v in values):

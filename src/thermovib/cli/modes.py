@@ -28,7 +28,7 @@ def _run(arguments) -> int:
         for mode in data["modes"]:
             label = f"m={mode['m']}, n={mode['n']} (x{mode['multiplicity']})" if mode["family"] == "blanket" else ""
             rows.append(
-                (mode["family"], mode["index"], f"{mode['frequency_hz']:.5f}", f"{mode['period_s']:.4f}", label)
+                (mode["family"], mode["index"], f"{mode['frequency_hz']:.5f}", f"{mode['period_s']:.5g}", label)
             )
         return (
             table(["family", "index", "frequency [Hz]", "period [s]", "blanket (m, n)"], rows)

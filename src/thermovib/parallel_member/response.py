@@ -350,6 +350,7 @@ def thermal_response(
             "shorten it or lower samples_per_period",
             field="duration",
             value=duration,
+            allowed=f"gives {count} samples, more than {MAX_SAMPLES}: must be shorter",
         )
     time = np.linspace(0.0, duration, max(count, 3))
     coupling = thermal_coupling_coefficient(array, cant_angle=gamma, shadow_factor=shad)
