@@ -719,7 +719,10 @@ def conclusions_step(array: SolarArray, context: dict[str, Any]) -> Section:
             f"{shadow['flux_reduction_percent']:.1f} % of the solar flux (width-averaged SHAD "
             f"{shadow['shadow_factor']:.4f}); at the case's cant angle of "
             f"{math.degrees(array.truss.cant_angle):.4g} deg the width-averaged SHAD is "
-            f"{shadow['shadow_factor_at_case_cant_angle']:.4f}."
+            f"{shadow['shadow_factor_at_case_cant_angle']:.4f} (the sun that far off the longerons' plane: the "
+            "cross-member mechanism, where the truss must twist by the cant angle for a shadow, Fig. 11). The "
+            "parallel-member flutter analysis takes the SHAD of longerons in line, as the paper does, and the cant "
+            "angle only through cos(gamma) in Eq. 28."
         )
     if modes:
         counts = modes["count_below_0_3_hz"]
