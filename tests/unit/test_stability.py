@@ -302,3 +302,22 @@ def test_stability_map_structure_and_plot(ssf, reduction):
 def test_stability_map_refuses_bad_input(ssf, options, message):
     with pytest.raises(InputError, match=message):
         stability_map(ssf, **options)
+
+
+def test_a_flutter_point_and_a_reduction_plot_what_they_hold(ssf, reduction, tmp_path):
+    # Every result's plot() returns a Plot (README); these two had only the protocol's placeholder.
+    point = flutter_point(ssf, solar_angle=math.radians(80.0), damping_ratio=0.002, reduction=reduction)
+    roots = point.plot()
+    drawn = roots.ax.lines[-1]
+    assert np.allclose(drawn.get_xdata(), [root.real for root in point.roots])
+    assert np.allclose(drawn.get_ydata(), [root.imag for root in point.roots])
+    roots.save(tmp_path / "roots.png")
+    terms = reduction.plot()
+    widths = [patch.get_width() for patch in terms.ax.patches]
+    assert widths == pytest.approx(
+        [100 * term / reduction.stiffness for term in reduction.stiffness_terms]
+        + [100 * term / reduction.mass for term in reduction.mass_terms]
+    )
+    assert sum(widths[:3]) == pytest.approx(100.0) and sum(widths[3:]) == pytest.approx(100.0)
+    terms.save(tmp_path / "terms.svg")
+    assert (tmp_path / "roots.png").stat().st_size > 0 and (tmp_path / "terms.svg").stat().st_size > 0

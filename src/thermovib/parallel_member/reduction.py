@@ -31,6 +31,7 @@ from thermovib import validation
 from thermovib.config import SolarArray
 from thermovib.designs import DesignBatch
 from thermovib.errors import InputError
+from thermovib.plotting import flutter as flutter_plots
 from thermovib.results import Result, Table
 from thermovib.structure.equations import (
     FlexuralParameters,
@@ -408,18 +409,25 @@ class SdofReduction(Result):
         }
 
     def to_table(self) -> Table:
-        names = [
-            "EI int N_b''^2",
-            "-P int N_b'^2",
-            "P int N_sb'^2",
-            "m_x int N_b^2",
-            "2 b sigma_sb int N_sb^2",
-            "M_s N_b(L)^2",
-        ]
         return Table.of(
             [("term", "", "term of Eq. (31b) or (31c)"), ("value", "", "N/m for K, kg for M")],
-            [names, [*self.stiffness_terms, *self.mass_terms]],
+            [list(TERM_NAMES), [*self.stiffness_terms, *self.mass_terms]],
         )
+
+    def plot(self, ax: Any = None) -> Any:
+        """The three terms of K and of M, each as a share of its total."""
+        return flutter_plots.plot_reduction_terms(self, TERM_NAMES, ax=ax)
+
+
+TERM_NAMES = (
+    "EI int N_b''^2",
+    "-P int N_b'^2",
+    "P int N_sb'^2",
+    "m_x int N_b^2",
+    "2 b sigma_sb int N_sb^2",
+    "M_s N_b(L)^2",
+)
+"""The terms of Eq. (31b) (stiffness K, first three) and Eq. (31c) (mass M, last three)."""
 
 
 def _evaluate(function: ShapeFunction, x, derivative: int, name: str) -> np.ndarray:

@@ -313,6 +313,10 @@ class FlutterPoint(Result):
     def to_table(self) -> Table:
         return _points_table((self,))
 
+    def plot(self, ax: Any = None) -> Any:
+        """The roots of q(s) of Eq. (34) in the complex plane, with the stability boundary."""
+        return flutter_plots.plot_characteristic_roots(self, ax=ax)
+
 
 def _points_table(points) -> Table:
     return Table.of(

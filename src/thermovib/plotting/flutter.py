@@ -114,3 +114,54 @@ def plot_response(response: Any, axes: Any = None) -> Plot:
     bottom.set_ylabel("vibratory part [m]")
     bottom.legend(fontsize="x-small", loc="upper right")
     return plot
+
+
+def plot_characteristic_roots(point: Any, ax: Any = None) -> Plot:
+    """The three roots of q(s) of Eq. (34) in the complex plane for one design point.
+
+    The imaginary axis is the stability boundary: the oscillatory pair crosses it where eta =
+    eta_cr (Eq. 37, thermal flutter); a real root right of it is the slow drift of eta < 0.
+    """
+    plot = new_axes(ax, figsize=(5.5, 4.0))
+    axes = plot.ax
+    roots = np.asarray(point.roots, dtype=complex)
+    axes.axvline(0.0, color="grey", linewidth=0.8, label="stability boundary Re s = 0")
+    axes.plot(roots.real, roots.imag, "x", color="C3", markersize=9, mew=2, label="roots of q(s) (Eq. 34)")
+    axes.set_xlabel("Re s [1/s]")
+    axes.set_ylabel("Im s [rad/s]")
+    axes.ticklabel_format(axis="x", style="sci", scilimits=(-2, 3))
+    axes.grid(True, alpha=0.3)
+    axes.legend(fontsize="x-small", loc="best")
+    margin = "inf" if not math.isfinite(point.margin) else f"{point.margin:.4g}"
+    axes.set_title(
+        f"theta_s = {math.degrees(point.solar_angle):g} deg, zeta = {point.damping_ratio:g}: "
+        f"{'stable' if point.stable else 'FLUTTER'}, margin eta_cr/eta = {margin}",
+        fontsize="small",
+    )
+    return plot
+
+
+def plot_reduction_terms(reduction: Any, names: Any, ax: Any = None) -> Plot:
+    """The three terms of K (Eq. 31b) and of M (Eq. 31c), each as a share of its total [%].
+
+    ``names`` are the six terms' names, those of K first.
+    """
+    plot = new_axes(ax, figsize=(6.0, 3.6), margins=Margins(left=2.1, top=0.5))
+    axes = plot.ax
+    count = len(reduction.stiffness_terms)
+    labels = [f"{name}  ({'K' if index < count else 'M'})" for index, name in enumerate(names)]
+    shares = [100.0 * term / reduction.stiffness for term in reduction.stiffness_terms] + [
+        100.0 * term / reduction.mass for term in reduction.mass_terms
+    ]
+    colours = ["C0"] * len(reduction.stiffness_terms) + ["C1"] * len(reduction.mass_terms)
+    positions = np.arange(len(shares))[::-1]
+    axes.barh(positions, shares, color=colours)
+    axes.set_yticks(positions, labels, fontsize="small")
+    axes.axvline(0.0, color="black", linewidth=0.8)
+    axes.set_xlabel("share of K or M [%]")
+    axes.set_title(
+        f"Single-mode model (Eqs. 30-31): K = {reduction.stiffness:.4g} N/m,\n"
+        f"M = {reduction.mass:.4g} kg, omega_0 = {reduction.omega0_rad_s:.4g} rad/s",
+        fontsize="small",
+    )
+    return plot
