@@ -564,8 +564,25 @@ def test_first_root_by_interlacing_equals_the_counted_one(arrays, family):
     np.testing.assert_array_equal(fast.status, counted.status)
     np.testing.assert_array_equal(fast.multiplicity, counted.multiplicity)
     np.testing.assert_allclose(fast.omega_rad_s, counted.omega_rad_s, rtol=1e-13, equal_nan=True)
-    # Never dearer than counting (on rare designs both take the same number of evaluations).
-    assert fast.evaluations <= counted.evaluations or not np.all(fast.ok)
+    # Not a cost check: on a rare design Newton from the bound is dearer than counting (a spreader
+    # bar 200 times the truss's torsional inertia, L = 5 m: 21 evaluations against 15). The test
+    # below checks the cost on typical designs, and benchmarks/sweep.py measures it.
+
+
+@pytest.mark.parametrize("family", sorted(INTERLACING))
+def test_the_first_root_by_interlacing_is_cheaper_than_counting_on_typical_designs(family):
+    problem, bundle, first_bound, _second_bound, _count = INTERLACING[family]
+    rng = np.random.default_rng(1995)
+    values = SSF.values()
+    scaled = ("truss.length", "truss.flexural_stiffness", "truss.torsional_stiffness", "blanket.tension_x")
+    varied = {name: values[name] * np.exp(rng.uniform(math.log(0.5), math.log(2.0), 500)) for name in scaled}
+    parameters = bundle.of(DesignBatch.from_case(SSF, varied, preload="stated"))
+    upper = first_bound(parameters)
+    fast = lowest_eigenvalues(problem, parameters, 1, upper)
+    counted = lowest_eigenvalues(replace(problem, second_bound=None), parameters, 1, upper)
+    assert np.all(fast.ok) and np.all(counted.ok)
+    np.testing.assert_allclose(fast.omega_rad_s, counted.omega_rad_s, rtol=1e-13)
+    assert fast.evaluations < counted.evaluations
 
 
 def test_interlacing_path_with_the_second_root_on_the_bound(ssf):
