@@ -87,7 +87,9 @@ BUCKLING_ITERATIONS = 200
 """Bisection steps of :func:`array_buckling_load` (it stops at full precision, about 55)."""
 
 
-def array_buckling_load(length: Any, flexural_stiffness: Any, blanket_pull: Any) -> np.ndarray:
+def array_buckling_load(
+    length: Any, flexural_stiffness: Any, blanket_pull: Any, *, equilibrium: bool = False
+) -> np.ndarray:
     """The axial load P_cr [N] at which the array buckles, elementwise.
 
     Parameters
@@ -96,11 +98,15 @@ def array_buckling_load(length: Any, flexural_stiffness: Any, blanket_pull: Any)
         L [m], EI [N m^2].
     blanket_pull : array_like
         2 b F_x [N], the blankets' force on the spreader bar.
+    equilibrium : bool, optional
+        The preload rule ``"equilibrium"``: load and pull grow together (P = 2 b F_x), and P_cr is
+        the Euler load of Eq. (14). By default (``"stated"``) P grows at the given pull.
 
     Returns
     -------
     numpy.ndarray
-        The Euler load pi^2 EI / L^2 of Eq. (14) where the pull is at least that load; otherwise
+        The Euler load pi^2 EI / L^2 of Eq. (14) where the pull is at least that load (or in
+        equilibrium); otherwise
         the load at which the static tip stiffness of :func:`static_tip_stiffness`
         vanishes (found by bisection on (0, pi^2 EI / L^2) to full precision).
 
@@ -114,6 +120,8 @@ def array_buckling_load(length: Any, flexural_stiffness: Any, blanket_pull: Any)
         *(np.asarray(value, dtype=float) for value in (length, flexural_stiffness, blanket_pull))
     )
     euler = euler_buckling_load(stiffness, length)
+    if equilibrium:
+        return euler
     low, high = np.zeros_like(euler), np.array(euler, copy=True)
     active = pull < euler
     for _ in range(BUCKLING_ITERATIONS):
@@ -455,10 +463,9 @@ class SolarArray:
         Euler load of Eq. (14); with ``"stated"`` P grows at the case's pull and P_cr is
         :func:`array_buckling_load`, below the Euler load wherever the pull is.
         """
-        truss = self.truss
-        if self.preload == "equilibrium":
-            return truss.euler_buckling_load
-        return float(array_buckling_load(truss.length, truss.flexural_stiffness, self.blanket.total_tension))
+        truss, equilibrium = self.truss, self.preload == "equilibrium"
+        pull = self.blanket.total_tension
+        return float(array_buckling_load(truss.length, truss.flexural_stiffness, pull, equilibrium=equilibrium))
 
     @property
     def longeron_heat_capacity(self) -> float:

@@ -238,9 +238,7 @@ class CrossShadowHistory(Result):
     @cached_property
     def _slope_bound(self) -> float:
         """An upper bound of |d theta / dx| over all x and t [rad/m]."""
-        basis = self.response.basis
-        gains = np.abs(basis.modal_gains(self.response.frequency_rad_s, self.response.damping_ratio))
-        return float(self.response.amplitude * np.sum(gains * basis.truss_wavenumbers))
+        return self._derivative_bound(1)
 
     @cached_property
     def _curvature_bound(self) -> float:
@@ -251,9 +249,13 @@ class CrossShadowHistory(Result):
         cell within sqrt(h) of the touching point, so that their number grows with each halving)
         this keeps the cells that can hide a crossing to a fixed number.
         """
+        return self._derivative_bound(2)
+
+    def _derivative_bound(self, order: int) -> float:
+        """theta_0 sum_n |gain_n| beta_n^order: a bound of |d^order theta / dx^order| [rad/m^order]."""
         basis = self.response.basis
         gains = np.abs(basis.modal_gains(self.response.frequency_rad_s, self.response.damping_ratio))
-        return float(self.response.amplitude * np.sum(gains * basis.truss_wavenumbers**2))
+        return float(self.response.amplitude * np.sum(gains * basis.truss_wavenumbers**order))
 
     def _signed_rotation_pairs(self, x: np.ndarray, times: np.ndarray) -> np.ndarray:
         """Signed rotation theta(x_k, t_k) [rad] at paired positions [m] and times [s] (Eq. 23a)."""

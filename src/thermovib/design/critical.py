@@ -43,7 +43,7 @@ from typing import Any
 import numpy as np
 
 from thermovib import validation
-from thermovib.config import RELATIONS, SolarArray, array_buckling_load, case_checks, euler_buckling_load
+from thermovib.config import RELATIONS, SolarArray, array_buckling_load, case_checks
 from thermovib.design.conditions import Conditions, condition_outputs
 from thermovib.designs import ANALYSIS_PARAMETERS, PARAMETERS, DesignBatch, check_parameter
 from thermovib.errors import ConvergenceError, InputError
@@ -379,10 +379,9 @@ def _buckling_margins(array: SolarArray, parameter: str) -> MarginFunction:
         verdicts = validation.verdicts(checks, batch.values, batch.size)
         pull = 2.0 * batch["blanket.width"] * batch["blanket.tension_x"]
         with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
-            if batch.derived:  # P = 2 b F_x: load and pull grow together up to the Euler load
-                load = euler_buckling_load(batch["truss.flexural_stiffness"], batch["truss.length"])
-            else:
-                load = array_buckling_load(batch["truss.length"], batch["truss.flexural_stiffness"], pull)
+            load = array_buckling_load(  # derived: P = 2 b F_x, load and pull grow together
+                batch["truss.length"], batch["truss.flexural_stiffness"], pull, equilibrium=bool(batch.derived)
+            )
             result = np.where(verdicts.invalid, np.nan, load / batch["truss.axial_load"])
         status = np.where(verdicts.invalid, "invalid", "ok").astype(object)
         reason = np.where(verdicts.invalid, verdicts.reason, "").astype(object)
