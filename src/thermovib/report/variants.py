@@ -71,9 +71,14 @@ def case_differences(array: SolarArray) -> dict[str, Any]:
         for key, (value, unit) in ours.items():
             reference = theirs[key][0]
             if value != reference:
-                change = 100.0 * (value / reference - 1.0) if reference != 0 else None
                 differences.append(
-                    {"field": key, "unit": unit, "preset": reference, "case": value, "change_percent": change}
+                    {
+                        "field": key,
+                        "unit": unit,
+                        "preset": reference,
+                        "case": value,
+                        "change_percent": _change_percent(value, reference),
+                    }
                 )
         if preset.preload != array.preload:
             differences.append(
