@@ -105,9 +105,8 @@ def array_buckling_load(
     Returns
     -------
     numpy.ndarray
-        The Euler load pi^2 EI / L^2 of Eq. (14) where the pull is at least that load (or in
-        equilibrium); otherwise
-        the load at which the static tip stiffness of :func:`static_tip_stiffness`
+        The Euler load pi^2 EI / L^2 of Eq. (14) in equilibrium or where the pull is at least that
+        load; otherwise the load at which the static tip stiffness of :func:`static_tip_stiffness`
         vanishes (found by bisection on (0, pi^2 EI / L^2) to full precision).
 
     Notes

@@ -53,15 +53,15 @@ def given_fields(options: Mapping[str, Option], argv: Sequence[str]) -> set[str]
     return {field for field, option in options.items() if any(option.flag.startswith(name) for name in written)}
 
 
-def translate(error: InputError, options: Mapping[str, Option], given: set[str] | None = None) -> str:
+def translate(error: InputError, options: Mapping[str, Option], given: set[str]) -> str:
     """The message of ``error`` in the command's terms: its option, and the value in the option's unit.
 
-    ``given`` (default: all of ``options``) are the fields whose option is on the command line: an
-    error in a value the user did not give (from the case file or a default) keeps the library's
-    field name instead of naming an option. Control characters echoed from the input (a key or
-    case name, a path) are escaped.
+    ``given`` are the fields whose option is on the command line (:func:`given_fields`): an error
+    in a value the user did not give (from the case file or a default) keeps the library's field
+    name instead of naming an option. Control characters echoed from the input (a key or case
+    name, a path) are escaped.
     """
-    return escape(_translate(error, options, set(options) if given is None else given))
+    return escape(_translate(error, options, given))
 
 
 def _translate(error: InputError, options: Mapping[str, Option], given: set[str]) -> str:
