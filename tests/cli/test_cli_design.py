@@ -179,11 +179,14 @@ def test_sensitivity_json_and_tornado(tmp_path, capsys):
     data = json.loads(out)
     assert data["method"]["check"]["passed"] is True
     assert "Richardson" in data["method"]["name"]
-    keys = {"parameter", "unit", "value", "flexural_hz", "torsional_hz", "omega0", "kappa", "eta", "flutter_margin"}
+    elasticities = ["d_ln_flexural_hz", "d_ln_torsional_hz", "d_ln_omega0", "d_ln_kappa", "d_ln_eta"]
+    keys = {"parameter", "unit", "value", *elasticities, "d_ln_flutter_margin"}
     assert all(keys <= set(entry) for entry in data["sensitivities"])
     by_name = {entry["parameter"]: entry for entry in data["sensitivities"]}
-    assert by_name["damping_ratio"]["flutter_margin"] == pytest.approx(1.0, abs=1e-8)  # Eq. 37
-    margins = [abs(entry["flutter_margin"]) for entry in data["sensitivities"] if entry["flutter_margin"] is not None]
+    assert by_name["damping_ratio"]["d_ln_flutter_margin"] == pytest.approx(1.0, abs=1e-8)  # Eq. 37
+    margins = [
+        abs(entry["d_ln_flutter_margin"]) for entry in data["sensitivities"] if entry["d_ln_flutter_margin"] is not None
+    ]
     assert margins == sorted(margins, reverse=True)
 
 

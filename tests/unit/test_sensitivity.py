@@ -161,17 +161,11 @@ def test_result_protocol_and_tornado(table, tmp_path):
     data = table.to_dict()
     assert {"conditions", "method", "sensitivities", "case", "thermovib_version", "base_outputs"} <= set(data)
     for entry in data["sensitivities"]:
-        assert {
-            "parameter",
-            "unit",
-            "value",
-            "flexural_hz",
-            "torsional_hz",
-            "omega0",
-            "kappa",
-            "eta",
-            "flutter_margin",
-        } <= set(entry)
+        elasticities = {f"d_ln_{name}" for name in OUTPUTS}
+        assert {"parameter", "unit", "value", *elasticities} <= set(entry)
+        assert set(entry["error_estimates"]) == elasticities
+        # No key of an elasticity reads as a quantity with a unit (a frequency in Hz, rad/s).
+        assert not {"flexural_hz", "torsional_hz", "omega0", "flutter_margin"} & set(entry)
     angle = next(entry for entry in data["sensitivities"] if entry["parameter"] == "solar_angle")
     assert angle["unit"] == "deg" and angle["value"] == pytest.approx(80.0)
     assert data["base_outputs"]["flexural_hz"] == pytest.approx(0.1152, abs=5e-5)  # Fig. 7a

@@ -15,7 +15,7 @@ from thermovib.cli._common import (
 )
 from thermovib.cli.critical import OPTIONS, add_condition_options, angles_text, cant_text, condition_arguments
 from thermovib.design.conditions import OUTPUTS
-from thermovib.design.sensitivity import sensitivities
+from thermovib.design.sensitivity import elasticity_key, sensitivities
 from thermovib.plotting.design import OUTPUT_LABELS
 
 HEADERS = {
@@ -76,7 +76,7 @@ def _render(data: dict[str, Any]) -> str:
             row["parameter"],
             f"{row['value']:.6g}",
             row["unit"],
-            *(_cell(row[name]) for name in OUTPUTS),
+            *(_cell(row[elasticity_key(name)]) for name in OUTPUTS),
         )
         for row in data["sensitivities"]
     ]

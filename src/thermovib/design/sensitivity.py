@@ -57,6 +57,11 @@ OUTPUT_KEYS = {
 """Keys (with their unit) of the outputs at the base design; the elasticities themselves are dimensionless."""
 
 
+def elasticity_key(output: str) -> str:
+    """The key and column name of d ln(output) / d ln(parameter) in every output (JSON, CSV)."""
+    return f"d_ln_{output}"
+
+
 @dataclass(frozen=True)
 class Sensitivity:
     """The elasticities of every output with respect to one parameter.
@@ -102,13 +107,17 @@ class Sensitivity:
         return (abs(margin) if margin is not None else -1.0, max(others, default=-1.0))
 
     def to_dict(self) -> dict[str, Any]:
-        """``{parameter, unit, value, flexural_hz, torsional_hz, omega0, kappa, eta, flutter_margin}`` and the errors."""
+        """``{parameter, unit, value, d_ln_flexural_hz, ..., d_ln_flutter_margin}`` and the errors.
+
+        The elasticities are dimensionless: their keys are those of :meth:`Sensitivities.to_table`
+        (``d_ln_`` and the output's name), so that no key reads as a quantity with a unit.
+        """
         return {
             "parameter": self.parameter,
             "unit": self.unit,
             "value": self.shown_value,
-            **self.derivatives,
-            "error_estimates": dict(self.errors),
+            **{elasticity_key(name): value for name, value in self.derivatives.items()},
+            "error_estimates": {elasticity_key(name): value for name, value in self.errors.items()},
             "reason": self.reason,
         }
 
@@ -181,7 +190,7 @@ class Sensitivities(Result):
                 ("parameter", "", "dotted case field or analysis parameter"),
                 ("unit", "", "unit of the value"),
                 ("value", "", "value at the base design (angles in deg)"),
-                *((f"d_ln_{name}", "", f"d ln({name}) / d ln(parameter)") for name in OUTPUTS),
+                *((elasticity_key(name), "", f"d ln({name}) / d ln(parameter)") for name in OUTPUTS),
             ],
             [
                 [row.parameter for row in self.rows],
