@@ -1,5 +1,6 @@
 """Time-domain response after sunrise: models, decomposition, fitted rates, convergence."""
 
+import json
 import math
 
 import numpy as np
@@ -244,6 +245,10 @@ def test_result_forms(stable_linear):
     data = response.to_dict()
     assert {"model", "fitted_rate_per_s", "predicted_rate_per_s", "history", "case", "thermovib_version"} <= set(data)
     assert len(data["history"]["time_s"]) == response.time.size
+    # Plain data: strict JSON takes it as it is. The integrator tolerance does not apply to the
+    # exact propagation of the linear model: None (it was NaN, which strict JSON refuses).
+    json.dumps(data, allow_nan=False)
+    assert response.rtol != response.rtol and data["rtol"] is None
     lines = response.to_csv().splitlines()
     assert lines[0] == "time_s,tip_displacement_m,quasi_static_m,vibratory_m,temperature_difference_k"
     assert len(lines) == response.time.size + 1
