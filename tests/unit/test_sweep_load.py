@@ -82,6 +82,18 @@ def test_csv_layouts_read_like_the_parquet(results, tmp_path, layout):
         )
 
 
+@pytest.mark.parametrize("kind", ["parquet", "csv"])
+def test_an_invalid_design_is_never_counted_unstable(results, kind):
+    frame = load(results[kind])
+    invalid = frame["status"] != "ok"
+    assert invalid.sum() == 2  # the two designs with L = -1 m
+    # Its outputs are empty: NaN, and NA (not False) for stable, which sum() and ~ skip.
+    assert frame.loc[invalid, ["flexural_1_hz", "margin"]].isna().all().all()
+    assert frame["stable"].dtype == "boolean" and frame.loc[invalid, "stable"].isna().all()
+    assert int((~frame["stable"]).sum()) == int((frame["margin"] < 1.0).sum())
+    assert flutter_probability(frame).excluded == 2
+
+
 def test_refuses_what_is_not_a_result(tmp_path):
     with pytest.raises(InputError, match="no such file"):
         load(tmp_path / "missing.parquet")

@@ -60,8 +60,12 @@ def test_rows_equal_the_batch_engine_with_units_and_statuses(tmp_path):
     assert table.num_rows == spec.size == 300 and summary.designs == 300
     assert_array_equal(table.column("design").to_numpy(), np.arange(300))
     expected = evaluate_designs(spec.batch(spec.inputs(0, spec.size)), spec.outputs, modes=2)
+    ok = expected["status"] == "ok"
     for name in spec.output_columns():
-        assert_array_equal(table.column(name).to_numpy(zero_copy_only=False), expected[name])
+        column = table.column(name)
+        assert_array_equal(column.to_numpy(zero_copy_only=False)[ok], expected[name][ok])
+        # An invalid design has no outputs: null, not NaN or (for stable) False.
+        assert column.is_null().to_pylist() == list(~ok)
     assert table.column("status").to_pylist() == list(expected["status"])
     # The negative tension makes 100 designs invalid, with the reason, not a crash or a bare NaN.
     assert summary.statuses == {"ok": 200, "invalid": 100, "failed": 0}

@@ -36,7 +36,9 @@ from thermovib.sweep.analysis import (
     FlutterProbability,
     flutter_probability,
     flutter_probability_by_grid_point,
+    fluttering,
     grid_axes,
+    has_flutter_verdict,
     is_monte_carlo,
     random_parameters,
     status_counts,
@@ -90,19 +92,6 @@ class SweepFigure:
     probability: FlutterProbability | None
 
 
-def _flutter_verdict(frame: Any) -> bool:
-    return "margin" in frame.columns or "stable" in frame.columns
-
-
-def _unstable(frame: Any) -> np.ndarray:
-    ok = np.asarray(frame["status"] == "ok")
-    if "margin" in frame.columns:
-        return ok & np.asarray(frame["margin"] < 1.0)
-    if "stable" in frame.columns:
-        return ok & ~np.asarray(frame["stable"], dtype=bool)
-    return np.zeros(len(frame), dtype=bool)
-
-
 def _grid_table(frame: Any, x: str, y: str, column: str) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
     """(x values, y values, column on the grid) if every (x, y) grid point holds exactly one design."""
     if column not in frame.columns:
@@ -140,7 +129,7 @@ def sweep_figure(frame: Any, *, x: str, y: str | None = None, color: str, title:
     ok = np.asarray(frame["status"] == "ok")
     values = np.where(ok, np.asarray(frame[color], dtype=float), np.nan)
     logarithmic = color == "margin"
-    probability = flutter_probability(frame) if is_monte_carlo(frame) and _flutter_verdict(frame) else None
+    probability = flutter_probability(frame) if is_monte_carlo(frame) and has_flutter_verdict(frame) else None
     if probability is not None:
         title = (title + "\n" if title else "") + probability_text(probability)
     has_margin = "margin" in frame.columns
@@ -169,7 +158,7 @@ def sweep_figure(frame: Any, *, x: str, y: str | None = None, color: str, title:
         x_values,
         y_values,
         values,
-        unstable=_unstable(frame) if _flutter_verdict(frame) else None,
+        unstable=fluttering(frame) if has_flutter_verdict(frame) else None,
         margin_line=y is None and color == "margin",
         boundary=boundary,
         x_label=label(frame, x),
@@ -288,7 +277,7 @@ def summary(frame: Any) -> dict[str, Any]:
         "thermovib_version": thermovib_version(),
         "result_thermovib_version": frame.attrs.get("thermovib_version"),
     }
-    if _flutter_verdict(frame):
+    if has_flutter_verdict(frame):
         data["flutter_probability"] = flutter_probability(frame).to_dict()
         if is_monte_carlo(frame) and grid_axes(frame):
             data["flutter_probability_by_grid_point"] = flutter_probability_by_grid_point(frame)

@@ -126,11 +126,22 @@ def status_counts(frame: Any) -> dict[str, int]:
     return {status: int(counts.get(status, 0)) for status in STATUSES}
 
 
-def _unstable(frame: Any) -> np.ndarray:
+def has_flutter_verdict(frame: Any) -> bool:
+    """Whether the sweep has an output that says if a design flutters (``margin`` or ``stable``)."""
+    return "margin" in frame.columns or "stable" in frame.columns
+
+
+def fluttering(frame: Any) -> np.ndarray:
+    """Per row: a valid design (status ok) that flutters, margin < 1 (Eq. 37) or else ``stable`` False.
+
+    An invalid or failed design never counts: its outputs are empty (a file of thermovib 0.4
+    or earlier wrote ``stable`` False there).
+    """
+    ok = np.asarray(frame["status"] == "ok")
     if "margin" in frame.columns:
-        return np.asarray(frame["margin"] < 1.0)
+        return ok & np.asarray(frame["margin"] < 1.0)
     if "stable" in frame.columns:
-        return ~np.asarray(frame["stable"], dtype=bool)
+        return ok & ~np.asarray(frame["stable"].fillna(True), dtype=bool)
     raise InputError("the sweep has neither margin nor stable among its outputs: no flutter verdict")
 
 
@@ -150,12 +161,11 @@ def flutter_probability(frame: Any, confidence: float = CONFIDENCE) -> FlutterPr
     FlutterProbability
     """
     ok = np.asarray(frame["status"] == "ok")
-    unstable = _unstable(frame) & ok
-    designs, fluttering = int(ok.sum()), int(unstable.sum())
+    designs, unstable = int(ok.sum()), int(fluttering(frame).sum())
     if designs == 0:
         return FlutterProbability(0, 0, len(frame), math.nan, math.nan, math.nan, confidence)
-    low, high = wilson_interval(fluttering, designs, confidence)
-    return FlutterProbability(designs, fluttering, len(frame) - designs, fluttering / designs, low, high, confidence)
+    low, high = wilson_interval(unstable, designs, confidence)
+    return FlutterProbability(designs, unstable, len(frame) - designs, unstable / designs, low, high, confidence)
 
 
 def flutter_probability_by_grid_point(frame: Any, confidence: float = CONFIDENCE) -> list[dict[str, Any]]:

@@ -153,7 +153,7 @@ def _read_parquet(path: Path) -> tuple[Any, dict[str, Any]]:
         "thermovib_version": (spec or {}).get("thermovib_version"),
         "columns": columns,
     }
-    return table.to_pandas(), meta
+    return _frame(table), meta
 
 
 def _read_csv(path: Path) -> tuple[Any, dict[str, Any]]:
@@ -186,7 +186,7 @@ def _read_csv(path: Path) -> tuple[Any, dict[str, Any]]:
         )
     except (pa.ArrowException, OSError) as error:
         raise InputError(f"RESULT = {str(path)!r}: not a readable CSV file ({error})") from None
-    frame = table.to_pandas()
+    frame = _frame(table)
     if not sidecar.is_file():  # a 0.2.0 file: its outputs under today's names
         frame = frame.rename(columns=LEGACY_NAMES)
         meta["columns"] = {LEGACY_NAMES.get(name, name): value for name, value in meta["columns"].items()}
@@ -195,6 +195,14 @@ def _read_csv(path: Path) -> tuple[Any, dict[str, Any]]:
         if name != "design" and frame[name].dtype.kind in "iu":
             frame[name] = frame[name].astype(float)
     return frame, meta
+
+
+def _frame(table: Any) -> Any:
+    """The table as a DataFrame; a boolean column (``stable``) keeps its empty cells (pandas'
+    nullable ``boolean``: NA for an invalid or failed design, skipped by ``sum()`` and ``~``)."""
+    import pandas  # optional dependency (the sweep extra), as in _pandas_and_arrow
+
+    return table.to_pandas(types_mapper={_pandas_and_arrow().bool_(): pandas.BooleanDtype()}.get)
 
 
 LEGACY_NAMES = {

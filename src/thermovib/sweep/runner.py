@@ -147,7 +147,14 @@ def compute_chunk(spec: SweepSpec, index: int):
             data[name] = batch["truss.axial_load"]
         else:
             data[name] = results[name]
-    arrays = [pa.array(data[f.name], type=f.type) for f in target]
+    # An invalid or failed design has no outputs: null (an empty CSV cell), not NaN or False, so
+    # that counting ``stable == False`` counts only designs that flutter.
+    missing = np.asarray(results["status"] != "ok")
+    outputs = set(spec.output_columns())
+    arrays = [
+        pa.array(data[f.name], type=f.type, mask=missing if f.name in outputs and missing.any() else None)
+        for f in target
+    ]
     return pa.Table.from_arrays(arrays, schema=target)
 
 
