@@ -34,6 +34,11 @@ OUTPUTS: dict[str, dict[str, str]] = {
     "stiffness_n_per_m": {"unit": "N/m", "description": "SDOF stiffness K (Eq. 31b)"},
     "mass_kg": {"unit": "kg", "description": "SDOF mass M (Eq. 31c)"},
     "omega0_rad_s": {"unit": "rad/s", "description": "SDOF circular frequency omega_0 = sqrt(K/M) (Eq. 31a)"},
+    "omega0_error": {
+        "unit": "",
+        "description": "omega_0 / omega_1 - 1: error of the single-mode omega_0 against the exact first flexural "
+        "frequency (Eq. 16), which kappa and the margin inherit",
+    },
     "radiation_temperature_k": {"unit": "K", "description": "shadowed-longeron radiation temperature T_R (Eq. 36d)"},
     "thermal_time_constant_s": {"unit": "s", "description": "longeron thermal time constant tau (Eq. 36a)"},
     "kappa": {"unit": "", "description": "structural over thermal response time, 1/(omega_0 tau) (Eq. 36c)"},
@@ -50,6 +55,7 @@ FLUTTER_OUTPUTS = frozenset(
         "stiffness_n_per_m",
         "mass_kg",
         "omega0_rad_s",
+        "omega0_error",
         "radiation_temperature_k",
         "thermal_time_constant_s",
         "kappa",
@@ -204,6 +210,7 @@ def _evaluate_valid(batch: DesignBatch, outputs: set[str], modes: int) -> tuple[
             "stiffness_n_per_m": reduction.stiffness,
             "mass_kg": reduction.mass,
             "omega0_rad_s": reduction.omega0_rad_s,
+            "omega0_error": reduction.omega0_rad_s / first - 1.0,
             "radiation_temperature_k": groups.radiation_temperature,
             "thermal_time_constant_s": groups.thermal_time_constant,
             "kappa": groups.kappa,

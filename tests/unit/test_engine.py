@@ -16,7 +16,7 @@ from scipy.integrate import quad
 from thermovib.designs import DesignBatch
 from thermovib.errors import InputError
 from thermovib.evaluation import OUTPUTS, evaluate_designs, output_columns
-from thermovib.parallel_member.reduction import quadrature_order, reductions
+from thermovib.parallel_member.reduction import quadrature_order, reductions, sdof_reduction
 from thermovib.parallel_member.stability import flutter_groups
 from thermovib.structure import compiled
 from thermovib.structure.equations import (
@@ -145,6 +145,22 @@ def test_margin_is_infinite_for_non_positive_sun_angle(ssf):
     groups = flutter_groups(batch, reductions(batch))
     assert np.isinf(groups.margin[:2]).all() and np.isfinite(groups.margin[2])
     assert groups.stable.all()
+
+
+def test_omega0_error_is_the_single_array_reductions(ssf):
+    # The 240 m truss of Fig. 12 with a soft truss and a slack blanket: the single-mode omega_0
+    # is far off the exact frequency (the flutter command warns of +46 %).
+    lengths = np.array([25.0, 32.92, 240.0])
+    variant = {"truss.flexural_stiffness": 8e6, "blanket.tension_x": 60.0}
+    batch = DesignBatch.from_case(
+        ssf.replace(**variant), {"truss.length": lengths, "solar_angle": math.radians(80.0), "damping_ratio": 0.002}
+    )
+    got = evaluate_designs(batch, ["omega0_error"])["omega0_error"]
+    expected = [
+        sdof_reduction(ssf.replace(**variant, **{"truss.length": length})).frequency_error for length in lengths
+    ]
+    assert_allclose(got, expected, rtol=1e-9)
+    assert got[-1] == pytest.approx(0.464, abs=1e-3)
 
 
 def test_verdicts_give_the_dataclass_messages(ssf):

@@ -79,6 +79,40 @@ def test_rows_equal_the_batch_engine_with_units_and_statuses(tmp_path):
     assert not parts_folder(tmp_path / "out.parquet").exists()
 
 
+OFF = """
+[sweep]
+outputs = ["flexural_hz", "margin"]
+chunk_size = 2
+[analysis]
+solar_angle_deg = 80.0
+damping_ratio = 0.002
+[grid]
+"truss.length" = [-1.0, 25.0, 240.0]
+"truss.flexural_stiffness" = [8e6]
+"blanket.tension_x" = [60.0]
+"""
+
+
+def test_outputs_that_inherit_omega0_come_with_its_error_and_a_warning(tmp_path, capsys):
+    spec = small_spec(OFF)
+    assert list(spec.output_columns()) == ["flexural_1_hz", "margin", "omega0_error"]
+    summary = run_sweep(spec, tmp_path / "off.parquet", progress=False)
+    table = read_results(tmp_path / "off.parquet")
+    errors = table.column("omega0_error").to_pylist()
+    assert errors[0] is None and errors[2] == pytest.approx(0.464, abs=1e-3)
+    expected = "2 of 2 valid designs have the single-mode omega_0 (Eq. 31a) more than 1 % off"
+    assert len(summary.notes) == 1 and summary.notes[0].startswith(expected)
+    assert "worst: design 2, +46.4 %" in summary.notes[0]
+    assert expected in capsys.readouterr().err
+    # Run again on the finished result: the same warning, from the file.
+    again = run_sweep(spec, tmp_path / "off.parquet", progress=False)
+    assert again.notes == summary.notes and again.statuses == summary.statuses
+    # Outputs that do not depend on omega_0 get no extra column and no warning.
+    plain = small_spec(OFF.replace('["flexural_hz", "margin"]', '["flexural_hz"]'))
+    assert list(plain.output_columns()) == ["flexural_1_hz"]
+    assert run_sweep(plain, tmp_path / "plain.parquet", progress=False).notes == ()
+
+
 def test_csv_is_plain_with_its_units_in_a_sidecar_and_the_same_values(tmp_path):
     spec = small_spec()
     run_sweep(spec, tmp_path / "out.parquet", progress=False)

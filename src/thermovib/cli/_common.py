@@ -20,6 +20,7 @@ from thermovib.config import SolarArray
 from thermovib.environment.orbit import case_orbit
 from thermovib.errors import InputError
 from thermovib.plotting import FIGURE_FORMATS
+from thermovib.report.prose import preload_warning, reduction_warning
 from thermovib.results import Table, to_json, write_atomic
 from thermovib.text import escape
 
@@ -104,11 +105,6 @@ def add_plot_option(parser: argparse.ArgumentParser, what: str) -> None:
     parser.add_argument("--plot", metavar="FILE", help=f"also save {what} to FILE (png, pdf, svg)")
 
 
-PRELOAD_TOLERANCE = 0.01
-"""Relative difference of a stated P from 2 b F_x, and of omega_0 from the first flexural frequency, above which
-the commands warn."""
-
-
 def load(arguments: argparse.Namespace) -> SolarArray:
     """The case named by ``--case``; a stated preload far from the blankets' pull is warned about on stderr.
 
@@ -121,25 +117,17 @@ def load(arguments: argparse.Namespace) -> SolarArray:
             case_orbit(array)
         except InputError as error:
             raise InputError(f"{arguments.case}: [environment]: {error}") from None
-    pull = array.blanket.total_tension
-    difference = array.truss.axial_load / pull - 1.0
-    if array.preload == "stated" and abs(difference) > PRELOAD_TOLERANCE:
-        warn(
-            f"truss.axial_load = {array.truss.axial_load:.6g} N differs from the blankets' pull "
-            f"2 b F_x = {pull:.6g} N by {100 * difference:+.1f} %; the truss is then not in equilibrium "
-            f'with the blankets (write axial_load = "equilibrium" in the case file for P = 2 b F_x)'
-        )
+    warning = preload_warning(array)
+    if warning is not None:
+        warn(warning)
     return array
 
 
 def warn_reduction(reduction: Any) -> None:
     """Warn on stderr when the single-mode omega_0 (Eq. 31) is off the exact first flexural frequency."""
-    if abs(reduction.frequency_error) > PRELOAD_TOLERANCE:
-        warn(
-            f"the single-mode omega_0 = {reduction.omega0_rad_s:.6g} rad/s differs from the exact first "
-            f"flexural frequency {reduction.first_flexural_omega_rad_s:.6g} rad/s by "
-            f"{100 * reduction.frequency_error:+.1f} %; kappa and the flutter margin inherit that error"
-        )
+    warning = reduction_warning(reduction)
+    if warning is not None:
+        warn(warning)
 
 
 def warn(message: str) -> None:

@@ -43,6 +43,11 @@ from thermovib.structure.equations import (
 )
 from thermovib.structure.modes import FlexuralMode, flexural_modes, flexural_roots
 
+FREQUENCY_TOLERANCE = 0.01
+"""Largest |omega_0 / omega_1 - 1| (:attr:`SdofReduction.frequency_error`) passed without a warning:
+beyond it the single-mode frequency of Eq. (31a) misses the exact first flexural frequency of
+Eq. (16) by more than 1 %, and kappa and the flutter margin (Eqs. 36-37) inherit that error."""
+
 USER_QUADRATURE_ORDER = 32
 """Gauss-Legendre points on [0, L] for user-supplied shapes (the default shapes choose their own)."""
 

@@ -13,10 +13,10 @@ from typing import Any
 
 from thermovib.config import SolarArray
 from thermovib.cross_member.segment import ShadowedSegmentTemperature
+from thermovib.parallel_member.reduction import FREQUENCY_TOLERANCE
 
 PRELOAD_TOLERANCE = 0.01
-"""Relative difference of a stated P from 2 b F_x, and of omega_0 from the first flexural frequency, above which
-the report warns (the command-line interface uses the same 1 %)."""
+"""Relative difference of a stated P from 2 b F_x above which the report and the commands warn."""
 
 
 def cross_member_conclusion(result: ShadowedSegmentTemperature) -> str:
@@ -120,7 +120,7 @@ def preload_warning(array: SolarArray) -> str | None:
 
 def reduction_warning(reduction: Any) -> str | None:
     """The single-mode omega_0 (Eq. 31) more than 1 % off the exact first flexural frequency, worded; or None."""
-    if abs(reduction.frequency_error) <= PRELOAD_TOLERANCE:
+    if abs(reduction.frequency_error) <= FREQUENCY_TOLERANCE:
         return None
     return (
         f"the single-mode omega_0 = {reduction.omega0_rad_s:.6g} rad/s differs from the exact first "

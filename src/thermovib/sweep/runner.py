@@ -67,6 +67,7 @@ import numpy as np
 
 from thermovib.errors import InputError
 from thermovib.evaluation import STATUSES, evaluate_designs
+from thermovib.parallel_member.reduction import FREQUENCY_TOLERANCE
 from thermovib.results import atomic_target, error_about, provenance, thermovib_version, write_atomic
 from thermovib.sweep.spec import SweepSpec
 from thermovib.text import escape
@@ -137,7 +138,7 @@ def compute_chunk(spec: SweepSpec, index: int):
     start, stop = spec.chunk_range(index)
     inputs = spec.inputs(start, stop)
     batch = spec.batch(inputs)
-    results = evaluate_designs(batch, spec.outputs, modes=spec.modes)
+    results = evaluate_designs(batch, spec.computed_outputs, modes=spec.modes)
     target = schema(spec)
     data = {}
     for name in target.names:
@@ -695,22 +696,28 @@ def run_sweep(
         state = _prepare(spec, output, overwrite=overwrite)
         _notify(state.notes)
         if state.done:
-            return _summary(spec, output, [], started, _count_statuses(output), state.notes)
+            tally = _count(output, spec)
+            found = [note] if (note := tally.note()) else []
+            _notify(found)
+            return _summary(spec, output, [], started, tally.statuses, [*state.notes, *found])
         missing = [index for index in range(spec.chunks) if index not in state.sound]
         notes: list[str] = []
         thrifty = _check_disk(spec, output, sum(stop - start for start, stop in map(spec.chunk_range, missing)), notes)
         _notify(notes)
         state.notes += notes
-        statuses = _run(spec, output, state, missing, workers, scheduler, client, progress, thrifty)
+        tally = _run(spec, output, state, missing, workers, scheduler, client, progress, thrifty)
+        found = [note] if (note := tally.note()) else []
+        _notify(found)
+        state.notes += found
         try:
             _remove_folder(state.folder)
         except InputError as error:  # the result is complete; what is left is not ours to delete
             state.notes.append(str(error))
             _notify([str(error)])
-    return _summary(spec, output, missing, started, statuses, state.notes)
+    return _summary(spec, output, missing, started, tally.statuses, state.notes)
 
 
-def _run(spec, output, state, missing, workers, scheduler, client, progress, thrifty=False) -> dict[str, int]:
+def _run(spec, output, state, missing, workers, scheduler, client, progress, thrifty=False) -> _Tally:
     folder = state.folder
     with contextlib.ExitStack() as stack:
         if workers is not None:
@@ -757,7 +764,47 @@ def _run(spec, output, state, missing, workers, scheduler, client, progress, thr
         except BaseException:
             merger.abort()
             raise
-    return merger.statuses
+    return merger.tally
+
+
+class _Tally:
+    """What the finished result holds, counted part by part: designs per status, and the valid
+    designs whose single-mode omega_0 is more than :data:`FREQUENCY_TOLERANCE` off the exact first
+    flexural frequency (column ``omega0_error``), with the worst of them."""
+
+    def __init__(self) -> None:
+        self.statuses = dict.fromkeys(STATUSES, 0)
+        self.valid = 0
+        self.omega0_off = 0
+        self.worst: tuple[float, int] | None = None  # (omega0_error, design)
+
+    def add(self, part: Any) -> None:
+        import pyarrow.compute as pc
+
+        for entry in pc.value_counts(part.column("status")).to_pylist():
+            self.statuses[entry["values"]] = self.statuses.get(entry["values"], 0) + entry["counts"]
+        if "omega0_error" not in part.column_names:
+            return
+        ok = np.asarray(part.column("status").to_numpy(zero_copy_only=False) == "ok")
+        error = np.asarray(part.column("omega0_error").to_numpy(zero_copy_only=False), dtype=float)
+        self.valid += int(ok.sum())
+        off = ok & (np.abs(error) > FREQUENCY_TOLERANCE)
+        self.omega0_off += int(off.sum())
+        if off.any():
+            index = int(np.argmax(np.where(off, np.abs(error), -1.0)))
+            if self.worst is None or abs(error[index]) > abs(self.worst[0]):
+                self.worst = (float(error[index]), int(part.column("design")[index].as_py()))
+
+    def note(self) -> str | None:
+        """The warning for designs whose omega_0 is off, or None."""
+        if not self.omega0_off or self.worst is None:
+            return None
+        error, design = self.worst
+        return (
+            f"{self.omega0_off} of {self.valid} valid designs have the single-mode omega_0 (Eq. 31a) more than "
+            f"{100 * FREQUENCY_TOLERANCE:g} % off the exact first flexural frequency (worst: design {design}, "
+            f"{100 * error:+.1f} %); their kappa and flutter margin inherit that error (column omega0_error)"
+        )
 
 
 class _Journal:
@@ -1026,7 +1073,7 @@ class _Merger:
         self.thrifty = thrifty
         self.schema = schema(spec)
         self.next = 0
-        self.statuses = dict.fromkeys(STATUSES, 0)
+        self.tally = _Tally()
         self.temporary = output.with_name(f".{output.name}.{os.getpid()}.tmp")
         self.writer: Any = None
         try:
@@ -1044,7 +1091,6 @@ class _Merger:
 
     def advance(self, index: int | None = None, table=None) -> None:
         """Append every part that is next in order; ``table`` is part ``index`` if already in memory."""
-        import pyarrow.compute as pc
         import pyarrow.parquet as pq
 
         while self.next < self.spec.chunks and self.next in self.journal.entries:
@@ -1056,8 +1102,7 @@ class _Merger:
                 self.writer.write_table(part)
             except OSError as error:
                 raise error_about(error, self.output) from None
-            for entry in pc.value_counts(part.column("status")).to_pylist():
-                self.statuses[entry["values"]] += entry["counts"]
+            self.tally.add(part)
             if self.thrifty:  # the disk holds the result, not the result and the parts
                 self._path(self.next).unlink(missing_ok=True)
             self.next += 1
@@ -1088,15 +1133,13 @@ class _Merger:
             writer.close()
 
 
-def _count_statuses(output: Path) -> dict[str, int]:
-    """Designs per status of a finished result, read a batch at a time (memory: one batch)."""
-    import pyarrow.compute as pc
-
-    statuses = dict.fromkeys(STATUSES, 0)
-    for batch in iter_results(output, columns=["status"]):
-        for entry in pc.value_counts(batch.column("status")).to_pylist():
-            statuses[entry["values"]] = statuses.get(entry["values"], 0) + entry["counts"]
-    return statuses
+def _count(output: Path, spec: SweepSpec) -> _Tally:
+    """The tally of a finished result, read a batch at a time (memory: one batch)."""
+    tally = _Tally()
+    checked = ["design", "status", "omega0_error"] if "omega0_error" in spec.output_columns() else ["status"]
+    for batch in iter_results(output, columns=checked):
+        tally.add(batch)
+    return tally
 
 
 def _summary(

@@ -68,6 +68,9 @@ DISTRIBUTIONS = {
 }
 """Monte Carlo distributions and their parameters (lognormal: median e^mu and sigma of ln x)."""
 
+OMEGA0_DEPENDENT = frozenset({"kappa", "eta", "eta_critical", "margin", "stable"})
+"""Outputs computed from the single-mode omega_0 of Eq. (31a) (Eqs. 36-37), which inherit its error."""
+
 _SWEEP_KEYS = {"case", "outputs", "modes", "chunk_size", "format", "axial_load"}
 _TABLES = {"sweep", "analysis", "grid", "monte_carlo"}
 _RANGE_KEYS = {"start", "stop", "count", "step", "spacing", "values"}
@@ -202,8 +205,17 @@ class SweepSpec:
             }
         return columns
 
+    @property
+    def computed_outputs(self) -> tuple[str, ...]:
+        """The outputs the sweep writes: :attr:`outputs` and, if one of them inherits the error of
+        the single-mode omega_0 (kappa, eta, eta_critical, margin, stable), ``omega0_error`` too,
+        so that every design's error stands beside the numbers that carry it."""
+        if set(self.outputs) & OMEGA0_DEPENDENT and "omega0_error" not in self.outputs:
+            return (*self.outputs, "omega0_error")
+        return self.outputs
+
     def output_columns(self) -> dict[str, dict[str, str]]:
-        return output_columns(self.outputs, self.modes)
+        return output_columns(self.computed_outputs, self.modes)
 
     def inputs(self, start: int, stop: int) -> dict[str, np.ndarray]:
         """Values of the varied parameters of designs start .. stop-1 [spec units]."""
