@@ -206,6 +206,21 @@ def test_sensitivity_that_cannot_be_certified_exits_1(monkeypatch, capsys):
     assert err.startswith("thermovib: numerical failure:") and "step study" in err
 
 
+@pytest.mark.parametrize(
+    "parameter, conditions, line",
+    [
+        ("damping_ratio", ["--theta-s-deg", "80", "--damping", "0.02,0.002"], "theta_s = 80 deg, zeta = searched"),
+        ("solar_angle_deg", ["--theta-s-deg", "40,80", "--damping", "0.002"], "theta_s = searched, zeta = 0.002"),
+    ],
+)
+def test_critical_of_a_condition_does_not_list_it_as_a_condition(parameter, conditions, line, capsys):
+    # The searched damping (or angle) replaces the listed values; those only give the case value.
+    code, out, _ = run(["critical", parameter, *conditions], capsys)
+    listed = conditions[3] if parameter == "damping_ratio" else conditions[1] + " deg"
+    assert code == 0 and f"conditions: {line}, gamma = the case's; the case value is the most severe listed" in out
+    assert f"({listed})" in out
+
+
 def test_critical_prints_a_critical_value_whose_case_value_is_zero(tmp_path, capsys):
     # --cant-deg 0 makes the base value of the searched cant angle 0: no ratio to print.
     case = _case_file(tmp_path, **{"truss.length": 200.0})
