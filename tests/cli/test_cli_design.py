@@ -199,11 +199,16 @@ def test_sensitivity_text_table(capsys):
     assert lines[4].split()[0] == "truss.length"
 
 
-def test_sensitivity_that_cannot_be_certified_exits_1(monkeypatch, capsys):
+def test_sensitivity_entries_that_cannot_be_certified_have_no_value(monkeypatch, capsys):
+    # Every entry refused: the table says so, entry by entry, and gives no number (JSON null).
     monkeypatch.setattr(sensitivity_module, "TOLERANCE", 0.0)
-    code, out, err = run(["sensitivity"], capsys)
-    assert code == 1 and out == ""
-    assert err.startswith("thermovib: numerical failure:") and "step study" in err
+    code, out, _ = run(["sensitivity", "--json"], capsys)
+    data = json.loads(out)
+    assert code == 0 and data["method"]["check"]["passed"] is False and data["method"]["check"]["refused"] > 0
+    length = next(entry for entry in data["sensitivities"] if entry["parameter"] == "truss.length")
+    assert length["d_ln_flexural_hz"] is None and "step study disagrees" in length["reason"]
+    code, out, _ = run(["sensitivity"], capsys)
+    assert code == 0 and "check refused" in out and "notes:" in out
 
 
 @pytest.mark.parametrize(

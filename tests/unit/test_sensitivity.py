@@ -4,7 +4,7 @@ import math
 
 import pytest
 
-from thermovib import ConvergenceError, flexural_modes
+from thermovib import flexural_modes
 from thermovib.design import sensitivity as sensitivity_module
 from thermovib.design.conditions import OUTPUTS
 from thermovib.design.sensitivity import TOLERANCE, sensitivities
@@ -142,13 +142,38 @@ def test_a_step_outside_the_model_gives_no_value_with_the_reason(ssf):
     assert "leaves the model" in row.reason and "longeron.absorptivity" in row.reason
 
 
-def test_the_step_study_is_reported_and_a_disagreement_raises(ssf, table, monkeypatch):
+def test_the_step_study_is_reported_and_a_disagreement_gives_no_value(ssf, table, monkeypatch):
     check = table.method["check"]
-    assert check["passed"] is True and 0 <= check["largest_error_estimate"] <= TOLERANCE
+    assert check["passed"] is True and check["refused"] == 0 and 0 <= check["largest_error_estimate"] <= TOLERANCE
     assert table.method["steps"] == [1e-3, 5e-4, 2.5e-4]
     monkeypatch.setattr(sensitivity_module, "TOLERANCE", 0.0)
-    with pytest.raises(ConvergenceError, match="step study disagrees"):
-        sensitivities(ssf, solar_angles=THETA_80, damping_ratios=0.002, cant_angle=0.0, parameters=["truss.length"])
+    found = sensitivities(ssf, solar_angles=THETA_80, damping_ratios=0.002, cant_angle=0.0, parameters=["truss.length"])
+    row = found.row("truss.length")
+    assert all(value is None for value in row.derivatives.values()) and "step study disagrees" in row.reason
+    assert found.method["check"]["refused"] == len(OUTPUTS) and found.method["check"]["passed"] is False
+
+
+def test_the_check_is_relative_as_the_rule_it_applies(table):
+    # The estimate is relative to max(1, |value|): a large elasticity may carry a larger absolute error.
+    worst = max(
+        sensitivity_module.relative_error(error, row.derivatives[name])
+        for row in table.rows
+        for name, error in row.errors.items()
+        if error is not None and row.derivatives[name] is not None
+    )
+    assert table.method["check"]["largest_error_estimate"] == worst
+
+
+def test_next_to_buckling_the_entries_the_steps_cannot_resolve_have_no_value(ssf):
+    # P = 11,400 N is 99 % of the load at which this array buckles (11,517 N, stated preload): its
+    # first frequency ~ (P_cr - P)^(1/2) varies faster than the steps resolve. Those entries get no
+    # value, with the reason; the rest of the table is given (the report needs it).
+    near = ssf.replace(**{"truss.axial_load": 11400.0})
+    found = sensitivities(near, solar_angles=THETA_80, damping_ratios=0.0002)
+    refused = [row for row in found.rows if None in row.derivatives.values()]
+    assert refused and all("step study disagrees" in row.reason for row in refused)
+    assert found.row("damping_ratio").derivatives["flutter_margin"] == pytest.approx(1.0, abs=1e-8)  # Eq. 37
+    assert found.method["check"]["refused"] >= len(refused)
 
 
 def test_rows_are_sorted_by_influence_on_the_margin(table):
@@ -182,3 +207,10 @@ def test_report_section(ssf):
     assert section.results["sensitivities"][0]["parameter"] == "truss.length"
     assert section.results["critical_truss_length"]["critical_value"] > ssf.truss.length
     assert [figure.name for figure in section.figures] == ["sensitivity_tornado"]
+
+
+def test_report_section_next_to_buckling(ssf):
+    # The report's step ran into a ConvergenceError here and the whole report exited 1.
+    near = ssf.replace(**{"truss.axial_load": 11400.0})
+    section = sensitivity_step(near, {"flutter": {"smallest_margin": {"solar_angle_deg": 80.0, "damping_ratio": 2e-4}}})
+    assert "the step study refused" in section.html and "step study disagrees" in section.html

@@ -68,6 +68,17 @@ def _cell(value: Any) -> str:
     return "0" if text in ("+0.0000", "-0.0000") else text
 
 
+def _check_text(check: dict[str, Any]) -> str:
+    """The step study's verdict: passed, or how many entries it refused (they have no value)."""
+    agreement = f"largest |R(h/2) - R(h)| / max(1, |value|) = {check['largest_error_estimate']:.2g}"
+    if check["refused"]:
+        return (
+            f"refused {check['refused']} entries, given no value (see the notes); the others agree, "
+            f"{agreement}, tolerance {check['tolerance']:g}"
+        )
+    return f"{'passed' if check['passed'] else 'FAILED'} ({agreement}, tolerance {check['tolerance']:g})"
+
+
 def _render(data: dict[str, Any]) -> str:
     conditions = data["conditions"]
     check = data["method"]["check"]
@@ -87,8 +98,7 @@ def _render(data: dict[str, Any]) -> str:
             f"{','.join(f'{v:g}' for v in conditions['damping_ratio'])}, gamma = {cant_text(conditions)}; "
             f"preload {data['preload']}",
             f"method: {data['method']['name']}, steps {', '.join(f'{h:g}' for h in data['method']['steps'])}; "
-            f"check {'passed' if check['passed'] else 'FAILED'} (largest |R(h/2) - R(h)| = "
-            f"{check['largest_error_estimate']:.2g}, tolerance {check['tolerance']:g})",
+            f"check {_check_text(check)}",
             table(["parameter", "value", "unit", *(HEADERS[name] for name in OUTPUTS)], rows),
             f"sorted by {data['sorted_by']}",
             *(["notes:", *notes] if notes else []),

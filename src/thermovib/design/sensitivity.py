@@ -13,16 +13,19 @@ sensitivities to b and F_x include the load they set).
 Method: central differences in ln p, D(h) = [ln f(p e^h) - ln f(p e^-h)] / (2 h), at the steps
 :data:`STEPS` (h, h/2, h/4), with one Richardson extrapolation per pair,
 R(h) = (4 D(h/2) - D(h)) / 3 (the error of D is even in h). The reported value is R(h/2); the
-step study's check is that it agrees with R(h) to :data:`TOLERANCE`, and its estimate
-|R(h/2) - R(h)| is reported per entry. Every stencil point is a design of one batch evaluated
+step study's check is that it agrees with R(h) to :data:`TOLERANCE` relative to max(1, |R(h/2)|),
+and its estimate |R(h/2) - R(h)| is reported per entry. Every stencil point is a design of one batch evaluated
 by :func:`thermovib.evaluation.evaluate_designs`. Complex steps are not used: the kernels
 branch on the sign of real quantities (Wittrick-Williams counts, bracketing), which a complex
 perturbation does not pass through.
 
 A parameter whose stencil leaves the model's validity (e.g. an absorptivity of 1, a load close
 to buckling) has no value for that parameter, with the reason; a parameter equal to 0 has the
-elasticity 0 (p df/dp / f with a finite slope). A disagreement of the step study is a
-:class:`~thermovib.errors.ConvergenceError`, never a value.
+elasticity 0 (p df/dp / f with a finite slope). An entry whose step study disagrees has no
+value either, with the disagreement as its reason, never a value: it happens next to a
+singularity of the output, e.g. a first frequency that vanishes at the buckling load, where
+f ~ (P_cr - P)^(1/2) and its derivatives grow faster than the steps resolve. The check of the
+method (``method["check"]``) then says how many entries it refused.
 """
 
 from __future__ import annotations
@@ -45,6 +48,12 @@ STEPS = (1e-3, 5e-4, 2.5e-4)
 
 TOLERANCE = 1e-6
 """Largest allowed |R(h/2) - R(h)| of an elasticity, relative to max(1, |value|)."""
+
+
+def relative_error(error: float, value: float) -> float:
+    """The step study's estimate ``error`` relative to max(1, |value|), as :data:`TOLERANCE` reads it."""
+    return error / max(1.0, abs(value))
+
 
 OUTPUT_KEYS = {
     "flexural_hz": "flexural_hz",
@@ -137,7 +146,9 @@ class Sensitivities(Result):
     rows : tuple of Sensitivity
         Sorted by :attr:`Sensitivity.influence`, largest first.
     largest_error : float
-        The largest step-study estimate of any entry.
+        The largest step-study estimate of any entry given, relative to max(1, |value|).
+    refused : int
+        Entries the step study refused (no value; the row's reason says why).
     """
 
     array: SolarArray = field(repr=False)
@@ -146,6 +157,7 @@ class Sensitivities(Result):
     base_outputs: dict[str, float]
     rows: tuple[Sensitivity, ...]
     largest_error: float
+    refused: int = 0
 
     def row(self, parameter: str) -> Sensitivity:
         """The row of ``parameter``."""
@@ -162,10 +174,11 @@ class Sensitivities(Result):
             "steps": list(STEPS),
             "value": "R(h/2) = (4 D(h/4) - D(h/2)) / 3",
             "check": {
-                "compares": "R(h/2) against R(h) = (4 D(h/2) - D(h)) / 3",
+                "compares": "R(h/2) against R(h) = (4 D(h/2) - D(h)) / 3, relative to max(1, |R(h/2)|)",
                 "tolerance": TOLERANCE,
                 "largest_error_estimate": self.largest_error,
-                "passed": self.largest_error <= TOLERANCE,
+                "refused": self.refused,
+                "passed": self.refused == 0 and self.largest_error <= TOLERANCE,
             },
         }
 
@@ -236,7 +249,7 @@ def sensitivities(
     Raises
     ------
     ConvergenceError
-        If the step study disagrees for an entry (see the module docstring).
+        If the base design cannot be evaluated.
 
     Examples
     --------
@@ -271,22 +284,29 @@ def sensitivities(
         varied[name][rows] = base[name] * np.exp(offsets)
     found = condition_outputs(array, varied, conditions)
     rows_out = []
-    largest = 0.0
+    largest, refused = 0.0, 0
     for index, name in enumerate(names):
         stencil = slice(1 + index * offsets.size, 1 + (index + 1) * offsets.size)
         row = _row(name, base[name], found, stencil)
+        derivatives, reasons = dict(row.derivatives), [row.reason] if row.reason else []
         for output, error in row.errors.items():
-            if error is not None and error > TOLERANCE * max(1.0, abs(row.derivatives[output] or 0.0)):
-                raise ConvergenceError(
-                    f"d ln({output}) / d ln({name}): the step study disagrees by {error:.3g} "
-                    f"(steps {', '.join(f'{h:g}' for h in STEPS)}, tolerance {TOLERANCE:g}); no value is given"
+            value = derivatives[output]
+            if error is None or value is None:
+                continue
+            relative = relative_error(error, value)
+            if relative > TOLERANCE:
+                derivatives[output] = None
+                refused += 1
+                reasons.append(
+                    f"d ln({output}) / d ln({name}): the step study disagrees by {relative:.2g} (steps "
+                    f"{', '.join(f'{h:g}' for h in STEPS)}, tolerance {TOLERANCE:g}); no value is given"
                 )
-            if error is not None:
-                largest = max(largest, error)
-        rows_out.append(row)
+            else:
+                largest = max(largest, relative)
+        rows_out.append(Sensitivity(name, row.value, derivatives, row.errors, "; ".join(reasons)))
     rows_out.sort(key=lambda item: item.influence, reverse=True)
     base_outputs = {output: float(found.columns[column][0]) for output, column in zip(OUTPUTS, COLUMNS)}
-    return Sensitivities(array, conditions, array.preload, base_outputs, tuple(rows_out), largest)
+    return Sensitivities(array, conditions, array.preload, base_outputs, tuple(rows_out), largest, refused)
 
 
 def _free(array: SolarArray, conditions: Conditions, name: str) -> bool:
