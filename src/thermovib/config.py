@@ -42,6 +42,29 @@ def _spec(symbol: str, unit: str, description: str, check: str) -> Any:
 # --------------------------------------------------------------------------------------------
 
 
+def degrees(angle: float) -> float:
+    """``angle`` [rad] in degrees, as the shortest decimal that converts back to the same radians.
+
+    Case files give angles in degrees and the model holds radians (``math.radians``); the degrees
+    of ``math.degrees`` do not always come back as written (60 deg gives 59.99999999999999). The
+    shortest decimal d with ``math.radians(d) == angle`` is the value written, for every angle
+    read from a case file, so a saved case and every ``*_deg`` output repeat the user's numbers.
+
+    Examples
+    --------
+    >>> degrees(math.radians(60.0)), math.degrees(math.radians(60.0))
+    (60.0, 59.99999999999999)
+    """
+    exact = math.degrees(angle)
+    if not math.isfinite(exact):
+        return exact
+    for digits in range(1, 18):
+        shown = float(f"{exact:.{digits}g}")
+        if math.radians(shown) == angle:
+            return shown
+    return exact
+
+
 def euler_buckling_load(flexural_stiffness, length, order=1):
     """P_cr = n^2 pi^2 EI / L^2 [N] (Eq. 14): the truss with its tip held on the load's line of action."""
     return order**2 * math.pi**2 * flexural_stiffness / length**2
@@ -526,7 +549,7 @@ class SolarArray:
             for spec in fields(obj):
                 value = getattr(obj, spec.name)
                 if spec.metadata["unit"] == "rad":
-                    out[section][f"{spec.name}_deg"] = math.degrees(value)
+                    out[section][f"{spec.name}_deg"] = degrees(value)
                 else:
                     out[section][spec.name] = value
         if self.environment is not None:
@@ -665,14 +688,14 @@ class OrbitStatement:
     def to_dict(self) -> dict[str, Any]:
         """Plain data (SI units, angles in degrees)."""
 
-        def degrees(value: float | None) -> float | None:
-            return None if value is None else math.degrees(value)
+        def in_degrees(value: float | None) -> float | None:
+            return None if value is None else degrees(value)
 
         return {
             "altitude_m": self.altitude,
-            "beta_angle_deg": degrees(self.beta_angle),
-            "inclination_deg": degrees(self.inclination),
-            "ascending_node_deg": degrees(self.ascending_node),
+            "beta_angle_deg": in_degrees(self.beta_angle),
+            "inclination_deg": in_degrees(self.inclination),
+            "ascending_node_deg": in_degrees(self.ascending_node),
             "date": self.date,
             "tle": None if self.tle is None else list(self.tle),
             "source": self.source,
@@ -777,7 +800,7 @@ class Environment:
             elif isinstance(value, str):
                 lines.append(f"{key} = {text(value)}")
             else:
-                lines.append(f"{key} = {math.degrees(value) if key.endswith('_deg') else value!r}")
+                lines.append(f"{key} = {degrees(value) if key.endswith('_deg') else value!r}")
         for item in self.sets:
             lines += ["", f"[environment.sets.{item.name}]", f"albedo = {item.albedo!r}"]
             lines.append(f"earth_infrared_flux = {item.earth_infrared_flux!r}")

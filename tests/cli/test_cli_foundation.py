@@ -29,6 +29,24 @@ def test_case_show_round_trips(tmp_path, capsys):
     assert code == 0 and out_again == out
 
 
+ANGLES_DEG = (3.0, 6.0, 12.0, 15.0, 24.0, 29.0, 30.0, 48.0, 57.0, 60.0, 0.1, -7.3)
+"""Angles whose degrees do not survive math.degrees(math.radians(x)) (60 gives 59.99999999999999), and some others."""
+
+
+@pytest.mark.parametrize("angle", ANGLES_DEG)
+def test_angles_are_written_back_as_given(angle, tmp_path, capsys):
+    # The case a result records is the file the engineer wrote: 60.0 deg, not 59.99999999999999.
+    code, out, _ = run(["case", "show", "ssf"], capsys)
+    text = out.replace("cant_angle_deg = 10.0", f"cant_angle_deg = {angle!r}")
+    path = tmp_path / "angle.toml"
+    path.write_text(text)
+    code, shown, _ = run(["case", "show", str(path)], capsys)
+    assert code == 0 and f"cant_angle_deg = {angle!r} " in shown
+    code, out, _ = run(["flutter", "--case", str(path), "--json"], capsys)
+    data = json.loads(out)
+    assert data["case"]["truss"]["cant_angle_deg"] == angle and data["cant_angle_deg"] == angle
+
+
 def test_modes_json_keys_and_figs_7_to_9(capsys):
     code, out, _ = run(["modes", "--json"], capsys)
     assert code == 0

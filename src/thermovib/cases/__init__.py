@@ -20,7 +20,7 @@ from pathlib import Path
 from typing import Any
 
 from thermovib import validation
-from thermovib.config import SECTIONS, Environment, SolarArray
+from thermovib.config import SECTIONS, Environment, SolarArray, degrees
 from thermovib.errors import InputError
 from thermovib.text import escape
 
@@ -195,7 +195,7 @@ def case_to_toml(array: SolarArray) -> str:
             value = getattr(obj, spec.name)
             unit = spec.metadata["unit"]
             if unit == "rad":
-                value, unit = math.degrees(value), "deg"
+                value, unit = degrees(value), "deg"
             entry = f"{_toml_key(spec)} = {value!r}"
             if table == "truss" and spec.name == "axial_load" and array.preload == "equilibrium":
                 entry = 'axial_load = "equilibrium"'

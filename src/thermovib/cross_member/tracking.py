@@ -28,7 +28,7 @@ import numpy as np
 from scipy.optimize import brentq, minimize_scalar
 
 from thermovib import validation
-from thermovib.config import SolarArray
+from thermovib.config import SolarArray, degrees
 from thermovib.errors import ConvergenceError, InputError
 from thermovib.plotting import cross_member as cross_plots
 from thermovib.results import Result, Table
@@ -560,8 +560,8 @@ class CrossShadowHistory(Result):
             "tip_elastic_amplification": self.response.tip_elastic_amplification,
             "modes_used": self.response.modes_used,
             "rotation": self.rotation,
-            "cant_angle_deg": math.degrees(self.cant_angle),
-            "tolerance_deg": math.degrees(self.tolerance_angle),
+            "cant_angle_deg": degrees(self.cant_angle),
+            "tolerance_deg": degrees(self.tolerance_angle),
             "max_shadowed_length_fraction": max_length / length,
             "max_shadowed_length_time_over_period": max_time / self.period,
             "peak_shadowed_length_fraction": self.peak_shadowed_length / length,

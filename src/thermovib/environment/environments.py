@@ -29,11 +29,10 @@ constant of the part).
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, replace
 from typing import Any
 
-from thermovib.config import EnvironmentSet, OrbitStatement, SolarArray
+from thermovib.config import EnvironmentSet, OrbitStatement, SolarArray, degrees
 from thermovib.environment.elements import beta_angle_from_elements, tle_orbit
 from thermovib.environment.solar_position import parse_date
 from thermovib.errors import InputError
@@ -122,7 +121,7 @@ class StatedOrbit:
         """Plain data (SI units, angles in degrees)."""
         return {
             "altitude_m": self.altitude,
-            "beta_angle_deg": math.degrees(self.beta_angle),
+            "beta_angle_deg": degrees(self.beta_angle),
             "from": self.how,
             "source": self.statement.source,
             **self.details,
@@ -139,8 +138,8 @@ def stated_orbit(array: SolarArray) -> StatedOrbit:
         details = {
             "tle_epoch_julian_date": tle.epoch_julian_date,
             "julian_date": tle.julian_date,
-            "inclination_deg": math.degrees(tle.inclination),
-            "ascending_node_deg": math.degrees(tle.ascending_node),
+            "inclination_deg": degrees(tle.inclination),
+            "ascending_node_deg": degrees(tle.ascending_node),
         }
         return StatedOrbit(tle.altitude, tle.beta_angle, "tle", statement, details)
     if statement.inclination is not None and statement.ascending_node is not None and statement.date is not None:

@@ -38,7 +38,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from thermovib import validation
-from thermovib.config import STEFAN_BOLTZMANN, SolarArray
+from thermovib.config import STEFAN_BOLTZMANN, SolarArray, degrees
 from thermovib.environment.eclipse import (
     EARTH_GRAVITATIONAL_PARAMETER,
     EARTH_RADIUS,
@@ -260,7 +260,7 @@ class OrbitTemperature(Result):
         events = self.events
         return {
             "altitude_m": self.orbit.altitude,
-            "beta_angle_deg": math.degrees(self.orbit.beta_angle),
+            "beta_angle_deg": degrees(self.orbit.beta_angle),
             "environment_set": self.orbit.set_name,
             "solar_flux_w_m2": self.orbit.flux(self.array),
             "albedo": self.orbit.albedo,

@@ -23,7 +23,7 @@ from typing import Any
 import numpy as np
 
 from thermovib import validation
-from thermovib.config import SolarArray, Sun
+from thermovib.config import SolarArray, Sun, degrees
 from thermovib.designs import DesignBatch
 from thermovib.errors import InputError
 from thermovib.plotting import shadow as shadow_plots
@@ -256,7 +256,7 @@ class ShadowProfile(Result):
         return {
             "shadow_factor": float(self.width_averaged),
             "spacing_ratio": float(self.spacing_ratio),
-            "cant_angle_deg": math.degrees(self.cant_angle),
+            "cant_angle_deg": degrees(self.cant_angle),
         }
 
     def details(self) -> dict[str, Any]:

@@ -24,7 +24,7 @@ from typing import Any
 
 import numpy as np
 
-from thermovib.config import SolarArray
+from thermovib.config import SolarArray, degrees
 from thermovib.environment.eclipse import EclipseEvents, eclipse_events
 from thermovib.environment.orbit import CircularOrbit, case_orbit, sunrise_temperature
 from thermovib.errors import InputError
@@ -109,12 +109,12 @@ class EclipseExit(Result):
         quasi = float(np.max(np.abs(real.quasi_static)))
         return {
             "altitude_km": self.orbit.altitude / 1e3,
-            "beta_deg": math.degrees(self.orbit.beta_angle),
+            "beta_deg": degrees(self.orbit.beta_angle),
             "environment_set": self.orbit.set_name,
             "model": real.model,
-            "solar_angle_deg": math.degrees(real.solar_angle),
+            "solar_angle_deg": degrees(real.solar_angle),
             "damping_ratio": real.damping_ratio,
-            "cant_angle_deg": math.degrees(real.cant_angle),
+            "cant_angle_deg": degrees(real.cant_angle),
             "omega0_rad_s": real.flutter.omega0_rad_s,
             "eclipse_duration_s": self.events.umbra_duration,
             "penumbra_duration_s": self.events.penumbra_duration,

@@ -38,7 +38,7 @@ from scipy.integrate import solve_ivp
 from scipy.linalg import expm
 
 from thermovib import validation
-from thermovib.config import SolarArray
+from thermovib.config import SolarArray, degrees
 from thermovib.designs import check_parameter
 from thermovib.environment.orbit import sunrise_temperature
 from thermovib.errors import ConvergenceError, InputError
@@ -193,9 +193,9 @@ class ThermalResponse(Result):
         quarter = max(len(self.time) // 8, 1)
         return {
             "model": self.model,
-            "solar_angle_deg": math.degrees(self.solar_angle),
+            "solar_angle_deg": degrees(self.solar_angle),
             "damping_ratio": self.damping_ratio,
-            "cant_angle_deg": math.degrees(self.cant_angle),
+            "cant_angle_deg": degrees(self.cant_angle),
             "duration_s": float(self.time[-1]),
             "samples": int(self.time.size),
             "initial_temperature_k": self.initial_temperature,

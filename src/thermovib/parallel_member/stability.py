@@ -33,7 +33,7 @@ from typing import Any
 import numpy as np
 
 from thermovib import validation
-from thermovib.config import SolarArray
+from thermovib.config import SolarArray, degrees
 from thermovib.designs import DesignBatch, check_parameter
 from thermovib.errors import InputError
 from thermovib.parallel_member import thermal
@@ -286,9 +286,9 @@ class FlutterPoint(Result):
     def summary(self) -> dict[str, Any]:
         """Plain data of the point (as listed inside a stability map)."""
         return {
-            "solar_angle_deg": math.degrees(self.solar_angle),
+            "solar_angle_deg": degrees(self.solar_angle),
             "damping_ratio": self.damping_ratio,
-            "cant_angle_deg": math.degrees(self.cant_angle),
+            "cant_angle_deg": degrees(self.cant_angle),
             "eta": self.eta,
             "kappa": self.kappa,
             "eta_critical": self.eta_critical,
@@ -544,7 +544,7 @@ class StabilityMap(Result):
             "thermal_time_constant_s": self.thermal_time_constant,
             "shadow_factor": self.shadow_factor,
             "kappa": self.kappa,
-            "cant_angle_deg": math.degrees(self.cant_angle),
+            "cant_angle_deg": degrees(self.cant_angle),
             "all_stable": self.all_stable,
             "minimum_margin": self.minimum_margin,
         }

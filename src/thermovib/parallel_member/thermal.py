@@ -36,7 +36,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from thermovib import validation
-from thermovib.config import STEFAN_BOLTZMANN, SolarArray, longeron_heat_capacity
+from thermovib.config import STEFAN_BOLTZMANN, SolarArray, degrees, longeron_heat_capacity
 from thermovib.designs import DesignBatch
 from thermovib.environment.orbit import sunrise_temperature
 from thermovib.errors import ConvergenceError, InputError
@@ -297,7 +297,7 @@ class LongeronTemperatures(Result):
 
     def summary(self) -> dict[str, Any]:
         return {
-            "solar_angle_deg": math.degrees(self.solar_angle),
+            "solar_angle_deg": degrees(self.solar_angle),
             "shadow_factor": self.shadow_factor,
             "initial_temperature_k": self.initial_temperature,
         }

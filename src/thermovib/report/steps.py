@@ -14,7 +14,7 @@ from typing import Any
 import numpy as np
 
 from thermovib.cases import load_case
-from thermovib.config import SolarArray
+from thermovib.config import SolarArray, degrees
 from thermovib.cross_member.segment import shadowed_segment_temperature
 from thermovib.cross_member.tracking import cross_member_shadow_history, shadow_tracking
 from thermovib.environment.orbit import case_orbit, default_orbit, orbit_temperature, sunrise_temperature
@@ -467,11 +467,11 @@ def flutter_step(array: SolarArray, context: dict[str, Any]) -> Section:
         },
         "smallest_margin": {
             "value": smallest.margin,
-            "solar_angle_deg": math.degrees(smallest.solar_angle),
+            "solar_angle_deg": degrees(smallest.solar_angle),
             "damping_ratio": smallest.damping_ratio,
         },
         "at_case_cant_angle": {
-            "cant_angle_deg": math.degrees(array.truss.cant_angle),
+            "cant_angle_deg": degrees(array.truss.cant_angle),
             "all_stable": operating.all_stable,
             "minimum_margin": operating.minimum_margin,
             "points": operating_data["points"],
@@ -522,7 +522,7 @@ def environment_step(array: SolarArray, context: dict[str, Any]) -> Section:
     rear = orbit_temperature(array, orbit, shadow_factor=member_shadow_factor(array))
     results = {
         "altitude_m": orbit.altitude,
-        "beta_angle_deg": math.degrees(orbit.beta_angle),
+        "beta_angle_deg": degrees(orbit.beta_angle),
         "period_s": orbit.period,
         "eclipse_fraction": orbit.eclipse_fraction,
         "front_end_of_eclipse_temperature_k": front.end_of_eclipse_temperature,

@@ -7,13 +7,12 @@ nearest to (fewest differing fields), if it shares at least half of that preset'
 
 from __future__ import annotations
 
-import math
 from dataclasses import fields
 from pathlib import Path
 from typing import Any
 
 from thermovib.cases import load_case, preset_names
-from thermovib.config import SECTIONS, Environment, SolarArray
+from thermovib.config import SECTIONS, Environment, SolarArray, degrees
 
 
 def _rows(array: SolarArray) -> dict[str, tuple[float, str]]:
@@ -24,7 +23,7 @@ def _rows(array: SolarArray) -> dict[str, tuple[float, str]]:
         for spec in fields(obj):
             value, unit = getattr(obj, spec.name), spec.metadata["unit"]
             if unit == "rad":
-                out[f"{section}.{spec.name}_deg"] = (math.degrees(value), "deg")
+                out[f"{section}.{spec.name}_deg"] = (degrees(value), "deg")
             else:
                 out[f"{section}.{spec.name}"] = (value, unit)
     return out

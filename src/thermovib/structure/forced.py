@@ -34,7 +34,7 @@ from scipy.special import jv
 from threadpoolctl import threadpool_limits
 
 from thermovib import validation
-from thermovib.config import SolarArray
+from thermovib.config import SolarArray, degrees
 from thermovib.designs import check_parameter
 from thermovib.errors import ConvergenceError, InputError
 from thermovib.plotting import forced as forced_plots
@@ -474,7 +474,7 @@ class TorsionalResponse(Result):
 
     def summary(self) -> dict[str, Any]:
         return {
-            "amplitude_deg": math.degrees(self.amplitude),
+            "amplitude_deg": degrees(self.amplitude),
             "excitation_frequency_hz": self.frequency_hz,
             "period_s": self.period,
             "damping_ratio": self.damping_ratio,
