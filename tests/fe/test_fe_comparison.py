@@ -9,8 +9,9 @@ import math
 import numpy as np
 import pytest
 
-from thermovib.fe.comparison import model_form_comparison
+from thermovib.fe.comparison import counterpart, model_form_comparison
 from thermovib.fe.model import MeshSpec
+from thermovib.fe.modes import FEMode
 from thermovib.structure.modes import blanket_frequency_hz, flexural_modes, torsional_modes
 
 
@@ -131,3 +132,30 @@ def test_results_do_not_depend_on_earlier_eigensolves(ssf, analysis):
     ]
     assert pairs, "the SSF blankets have degenerate in-phase / anti-phase pairs"
     assert all(first.symmetric and not second.symmetric for first, second in pairs)
+
+
+def _mode(index, hz, family, symmetric, coupled):
+    energy = {"truss": coupled / 2, "bar": coupled / 2, "blankets": 1.0 - coupled}
+    return FEMode(index, hz, hz, 1e-9 * hz, 2.0, family, symmetric, energy, (1, 0), 0, index)
+
+
+def test_a_truss_mode_labelled_blanket_is_still_its_analytic_modescounterpart():
+    # The FE modes of a slack blanket (F_x = 10 N/m): the first flexural and torsional modes carry
+    # 2e-4 and 3e-4 of their kinetic energy in truss and bar, below the 1e-3 of the labels, so the
+    # first mode *labelled* flexural is the second one. Pairing by label gave +100 %.
+    modes = (
+        _mode(1, 0.044073, "blanket", False, 2.2e-4),
+        _mode(2, 0.044088, "blanket", True, 3.2e-4),
+        _mode(3, 0.054552, "blanket", False, 1e-4),
+        _mode(4, 0.054588, "blanket", True, 1e-15),
+        _mode(7, 0.088108, "torsional", False, 1.0e-3 + 1e-6),
+        _mode(8, 0.088131, "flexural", True, 1.46e-3),
+    )
+    flexural, note = counterpart(modes, "flexural", 1, 0.0440878)
+    assert flexural.index == 2 and "labelled blanket" in note
+    torsional, note = counterpart(modes, "torsional", 1, 0.0440275)  # 0.1 % off: a model-form difference
+    assert torsional.index == 1 and note
+    # Where the labelled mode is the nearest one, it is kept without a note.
+    assert counterpart(modes, "flexural", 1, 0.0881) == (modes[-1], "")
+    # No FE mode of the symmetry within 5 %: the labelled one (or none), never a far neighbour.
+    assert counterpart(modes, "flexural", 2, 0.3)[0] is None

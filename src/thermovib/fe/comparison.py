@@ -1,7 +1,9 @@
 """The analytic modes (Eqs. 16, 18, 20) beside the FE modes: the model-form error and its causes.
 
 Every analytic mode below the highest reported FE frequency is paired with its FE counterpart:
-the i-th flexural (torsional) with the i-th FE mode labelled flexural (torsional), a blanket pair
+the i-th flexural (torsional) with the i-th FE mode labelled flexural (torsional), unless an FE
+mode of the same symmetry is much nearer in frequency (a truss mode whose kinetic energy is mostly
+in the blankets is labelled blanket: see :func:`counterpart`), a blanket pair
 (m, n) with the FE blanket modes whose dominant wave numbers are (m, n) (one row per symmetry).
 A difference larger than the FE's discretisation error is then explained by re-running the FE with
 one idealisation switched (:data:`thermovib.fe.model.DIAGNOSTICS`): the cause is the switch that
@@ -38,6 +40,39 @@ def _tolerance(reference_hz: float, *errors: float) -> float:
 def _nth(modes: tuple[FEMode, ...], family: str, index: int) -> FEMode | None:
     found = [mode for mode in modes if mode.family == family]
     return found[index - 1] if index <= len(found) else None
+
+
+CLOSER = 10.0
+"""An FE mode of the right symmetry this many times closer in frequency than the labelled one is the counterpart."""
+
+NEAR = 0.05
+"""... provided it lies within this relative distance of the analytic frequency."""
+
+
+def counterpart(modes: tuple[FEMode, ...], family: str, index: int, analytic_hz: float) -> tuple[FEMode | None, str]:
+    """The FE mode of the analytic truss mode ``index`` of ``family``, and a note if it is not the labelled one.
+
+    The ``index``-th FE mode labelled ``family`` (:func:`_nth`), unless another FE mode of the same
+    symmetry (even in y for flexure, odd for torsion) is :data:`CLOSER` times closer to the
+    analytic frequency and within :data:`NEAR` of it. The labels come from a fixed share of kinetic
+    energy in truss and bar (:data:`thermovib.fe.modes.COUPLED_ENERGY`); on a short truss or a
+    slack blanket the truss modes carry less than that share, so they are labelled blanket and
+    every later one shifts by an index (the comparison then paired the first flexural mode with
+    the second, a spurious +100 %).
+    """
+    labelled = _nth(modes, family, index)
+    same = [mode for mode in modes if mode.symmetric == (family == "flexural")]
+
+    def distance(mode: FEMode | None) -> float:
+        return math.inf if mode is None else abs(mode.frequency_hz - analytic_hz) / analytic_hz
+
+    best = min(same, key=distance, default=None)
+    if best is None or best is labelled or distance(best) > NEAR or distance(best) * CLOSER > distance(labelled):
+        return labelled, ""
+    return best, (
+        f"; paired with FE mode {best.index}, the nearest {'even' if family == 'flexural' else 'odd'} one in y, "
+        f"labelled {best.family} (truss and bar carry {best.truss_bar_energy_fraction:.2g} of its kinetic energy)"
+    )
 
 
 class Diagnostics:
@@ -96,17 +131,17 @@ def _truss_rows(array, family, modes, top_hz, diagnostics: Diagnostics) -> list[
     analytic = solve(array, below_hz=top_hz)
     rows = []
     for mode in analytic:
-        fe = _nth(modes, family, mode.index)
+        analytic_hz = mode.frequency_hz
+        fe, note = counterpart(modes, family, mode.index, analytic_hz)
         if fe is None:
             continue
-        analytic_hz = mode.frequency_hz
         difference = fe.frequency_hz - analytic_hz
         diagnosed: dict[str, float | None] = {}
         if abs(difference) <= _tolerance(analytic_hz, fe.discretisation_error_hz):
-            rows.append(_row(family, mode.index, analytic_hz, fe, "none: within the FE discretisation error"))
+            rows.append(_row(family, mode.index, analytic_hz, fe, f"none: within the FE discretisation error{note}"))
             continue
         cause = "unexplained by the FE diagnostics (fy0, p-equilibrium)"
-        fy0 = _nth(diagnostics.fy0.all_modes, family, mode.index)
+        fy0, _ = counterpart(diagnostics.fy0.all_modes, family, mode.index, analytic_hz)
         diagnosed["fy0_fe_hz"] = fy0.frequency_hz if fy0 is not None else None
         if (
             fy0 is not None
@@ -121,8 +156,8 @@ def _truss_rows(array, family, modes, top_hz, diagnostics: Diagnostics) -> list[
                 f"on the analytic {analytic_hz:.6g} Hz"
             )
         elif diagnostics.preload_differs:
-            fe_eq = _nth(diagnostics.p_equilibrium.all_modes, family, mode.index)
             analytic_eq = solve(diagnostics.equilibrium_array, count=mode.index)[mode.index - 1].frequency_hz
+            fe_eq, _ = counterpart(diagnostics.p_equilibrium.all_modes, family, mode.index, analytic_eq)
             diagnosed["p_equilibrium_fe_hz"] = fe_eq.frequency_hz if fe_eq is not None else None
             diagnosed["p_equilibrium_analytic_hz"] = analytic_eq
             if fe_eq is not None and abs(fe_eq.frequency_hz - analytic_eq) <= _tolerance(
@@ -132,7 +167,7 @@ def _truss_rows(array, family, modes, top_hz, diagnostics: Diagnostics) -> list[
                     f"P: with P = 2 b F_x in both models they agree ({fe_eq.frequency_hz:.6g} Hz FE, "
                     f"{analytic_eq:.6g} Hz analytic)"
                 )
-        rows.append(_row(family, mode.index, analytic_hz, fe, cause, **diagnosed))
+        rows.append(_row(family, mode.index, analytic_hz, fe, cause + note, **diagnosed))
     return rows
 
 
