@@ -16,6 +16,7 @@ name says what it is.
 
 from __future__ import annotations
 
+import datetime
 import math
 from dataclasses import dataclass, field, fields, replace
 from typing import Any, ClassVar
@@ -764,9 +765,16 @@ class Environment:
                 raise InputError(f"{source}: environment.orbit.{key}: unknown key; allowed: {', '.join(ORBIT_KEYS)}")
         stated: dict[str, Any] = {}
         for key, value in orbit.items():
-            if key in ("date", "source"):
+            if key == "date" and isinstance(value, (datetime.date, datetime.datetime)):
+                stated[key] = value.isoformat()  # a TOML date or date-time (a local one is UTC)
+            elif key in ("date", "source"):
                 if not isinstance(value, str):
-                    raise InputError(f"{source}: environment.orbit.{key} = {value!r}: must be a string")
+                    example = ', e.g. 2026-03-20 or "2026-03-20T03:06:00Z"' if key == "date" else ""
+                    raise InputError(
+                        f"{source}: environment.orbit.{key} = "
+                        f"{value.isoformat() if isinstance(value, datetime.time) else validation.shown(value)}: must be "
+                        f"{'a date or date-time' if key == 'date' else 'a string'}{example}"
+                    )
                 stated[key] = value
             elif key == "tle":
                 if not (isinstance(value, list) and len(value) == 2 and all(isinstance(v, str) for v in value)):

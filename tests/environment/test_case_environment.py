@@ -61,6 +61,15 @@ source = "test"
     assert case_from_mapping(tomllib.loads(case_to_toml(array)), "again") == array
 
 
+@pytest.mark.parametrize("date", ["2026-06-21", "2026-06-21T00:00:00Z", "2026-06-21T00:00:00"])
+def test_a_toml_date_is_a_date(date):
+    # TOML's own dates (unquoted) mean the same as the quoted ISO 8601 text; a local date-time is UTC.
+    text = f"[orbit]\ninclination_deg = 51.6\nascending_node_deg = 30.0\ndate = {{}}\n"
+    native = case_from_mapping(_case(text.format(date)), "native.toml")
+    quoted = case_from_mapping(_case(text.format(f'"{date}"')), "quoted.toml")
+    assert stated_orbit(native).beta_angle == stated_orbit(quoted).beta_angle
+
+
 @pytest.mark.parametrize(
     "text, fragment",
     [
@@ -70,6 +79,14 @@ source = "test"
         ("[sets.hot]\nalbedo = 1.5\nearth_infrared_flux = 200.0", "environment.sets.hot.albedo = 1.5"),
         ("[sets.hot]\nalbedo = 0.3", "environment.sets.hot.earth_infrared_flux: missing key"),
         ("[orbit]\nheight = 4e5", "environment.orbit.height: unknown key"),
+        (
+            "[orbit]\ninclination_deg = 51.6\nascending_node_deg = 30.0\ndate = 20260621",
+            "date = 20260621: must be a date",
+        ),
+        (
+            "[orbit]\ninclination_deg = 51.6\nascending_node_deg = 30.0\ndate = 03:06:00",
+            "date = 03:06:00: must be a date",
+        ),
     ],
 )
 def test_bad_environment_tables(text, fragment):
