@@ -64,7 +64,7 @@ source = "test"
 @pytest.mark.parametrize("date", ["2026-06-21", "2026-06-21T00:00:00Z", "2026-06-21T00:00:00"])
 def test_a_toml_date_is_a_date(date):
     # TOML's own dates (unquoted) mean the same as the quoted ISO 8601 text; a local date-time is UTC.
-    text = f"[orbit]\ninclination_deg = 51.6\nascending_node_deg = 30.0\ndate = {{}}\n"
+    text = "[orbit]\ninclination_deg = 51.6\nascending_node_deg = 30.0\ndate = {}\n"
     native = case_from_mapping(_case(text.format(date)), "native.toml")
     quoted = case_from_mapping(_case(text.format(f'"{date}"')), "quoted.toml")
     assert stated_orbit(native).beta_angle == stated_orbit(quoted).beta_angle
