@@ -143,3 +143,22 @@ def test_an_error_in_a_value_from_the_case_names_no_option_the_user_did_not_give
     assert "no sunrise temperature" in err and "--initial-temperature-k" not in err and "None" not in err
     assert main(["eclipse-exit", "--case", case, "--beta-deg=80"]) == 2  # given: named as typed
     assert "--beta-deg = 80: no eclipse" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("command", [["respond", "--duration", "100"], ["orbit"], ["eclipse-exit"]])
+@pytest.mark.parametrize("bad", ["folder", "under a file"])
+def test_a_figure_that_cannot_be_written_leaves_no_csv(command, bad, tmp_path, capsys):
+    # --csv and --plot are written both or neither: the CSV was left behind when the figure failed.
+    if bad == "folder":
+        plot = tmp_path / "p.png"
+        plot.mkdir()
+    else:
+        (tmp_path / "file").write_text("")
+        plot = tmp_path / "file" / "p.png"
+    csv = tmp_path / "e.csv"
+    code = main([*command, "--csv", str(csv), "--plot", str(plot)])
+    err = capsys.readouterr().err
+    assert code == 2 and err.startswith("thermovib: error: ") and len(err.splitlines()) == 1
+    assert not csv.exists() and sorted(path.name for path in tmp_path.iterdir()) == sorted(
+        ["p.png"] if bad == "folder" else ["file"]
+    )

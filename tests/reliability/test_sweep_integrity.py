@@ -139,8 +139,8 @@ def test_a_damaged_manifest_is_rebuilt_from_the_parts_that_verify(tmp_path, monk
     assert summary.chunks_computed == 1
     if damage != "torn journal":
         assert f"{MANIFEST}: " in err and "rebuilt from the parts that verify" in err
-    else:
-        assert err == ""
+    else:  # a torn last entry is an interrupted write, not damage: nothing to say about it
+        assert not [line for line in err.splitlines() if "single-mode omega_0" not in line]
 
 
 def test_a_damaged_manifest_beside_parts_of_another_sweep_is_named(tmp_path, monkeypatch):

@@ -9,10 +9,12 @@ user's unit.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import math
 import sys
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 from thermovib.cases import load_case
@@ -21,7 +23,7 @@ from thermovib.environment.orbit import case_orbit
 from thermovib.errors import InputError
 from thermovib.plotting import FIGURE_FORMATS
 from thermovib.report.prose import preload_warning, reduction_warning
-from thermovib.results import Table, to_json, write_atomic
+from thermovib.results import Table, atomic_target, to_json, write_atomic
 from thermovib.text import escape
 
 
@@ -245,6 +247,28 @@ def check_plot_file(path: str | None, option: str = "--plot") -> None:
 def write_table(path: str, table: Table) -> None:
     """``table`` as CSV at ``path`` (column names carry their units), atomically."""
     write_atomic(path, table.to_csv())
+
+
+def save_outputs(csv: str | None, table: Callable[[], Table], plot: str | None, figure: Callable[[], Any]) -> None:
+    """The CSV of ``table()`` at ``csv`` and the figure ``figure()`` at ``plot``: both or neither.
+
+    Each goes to a temporary file beside it and the two are renamed once both are written, so a
+    figure that cannot be written leaves no CSV behind (and the other way round). A path that is a
+    folder is refused before anything is written.
+    """
+    for option, path in (("--csv", csv), ("--plot", plot)):
+        if path is not None and Path(path).is_dir():
+            raise InputError(f"{option} = {escape(path)!r}: is a folder; give a file name")
+    with contextlib.ExitStack() as stack:
+        if csv is not None:
+            stack.enter_context(atomic_target(csv)).write_text(table().to_csv(), encoding="utf-8")
+        if plot is not None:
+            drawn = figure()
+            target = stack.enter_context(atomic_target(plot, suffix=Path(plot).suffix))
+            try:
+                drawn.figure.savefig(target, format=Path(plot).suffix.lstrip(".").lower())
+            finally:
+                drawn.close()
 
 
 def emit(data: dict[str, Any], as_json: bool, render: Callable[[dict[str, Any]], str]) -> None:

@@ -14,10 +14,10 @@ from thermovib.cli._common import (
     check_plot_file,
     emit,
     load,
+    save_outputs,
     sunrise_arguments,
     table,
     warn_reduction,
-    write_table,
 )
 from thermovib.cli.orbit import OPTIONS as ORBIT_OPTIONS
 from thermovib.cli.orbit import add_orbit_options, orbit_from_arguments
@@ -60,10 +60,7 @@ def _run(arguments) -> int:
             f"thermovib: integrating the {arguments.model} model twice (real and instant sunrise)...", file=sys.stderr
         )
     result = eclipse_exit(array, orbit, **sunrise_arguments(arguments))
-    if arguments.csv is not None:
-        write_table(arguments.csv, result.to_table())
-    if arguments.plot is not None:
-        result.plot().save(arguments.plot)
+    save_outputs(arguments.csv, result.to_table, arguments.plot, result.plot)
 
     def render(data):
         def pair(first: str, second: str) -> str:

@@ -15,7 +15,7 @@ from thermovib.cli._common import (
     check_plot_file,
     emit,
     load,
-    write_table,
+    save_outputs,
 )
 from thermovib.environment.environments import environment_set, stated_orbit
 from thermovib.environment.orbit import CircularOrbit, orbit_temperature
@@ -93,10 +93,7 @@ def _run(arguments) -> int:
     orbit = orbit_from_arguments(array, arguments)
     shad = member_shadow_factor(array) if arguments.shadowed else 1.0
     result = orbit_temperature(array, orbit, shadow_factor=shad)
-    if arguments.csv is not None:
-        write_table(arguments.csv, result.to_table())
-    if arguments.plot is not None:
-        result.plot().save(arguments.plot)
+    save_outputs(arguments.csv, result.to_table, arguments.plot, result.plot)
 
     def render(data):
         sunrise = data["sunrise_temperature_k"]

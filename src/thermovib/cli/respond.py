@@ -14,10 +14,10 @@ from thermovib.cli._common import (
     check_plot_file,
     emit,
     load,
+    save_outputs,
     sunrise_arguments,
     table,
     warn_reduction,
-    write_table,
 )
 from thermovib.errors import InputError
 from thermovib.parallel_member.reduction import sdof_reduction
@@ -60,10 +60,7 @@ def _run(arguments) -> int:
     reduction = sdof_reduction(array)
     warn_reduction(reduction)
     response = thermal_response(array, reduction=reduction, rtol=arguments.rtol, **sunrise_arguments(arguments))
-    if arguments.csv is not None:
-        write_table(arguments.csv, response.to_table())
-    if arguments.plot is not None:
-        response.plot().save(arguments.plot)
+    save_outputs(arguments.csv, response.to_table, arguments.plot, response.plot)
 
     def render(data):
         def number(value, fmt=".5g"):
