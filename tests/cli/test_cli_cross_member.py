@@ -123,3 +123,20 @@ def test_console_script_reports_bad_input_without_traceback():
     assert process.returncode == 2
     assert process.stderr == "thermovib: error: --damping = 2: must be in (0, 1)\n"
     assert "Traceback" not in process.stderr and process.stdout == ""
+
+
+def test_cross_shadow_where_no_section_reaches_the_band_says_so(capsys, tmp_path_factory):
+    # At a 45 deg cant the 17.8 deg swing never reaches the band: no shadow, so no segment
+    # temperature (it printed "largest drop -0 K ... persisted for 0 periods" and a worst section at the tip).
+    code, out, _ = run(capsys, "case", "show", "ssf")
+    case = tmp_path_factory.mktemp("cant") / "c45.toml"
+    case.write_text(out.replace("cant_angle_deg = 10.0", "cant_angle_deg = 45.0"))
+    code, out, _ = run(capsys, "cross-shadow", "--case", str(case), "--json")
+    data = json.loads(out)
+    assert code == 0 and data["shadowed"] is False
+    assert data["conclusion"].startswith("no section is ever shadowed: the largest rotation amplitude")
+    assert "45 +- 0.5 deg" in data["conclusion"]
+    assert data["largest_rotation_amplitude_deg"] == pytest.approx(17.84, abs=0.01)
+    assert "max_temperature_drop_k" not in data and "worst_section_x_over_l" not in data
+    code, out, _ = run(capsys, "cross-shadow", "--case", str(case))
+    assert code == 0 and "largest drop" not in out and "no section is ever shadowed" in out

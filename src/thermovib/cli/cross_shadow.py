@@ -16,7 +16,7 @@ from thermovib.cli._common import (
 )
 from thermovib.cross_member.segment import shadowed_segment_temperature
 from thermovib.cross_member.tracking import cross_member_shadow_history
-from thermovib.report.prose import cross_member_conclusion
+from thermovib.report.prose import cross_member_conclusion, unshadowed_reason
 from thermovib.structure.forced import ROTATIONS
 
 OPTIONS = {
@@ -64,8 +64,12 @@ def _run(arguments) -> int:
         tolerance_angle=math.radians(arguments.tolerance_deg),
         rotation=arguments.rotation,
     )
-    thermal = shadowed_segment_temperature(history)
-    data = {**history.to_dict(), **thermal.to_dict(), "conclusion": cross_member_conclusion(thermal)}
+    if history.shadowed:
+        thermal = shadowed_segment_temperature(history)
+        data = {**history.to_dict(), **thermal.to_dict(), "conclusion": cross_member_conclusion(thermal)}
+    else:  # no segment is shadowed: there is no segment temperature (Eq. 24) to give
+        reason = unshadowed_reason(history, arguments.theta0_deg, arguments.frequency_ratio, arguments.damping)
+        data = {**history.to_dict(), "conclusion": reason}
 
     def render(values):
         def fraction(value):
@@ -80,7 +84,13 @@ def _run(arguments) -> int:
             f"innermost shadowed section x/L = {fraction(values['innermost_shadowed_x_over_l'])}",
             f"longest single shadow {values['longest_section_shadow_s']:.4f} s at x/L = "
             f"{fraction(values['longest_section_shadow_x_over_l'])}; tip shadowed {values['tip_shadow_s']:.4f} s",
-            f"T_0 = {values['initial_temperature_k']:.4f} K, largest drop {values['max_temperature_drop_k']:.4g} K",
+            *(
+                [
+                    f"T_0 = {values['initial_temperature_k']:.4f} K, largest drop {values['max_temperature_drop_k']:.4g} K"
+                ]
+                if values["shadowed"]
+                else []
+            ),
             values["conclusion"],
             "",
         ]

@@ -205,6 +205,17 @@ class CrossShadowHistory(Result):
         return _root(lambda position: float(self.amplitude_and_phase(position)[0]) - low, x[first - 1], x[first])
 
     @property
+    def shadowed(self) -> bool:
+        """Whether some section's rotation ever reaches the shadow band (else nothing below applies)."""
+        return self.longest_section_shadow[1] is not None
+
+    @property
+    def largest_rotation_amplitude(self) -> float:
+        """The largest rotation amplitude A(x) along the truss [rad] (over :attr:`sections`)."""
+        amplitude, _ = self.amplitude_and_phase(self.sections)
+        return float(np.max(amplitude))
+
+    @property
     def longest_section_shadow(self) -> tuple[float, float | None]:
         """(duration [s], x [m]) of the longest single shadow of any section (0, None if none).
 
@@ -560,6 +571,8 @@ class CrossShadowHistory(Result):
             "tip_elastic_amplification": self.response.tip_elastic_amplification,
             "modes_used": self.response.modes_used,
             "rotation": self.rotation,
+            "shadowed": self.shadowed,
+            "largest_rotation_amplitude_deg": math.degrees(self.largest_rotation_amplitude),
             "cant_angle_deg": degrees(self.cant_angle),
             "tolerance_deg": degrees(self.tolerance_angle),
             "max_shadowed_length_fraction": max_length / length,

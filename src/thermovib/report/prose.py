@@ -13,10 +13,24 @@ from typing import Any
 
 from thermovib.config import SolarArray
 from thermovib.cross_member.segment import ShadowedSegmentTemperature
+from thermovib.cross_member.tracking import CrossShadowHistory
 from thermovib.parallel_member.reduction import FREQUENCY_TOLERANCE
 
 PRELOAD_TOLERANCE = 0.01
 """Relative difference of a stated P from 2 b F_x above which the report and the commands warn."""
+
+
+def unshadowed_reason(
+    history: CrossShadowHistory, amplitude_deg: float, frequency_ratio: float, damping_ratio: float
+) -> str:
+    """Why a history with no shadowed section (:attr:`CrossShadowHistory.shadowed` False) has no segment temperature."""
+    return (
+        f"no section is ever shadowed: the largest rotation amplitude along the truss, "
+        f"{math.degrees(history.largest_rotation_amplitude):.4g} deg (base rotation {amplitude_deg:.4g} deg at "
+        f"{frequency_ratio:.4g} f_1, zeta = {damping_ratio:.3g}), never reaches the band gamma +- epsilon = "
+        f"{math.degrees(history.cant_angle):.4g} +- {math.degrees(history.tolerance_angle):.4g} deg, so the "
+        "cross-member shadow cannot drive vibrations here"
+    )
 
 
 def cross_member_conclusion(result: ShadowedSegmentTemperature) -> str:

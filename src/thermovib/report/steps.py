@@ -35,6 +35,7 @@ from thermovib.report.prose import (
     preload_warning,
     reduction_warning,
     response_verdict,
+    unshadowed_reason,
 )
 from thermovib.report.sensitivity import sensitivity_step
 from thermovib.report.variants import case_differences
@@ -263,11 +264,6 @@ def _cross_settings(context: dict[str, Any]) -> dict[str, Any]:
     }
 
 
-def _largest_amplitude_deg(history: Any) -> float:
-    amplitude, _ = history.amplitude_and_phase(history.sections)
-    return float(np.degrees(np.max(amplitude)))
-
-
 def cross_shadow_step(array: SolarArray, context: dict[str, Any]) -> Section:
     """Cross-member shadow tracking and the segment temperature (Fig. 11, Eq. 24), both readings.
 
@@ -305,17 +301,12 @@ def cross_shadow_step(array: SolarArray, context: dict[str, Any]) -> Section:
             rotation="elastic",
         ),
     }
-    shadowed = {rotation: history.longest_section_shadow[1] is not None for rotation, history in readings.items()}
+    shadowed = {rotation: history.shadowed for rotation, history in readings.items()}
     results: dict[str, Any] = {"settings": shown, "cant_angle_deg": cant_deg, "shadowed": any(shadowed.values())}
     if not any(shadowed.values()):
-        largest = max(_largest_amplitude_deg(history) for history in readings.values())
-        reason = (
-            f"no section is ever shadowed: the largest rotation amplitude along the truss, {largest:.4g} deg "
-            f"(base rotation {shown['amplitude_deg']:.4g} deg at {shown['frequency_ratio']:.4g} f_1, zeta = "
-            f"{shown['damping_ratio']:.3g}), never reaches the band gamma +- epsilon = {cant_deg:.4g} +- "
-            f"{shown['tolerance_deg']:.4g} deg, so the cross-member shadow cannot drive vibrations here"
-        )
-        results["largest_rotation_amplitude_deg"] = largest
+        widest = max(readings.values(), key=lambda history: history.largest_rotation_amplitude)
+        reason = unshadowed_reason(widest, shown["amplitude_deg"], shown["frequency_ratio"], shown["damping_ratio"])
+        results["largest_rotation_amplitude_deg"] = math.degrees(widest.largest_rotation_amplitude)
         return not_applicable("cross_shadow", CROSS_TITLE, reason, results)
     thermal = {
         rotation: shadowed_segment_temperature(history) for rotation, history in readings.items() if shadowed[rotation]
