@@ -214,3 +214,7 @@ def test_report_section_next_to_buckling(ssf):
     near = ssf.replace(**{"truss.axial_load": 11400.0})
     section = sensitivity_step(near, {"flutter": {"smallest_margin": {"solar_angle_deg": 80.0, "damping_ratio": 2e-4}}})
     assert "the step study refused" in section.html and "step study disagrees" in section.html
+    # The critical length is searched only up to where the array buckles, and the page says so
+    # (it said "between 0.1 and 10 times the case value").
+    assert "No critical truss length between 0.1 and 1.0" in section.html
+    assert "the range searched (invalid beyond truss.length = " in section.html and "buckles" in section.html

@@ -59,7 +59,12 @@ def sensitivity_step(array: SolarArray, context: dict[str, Any]) -> Section:
         )
         refused = f", except {check['refused']} entries the step study refused, shown as - ({reasons})"
     if length.critical_value is None:
-        distance = f"No critical truss length between 0.1 and 10 times the case value: {escape(length.reason)}."
+        low, high = (value / array.truss.length for value in length.searched_range)
+        cuts = "; ".join(cut for cut in (length.cut_below, length.cut_above) if cut)
+        distance = (
+            f"No critical truss length between {number(low, 3)} and {number(high, 3)} times the case value, the "
+            f"range searched{f' ({escape(cuts)})' if cuts else ''}: {escape(length.reason)}."
+        )
     else:
         distance = (
             f"At this point the array flutters (margin 1) at a truss length of {number(length.critical_value, 6)} m, "
