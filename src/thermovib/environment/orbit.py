@@ -70,6 +70,10 @@ __all__ = [
 MAXIMUM_ALTITUDE = MAXIMUM_ORBIT_RADIUS - EARTH_RADIUS
 """Largest altitude accepted [m] (the Earth's Hill sphere, :data:`~thermovib.environment.eclipse.MAXIMUM_ORBIT_RADIUS`)."""
 
+MINIMUM_ALTITUDE = 1.0e5
+"""Smallest altitude accepted [m]: 100 km, the Karman line, below which no orbit lasts. It also
+catches an altitude in km written into a case file, which gives it in m (400 for 400 km)."""
+
 
 @dataclass(frozen=True)
 class CircularOrbit:
@@ -109,6 +113,17 @@ class CircularOrbit:
             ("albedo", "shadow_factor", ""),
         ):
             object.__setattr__(self, name, validation.checked(getattr(self, name), f"orbit.{name}", rule, unit))
+        if self.altitude < MINIMUM_ALTITUDE:
+            allowed = (
+                f"must be at least {MINIMUM_ALTITUDE / 1e3:.6g} km = {MINIMUM_ALTITUDE:.6g} m (no orbit lasts "
+                "below the Karman line; a case file gives the altitude in m, --altitude-km in km)"
+            )
+            raise InputError(
+                f"orbit.altitude = {self.altitude:.6g} m: {allowed}",
+                field="orbit.altitude",
+                value=self.altitude,
+                allowed=allowed,
+            )
         if self.altitude > MAXIMUM_ALTITUDE:
             allowed = (
                 f"must be at most {MAXIMUM_ALTITUDE / 1e3:.6g} km = {MAXIMUM_ALTITUDE:.6g} m "
