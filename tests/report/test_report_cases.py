@@ -131,3 +131,37 @@ def test_fluttering_truss_is_reported_as_such(ssf):
     assert "THERMAL FLUTTER" in statements["parallel_member"] and "THERMAL FLUTTER" in statements["verdict"]
     stable_points = sum(point["stable"] for point in context["flutter"]["points"])
     assert stable_points > 0 and f"stable at the other {stable_points}" in statements["parallel_member"]
+
+
+def test_a_verdict_resting_on_a_wrong_omega0_says_so(ssf):
+    from thermovib.report.steps import conclusions_step, flutter_step
+
+    # P = 11,000 N, 96 % of where this array buckles: the single-mode omega_0 is 0.19 Hz against an
+    # exact 0.046 Hz, and every margin inherits that. The verdict said "stable" without a word of it.
+    near = ssf.replace(**{"truss.axial_load": 11000.0})
+    context = {"options": QUICK}
+    context["flutter"] = flutter_step(near, context).results
+    caveat = "These margins rest on the single-mode omega_0 of Eq. (31a), +314 % off the exact first flexural"
+    assert caveat in context["flutter"]["verdict"]
+    assert caveat in conclusions_step(near, context).results["parallel_member"]
+    assert "single-mode omega_0" not in flutter_step(ssf, {"options": QUICK}).results["verdict"]
+
+
+@pytest.mark.parametrize("error, caveat", [(0.47, True), (-0.2, True), (6e-6, False), (None, False)])
+def test_a_fitted_rate_far_from_eq34_is_not_stated_bare(error, caveat):
+    from thermovib.report.prose import response_verdict
+
+    # --quick with a damping of 1e-6: the 300 s record at rtol 1e-6 fits -6.19e-7 1/s where Eq. 34
+    # gives -4.20e-7 1/s; the verdict stated it as the decay rate.
+    summary = {
+        "fitted_rate_per_s": -6.186e-07,
+        "predicted_rate_per_s": -4.198e-07,
+        "rate_error": error,
+        "duration_s": 300.0,
+        "solar_angle_deg": 80.0,
+        "final_tip_displacement_m": -0.0079,
+        "final_quasi_static_m": -0.0079,
+    }
+    text = response_verdict(summary)
+    assert ("this record does not resolve the rate" in text) is caveat
+    assert not caveat or f"{100 * abs(error):.2g} % apart" in text

@@ -16,6 +16,10 @@ from thermovib.cross_member.segment import ShadowedSegmentTemperature
 from thermovib.cross_member.tracking import CrossShadowHistory
 from thermovib.parallel_member.reduction import FREQUENCY_TOLERANCE
 
+RATE_AGREEMENT = 0.1
+"""Largest relative difference of the fitted vibration rate from Eq. (34)'s prediction stated
+without a caveat (the full report's runs agree to 1e-5; --quick's 300 s at rtol 1e-6 may not)."""
+
 PRELOAD_TOLERANCE = 0.01
 """Relative difference of a stated P from 2 b F_x above which the report and the commands warn."""
 
@@ -87,9 +91,22 @@ def points_statement(points: Sequence[Any], where: str) -> str:
 
 
 def flutter_verdict(fig12: Any, operating: Any) -> str:
-    """The outcome of the two stability maps of the report (gamma = 0 and the case's cant angle)."""
+    """The outcome of the two stability maps of the report (gamma = 0 and the case's cant angle).
+
+    Where the single-mode omega_0 is off the exact first flexural frequency by more than
+    :data:`~thermovib.parallel_member.reduction.FREQUENCY_TOLERANCE`, the verdict says so: every
+    margin inherits that error (near buckling omega_0 can be several times the exact frequency).
+    """
     smallest = min(fig12.points, key=lambda point: point.margin)
     margin = "unbounded" if not math.isfinite(smallest.margin) else f"{smallest.margin:.4g}"
+    reduction = fig12.reduction
+    caveat = (
+        ""
+        if abs(reduction.frequency_error) <= FREQUENCY_TOLERANCE
+        else f" These margins rest on the single-mode omega_0 of Eq. (31a), {100 * reduction.frequency_error:+.3g} % "
+        f"off the exact first flexural frequency ({reduction.omega0_rad_s / (2 * math.pi):.4g} Hz against "
+        f"{reduction.first_flexural_hz:.4g} Hz): kappa and every margin inherit that error."
+    )
     return (
         points_statement(fig12.points, "Fig. 12 points (gamma = 0)")
         + f"; smallest margin eta_cr/eta = {margin} at theta_s = {math.degrees(smallest.solar_angle):.3g} deg, "
@@ -98,6 +115,7 @@ def flutter_verdict(fig12: Any, operating: Any) -> str:
             operating.points, f"At the case's cant angle of {math.degrees(operating.cant_angle):.4g} deg"
         )
         + "."
+        + caveat
     )
 
 
@@ -112,6 +130,12 @@ def response_verdict(summary: dict[str, Any]) -> str:
     predicted_text = (
         "" if predicted is None or not math.isfinite(predicted) else f" (Eq. 34 predicts {predicted:.4g} 1/s)"
     )
+    error = summary.get("rate_error")
+    if error is not None and math.isfinite(error) and abs(error) > RATE_AGREEMENT:
+        predicted_text += (
+            f", {100 * abs(error):.2g} % apart: this record does not resolve the rate (a longer duration or a "
+            "tighter integrator tolerance would)"
+        )
     return (
         f"{summary['duration_s']:.4g} s after a night-to-day transition at theta_s = {summary['solar_angle_deg']:.3g} "
         f"deg (radiation model) the tip is displaced {1e3 * summary['final_tip_displacement_m']:.3g} mm "
