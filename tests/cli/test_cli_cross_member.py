@@ -140,3 +140,13 @@ def test_cross_shadow_where_no_section_reaches_the_band_says_so(capsys, tmp_path
     assert "max_temperature_drop_k" not in data and "worst_section_x_over_l" not in data
     code, out, _ = run(capsys, "cross-shadow", "--case", str(case))
     assert code == 0 and "largest drop" not in out and "no section is ever shadowed" in out
+
+
+def test_frf_without_a_peak_says_so(capsys):
+    # At zeta = 0.9 no mode peaks: the table was printed with its header only.
+    code, out, _ = run(capsys, "frf", "--damping", "0.9", "--points", "41")
+    assert code == 0 and out.rstrip().endswith(
+        "no resonance peak in this band: at this damping the tip response has no local maximum"
+    )
+    code, out, _ = run(capsys, "frf", "--damping", "0.9", "--points", "41", "--json")
+    assert json.loads(out)["peaks"] == []

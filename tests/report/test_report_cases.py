@@ -165,3 +165,13 @@ def test_a_fitted_rate_far_from_eq34_is_not_stated_bare(error, caveat):
     text = response_verdict(summary)
     assert ("this record does not resolve the rate" in text) is caveat
     assert not caveat or f"{100 * abs(error):.2g} % apart" in text
+
+
+def test_a_frequency_response_without_a_peak_says_so(ssf):
+    import dataclasses
+
+    from thermovib.report.steps import frf_step
+
+    section = frf_step(ssf, {"options": dataclasses.replace(QUICK, excitation_damping_ratio=0.9)})
+    assert section.results["peaks"] == [] and "No resonance peak between" in section.html
+    assert "<table" not in section.html

@@ -68,7 +68,11 @@ def _run(arguments) -> int:
         return (
             f"damping ratio {data['damping_ratio']:g}, {data['modes_used']} torsional modes, "
             f"{len(points)} frequencies from {points[0]['frequency_hz']:.4g} to {points[-1]['frequency_hz']:.4g} Hz\n"
-            + table(["mode", "f_n [Hz]", "peak [Hz]", "tip theta_E/theta_0", "max over x"], rows)
+            + (
+                table(["mode", "f_n [Hz]", "peak [Hz]", "tip theta_E/theta_0", "max over x"], rows)
+                if rows
+                else "no resonance peak in this band: at this damping the tip response has no local maximum"
+            )
         )
 
     emit(result.to_dict(), arguments.json, render)

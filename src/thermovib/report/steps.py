@@ -217,10 +217,16 @@ def frf_step(array: SolarArray, context: dict[str, Any]) -> Section:
         f"quadrant-correct phase of Eq. 23c, &zeta; = {number(damping, 3)}, "
         f"{data['modes_used']} torsional modes (series converged to {number(data['series_change'], 2)} &theta;<sub>0</sub>). "
         "Each resonance peak is located by refinement, not read off the grid.</p>"
-        + table(
-            ["mode", "natural frequency [Hz]", "peak frequency [Hz]", "tip theta_E/theta_0", "max over x"],
-            rows,
-            numeric={0, 1, 2, 3, 4},
+        + (
+            table(
+                ["mode", "natural frequency [Hz]", "peak frequency [Hz]", "tip theta_E/theta_0", "max over x"],
+                rows,
+                numeric={0, 1, 2, 3, 4},
+            )
+            if rows
+            else f"<p>No resonance peak between {number(float(response.frequencies_hz[0]), 4)} and "
+            f"{number(float(response.frequencies_hz[-1]), 4)} Hz: at &zeta; = {number(damping, 3)} the tip response "
+            "has no local maximum in this band.</p>"
         )
     )
     figure = Figure(
