@@ -145,8 +145,29 @@ def test_the_inputs_section_lists_an_environment_that_differs_from_the_preset():
     array = case_from_mapping(_case('set = "hot"\n[orbit]\nbeta_angle_deg = 80.0'), "orbit.toml")
     inputs = _steps_on(array, "inputs")["inputs"]
     changed = {row["field"]: (row["preset"], row["case"]) for row in inputs["differences_from_preset"]}
-    assert changed == {"environment.set": ("nominal", "hot"), "environment.orbit.beta_angle_deg": (None, 80.0)}
+    # Compared as the analyses use them: the preset's orbit is the default 400 km at beta = 0 (not
+    # "-"), and the hot set's values are listed with it.
+    assert changed == {
+        "environment.orbit (given as)": ("default", "beta angle"),
+        "environment.orbit.beta_angle_deg": (0.0, 80.0),
+        "environment.set": ("nominal", "hot"),
+        "environment.set.albedo": (0.3, 0.35),
+        "environment.set.earth_infrared_flux": (237.0, 260.0),
+        "environment.set.solar_flux": (1390.0, 1414.0),
+    }
     assert _steps_on(load_case("ssf"), "inputs")["inputs"]["differences_from_preset"] == []
+
+
+def test_a_case_restating_the_built_in_values_differs_in_nothing_else():
+    # The ISS example states the nominal set in its own words, with the built-in values: only its
+    # orbit (from a TLE) differs from the preset's. The page listed the set's values as changes.
+    inputs = _steps_on(load_case(str(EXAMPLE)), "inputs")["inputs"]
+    fields = {row["field"] for row in inputs["differences_from_preset"]}
+    assert fields == {
+        "environment.orbit (given as)",
+        "environment.orbit.altitude_m",
+        "environment.orbit.beta_angle_deg",
+    }
 
 
 def test_the_paper_comparison_names_the_settings_that_switch_it_off():

@@ -133,7 +133,7 @@ def differences_html(derived: dict[str, Any]) -> str:
     ]
     return (
         f"<h3>Changes from the <code>{escape(preset)}</code> preset</h3>"
-        f"<p>{len(differences)} field{'s' if len(differences) != 1 else ''} differ from the preset; every other "
+        f"<p>{len(differences)} field{'s differ' if len(differences) != 1 else ' differs'} from the preset; every other "
         "input is the preset's.</p>"
         + table(["field", "preset", "this case", "unit", "change [%]"], rows, numeric={1, 2, 4})
     )

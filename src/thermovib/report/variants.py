@@ -12,7 +12,8 @@ from pathlib import Path
 from typing import Any
 
 from thermovib.cases import load_case, preset_names
-from thermovib.config import SECTIONS, Environment, SolarArray, degrees
+from thermovib.config import SECTIONS, SolarArray, degrees
+from thermovib.environment.environments import environment_set, stated_orbit
 
 
 def _rows(array: SolarArray) -> dict[str, tuple[float, str]]:
@@ -30,19 +31,20 @@ def _rows(array: SolarArray) -> dict[str, tuple[float, str]]:
 
 
 def _environment_rows(array: SolarArray) -> dict[str, Any]:
-    """The case's ``[environment]`` by dotted name (``environment.orbit.beta_angle_deg``, ...), the
-    default environment (400 km, beta = 0, the nominal set) where the case states none."""
-    out: dict[str, Any] = {}
-
-    def flatten(prefix: str, value: Any) -> None:
-        if isinstance(value, dict):
-            for key, item in value.items():
-                flatten(f"{prefix}.{key}", item)
-        else:
-            out[prefix] = " / ".join(value) if isinstance(value, list) else value
-
-    flatten("environment", (array.environment or Environment()).to_dict())
-    return out
+    """The environment the analyses use, by dotted name: the orbit (how it is given, its altitude
+    and beta angle) and the selected set's values, resolved (the default environment, 400 km,
+    beta = 0 and the nominal set, where the case states none). Compared resolved, a case that
+    restates a built-in set or the default orbit in its own words differs in nothing."""
+    orbit, chosen = stated_orbit(array), environment_set(array)
+    return {
+        "environment.orbit (given as)": orbit.how,
+        "environment.orbit.altitude_m": orbit.altitude,
+        "environment.orbit.beta_angle_deg": degrees(orbit.beta_angle),
+        "environment.set": chosen.name,
+        "environment.set.albedo": chosen.albedo,
+        "environment.set.earth_infrared_flux": chosen.earth_infrared_flux,
+        "environment.set.solar_flux": chosen.solar_flux,
+    }
 
 
 def _change_percent(stated: Any, preset_value: Any) -> float | None:
