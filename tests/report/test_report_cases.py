@@ -175,3 +175,19 @@ def test_a_frequency_response_without_a_peak_says_so(ssf):
     section = frf_step(ssf, {"options": dataclasses.replace(QUICK, excitation_damping_ratio=0.9)})
     assert section.results["peaks"] == [] and "No resonance peak between" in section.html
     assert "<table" not in section.html
+
+
+def test_the_eclipse_exit_section_runs_at_the_time_domain_sections_point(ssf):
+    import dataclasses
+
+    from thermovib.report.eclipse import eclipse_exit_step
+
+    # It ran at theta_s 80 deg, zeta 0.002 and the case's cant whatever the --response-* settings,
+    # while the time-domain section beside it used those settings and gamma = 0.
+    options = dataclasses.replace(QUICK, response_solar_angle_deg=60.0, response_damping_ratio=0.01)
+    section = eclipse_exit_step(ssf, {"options": options})
+    for figure in section.figures:
+        figure.plot.close()
+    results = section.results
+    assert (results["solar_angle_deg"], results["damping_ratio"], results["cant_angle_deg"]) == (60.0, 0.01, 0.0)
+    assert "as the time-domain section" in section.html

@@ -9,7 +9,7 @@ from thermovib.config import SolarArray
 from thermovib.errors import InputError
 from thermovib.parallel_member.eclipse_exit import eclipse_exit
 from thermovib.report.html import escape, number
-from thermovib.report.model import Figure, Section
+from thermovib.report.model import Figure, Section, options_of
 
 
 def eclipse_exit_step(array: SolarArray, context: dict[str, Any]) -> Section:
@@ -18,10 +18,18 @@ def eclipse_exit_step(array: SolarArray, context: dict[str, Any]) -> Section:
     # The sunrise temperature of the case's orbit, which the environment step has solved for.
     start = context.get("environment", {}).get("front_end_of_eclipse_temperature_k")
     start = start if start is not None and math.isfinite(start) else None
+    options = options_of(context)
     try:
+        # The time-domain section's point (theta_s, zeta, gamma = 0), so the two sunrises compare;
+        # rtol 1e-7: amplitudes to ~1e-7, far below what the section shows.
         result = eclipse_exit(
-            array, rtol=1e-7, initial_temperature=start
-        )  # amplitudes to ~1e-7, far below what the section shows
+            array,
+            rtol=1e-7,
+            initial_temperature=start,
+            solar_angle=math.radians(options.response_solar_angle_deg),
+            damping_ratio=options.response_damping_ratio,
+            cant_angle=0.0,
+        )
     except InputError as error:  # no umbra on the case's orbit: no sunrise
         reason = str(error)
         return Section(
@@ -38,7 +46,9 @@ def eclipse_exit_step(array: SolarArray, context: dict[str, Any]) -> Section:
         f"({escape(data['environment_set'])} environment): the umbra lasts {number(data['eclipse_duration_s'] / 60, 4)} min "
         f"and the sun takes {number(data['penumbra_duration_s'], 4)} s to emerge from the Earth's limb (conical shadow, "
         f"thermovib.environment.eclipse). Starting at {number(data['sunrise_temperature_k'], 5)} K, the linear model of Eq. 33 "
-        f"driven by the emerging sun at &theta;<sub>s</sub> = {number(data['solar_angle_deg'], 3)} deg leaves a vibration of "
+        f"driven by the emerging sun at &theta;<sub>s</sub> = {number(data['solar_angle_deg'], 3)} deg (&zeta; = "
+        f"{number(data['damping_ratio'], 3)}, &gamma; = {number(data['cant_angle_deg'], 3)} deg, as the time-domain "
+        "section) leaves a vibration of "
         f"{vibration} &micro;m at the tip against {step} "
         f"&micro;m after an instant sunrise: a ratio of {number(data['amplitude_ratio'], 4)} (the Fourier transform of the "
         f"emergence at &omega;<sub>0</sub> predicts {number(data['predicted_amplitude_ratio'], 4)}). The vibration's root "
