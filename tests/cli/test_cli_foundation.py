@@ -109,6 +109,11 @@ def _case_with(tmp_path, edit):
         (lambda t: t.replace("mass = 76.35", 'mass = "heavy"'), "spreader_bar.mass = 'heavy': must be a number"),
         (lambda t: t.replace("width = 4.394", ""), "blanket.width: missing key"),
         (lambda t: t.replace("[truss]", "[truss"), "malformed TOML"),
+        # A key given twice: the message quotes the line (tomllib's names no key).
+        (
+            lambda t: t.replace("length = 32.92", "length = 32.92\nlength = 5.0", 1),
+            "malformed TOML: Cannot overwrite a value (at line 23, column 13): `length = 5.0`",
+        ),
         (lambda t: t.replace("radius = 695700000.0", "radius = 2e11"), "sun.radius = 2e+11 m: must be < sun.distance"),
         (lambda t: t.replace("length = 32.92", "length = nan"), "truss.length = nan: must be finite"),
         (lambda t: t.replace("cant_angle_deg = 10.0", "cant_angle_deg = 95.0"), "truss.cant_angle = 95 deg"),

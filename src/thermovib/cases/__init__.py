@@ -156,9 +156,19 @@ def parse_toml(text: str, source: str) -> dict[str, Any]:
     try:
         return tomllib.loads(text)
     except tomllib.TOMLDecodeError as error:
-        raise InputError(f"{source}: malformed TOML: {escape(str(error))}") from None
+        raise InputError(f"{source}: malformed TOML: {escape(str(error))}{_quoted_line(text, str(error))}") from None
     except RecursionError:
         raise InputError(f"{source}: malformed TOML: arrays or tables nested too deeply") from None
+
+
+def _quoted_line(text: str, message: str) -> str:
+    """``: `the line` `` of ``text`` that a TOML error message points at ("at line N"), or ""."""
+    found = re.search(r"at line (\d+)", message)
+    lines = text.splitlines()
+    if found is None or not 1 <= int(found.group(1)) <= len(lines):
+        return ""
+    line = lines[int(found.group(1)) - 1].split(" #", 1)[0].strip()  # without a trailing comment
+    return f": `{escape(line if len(line) <= 60 else line[:57] + '...')}`" if line else ""
 
 
 def _toml_string(text: str) -> str:
