@@ -145,6 +145,7 @@ def test_bad_case_file_one_line_exit_2(tmp_path, capsys, edit, fragment):
         (["modes", "--below", "-1"], "--below = -1 Hz: must be a finite frequency > 0 Hz"),
         (["modes", "--count", "x"], "invalid int value"),
         (["modes", "--case", "nonexistent"], "no such preset or file"),
+        (["modes", "--case", "/"], "case = '/': is a folder; give a case file (.toml) or a preset (ssf)"),
         (["shadow", "--angle-deg", "90"], "--angle-deg = 90: must be in (-90, 90) deg"),
         (["modes", "--count", "2", "--below", "1"], "not allowed with argument"),
     ],

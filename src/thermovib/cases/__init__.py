@@ -142,6 +142,10 @@ def load_case(name_or_path: str | Path = "ssf") -> SolarArray:
         source = f"preset {name}"
     else:
         path = Path(name_or_path)
+        if path.is_dir():
+            raise InputError(
+                f"case = {source!r}: is a folder; give a case file (.toml) or a preset ({', '.join(preset_names())})"
+            )
         if not path.is_file():
             raise InputError(f"case = {source!r}: no such preset or file; presets: {', '.join(preset_names())}")
         try:
