@@ -191,3 +191,20 @@ def test_the_eclipse_exit_section_runs_at_the_time_domain_sections_point(ssf):
     results = section.results
     assert (results["solar_angle_deg"], results["damping_ratio"], results["cant_angle_deg"]) == (60.0, 0.01, 0.0)
     assert "as the time-domain section" in section.html
+
+
+def test_no_fitted_rate_says_why():
+    from thermovib.report.prose import response_verdict
+
+    # A 220 m truss: omega_0 = 0.0237 rad/s, a 265 s period, in the 300 s of a quick report.
+    summary = {
+        "fitted_rate_per_s": None,
+        "predicted_rate_per_s": -1e-5,
+        "rate_error": None,
+        "duration_s": 300.0,
+        "solar_angle_deg": 80.0,
+        "final_tip_displacement_m": -1.02,
+        "final_quasi_static_m": -1.15,
+        "omega0_rad_s": 0.0237,
+    }
+    assert "shorter than the 2.5 periods of 2 pi / omega_0 = 265.1 s the fit needs" in response_verdict(summary)

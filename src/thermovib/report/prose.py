@@ -125,6 +125,16 @@ def response_verdict(summary: dict[str, Any]) -> str:
     predicted = summary["predicted_rate_per_s"]
     if rate is None or not math.isfinite(rate):
         trend = "shows no fitted vibration rate"
+        omega0 = summary.get("omega0_rad_s")
+        if omega0 is not None and math.isfinite(omega0) and omega0 > 0:
+            period = 2.0 * math.pi / omega0
+            # The envelope fit needs five extrema of U - U_qs, 2.5 periods (envelope_rate).
+            trend += (
+                f": the record, {summary['duration_s']:.4g} s, is shorter than the 2.5 periods of 2 pi / omega_0 = "
+                f"{period:.4g} s the fit needs"
+                if summary["duration_s"] < 2.5 * period
+                else ": its vibratory part has too few extrema to fit an envelope"
+            )
     else:
         trend = f"{'grows' if rate > 0 else 'decays'} at {rate:.4g} 1/s"
     predicted_text = (
