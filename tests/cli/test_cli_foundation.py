@@ -232,7 +232,7 @@ def _ssf_text() -> str:
     ("args", "text", "expected"),
     [
         (["respond", "--duration", "1e7"], None, "--duration = 1e+07 s: gives 36870606 samples, more than 2000000"),
-        (["respond", "--duration", "10", "--csv", "{tmp}"], None, "--csv = {tmp}: Is a directory"),
+        (["respond", "--duration", "10", "--csv", "{tmp}"], None, "--csv = '{tmp}': is a folder; give a file name"),
         (
             ["modes", "--case", "{case}"],
             lambda text: text.replace("axial_load = 667.2", 'axial_load = "Equilibrium"'),
