@@ -148,13 +148,8 @@ class Result:
         return {}
 
     def to_dict(self) -> dict[str, Any]:
-        """Summary, details and provenance, as plain data ready for ``json.dumps``.
-
-        Numbers are Python numbers and arrays lists; a value that is not finite (a rate the
-        record is too short to fit, an integrator tolerance that does not apply, the infinite
-        margin of eta <= 0) is None, as ``null`` in :func:`to_json` and the CLI's ``--json``.
-        """
-        return _plain({**self.summary(), **self.details(), **provenance(self.array)})
+        """Summary, details and provenance, as plain data."""
+        return {**self.summary(), **self.details(), **provenance(self.array)}
 
     def to_table(self) -> Table:
         """The result's main table (CSV)."""

@@ -286,5 +286,6 @@ def test_bad_input_is_refused(ssf, options, message):
 def test_rate_is_nan_when_the_record_is_too_short(ssf, reduction):
     response = thermal_response(ssf, duration=5.0, reduction=reduction, **STABLE)
     assert math.isnan(response.fitted_rate)
-    assert response.summary()["fitted_rate_per_s"] != response.summary()["fitted_rate_per_s"]
+    # The attribute is NaN; its summary (and JSON) says None, which strict JSON accepts.
+    assert response.summary()["fitted_rate_per_s"] is None and response.summary()["rate_error"] is None
     assert flutter_point(ssf, **STABLE).growth_rate == response.predicted_rate

@@ -78,6 +78,12 @@ def _phi1(argument: np.ndarray) -> np.ndarray:
     return np.where(small, 1.0 + argument / 2.0, np.expm1(safe) / safe)
 
 
+def _finite_or_none(value: float) -> float | None:
+    """``value``, or None where it is NaN: a rate the record is too short to fit, the integrator
+    tolerance of the exact linear model (strict JSON has no NaN)."""
+    return None if math.isnan(value) else float(value)
+
+
 def envelope_rate(time, signal, *, skip_periods: float = 0.0) -> float:
     """Exponential growth (> 0) or decay (< 0) rate of an oscillation's envelope [1/s].
 
@@ -205,15 +211,15 @@ class ThermalResponse(Result):
             "vibratory_amplitude_start_m": float(np.max(vibratory[:quarter])),
             "vibratory_amplitude_end_m": float(np.max(vibratory[-quarter:])),
             "final_temperature_difference_k": float(self.temperature_difference[-1]),
-            "fitted_rate_per_s": self.fitted_rate,
-            "predicted_rate_per_s": self.predicted_rate,
-            "rate_error": self.rate_error,
+            "fitted_rate_per_s": _finite_or_none(self.fitted_rate),
+            "predicted_rate_per_s": _finite_or_none(self.predicted_rate),
+            "rate_error": _finite_or_none(self.rate_error),
             "eta": self.flutter.eta,
             "eta_critical": self.flutter.eta_critical,
             "margin": self.flutter.margin,
             "stable": bool(self.flutter.stable),
             "omega0_rad_s": self.flutter.omega0_rad_s,
-            "rtol": self.rtol,
+            "rtol": _finite_or_none(self.rtol),
             "nodes": self.nodes,
         }
 
