@@ -222,3 +222,10 @@ def test_check_exits_3_only_when_a_point_flutters(tmp_path, capsys):
     data = json.loads(capsys.readouterr().out)
     assert not data["all_stable"] and any(point["stable"] for point in data["points"])
     assert main(["flutter", "--case", str(path), "--json"]) == 0  # without --check the map is just reported
+
+
+def test_a_point_without_an_oscillatory_root_prints(capsys):
+    # zeta near 1: all three roots of Eq. 34 real, so no growth rate (NaN). The table shows it.
+    assert main(["flutter", "--damping", "0.999999999", "--theta-s-deg", "80"]) == 0
+    out = capsys.readouterr().out
+    assert "stable" in out and "nan" in out

@@ -113,6 +113,32 @@ def test_outputs_that_inherit_omega0_come_with_its_error_and_a_warning(tmp_path,
     assert run_sweep(plain, tmp_path / "plain.parquet", progress=False).notes == ()
 
 
+def test_a_finished_csv_whose_first_megabyte_is_invalid_designs_runs_again(tmp_path):
+    # The tally of a finished CSV read omega0_error with the type a CSV reader guesses from its first
+    # block: 16,000 invalid designs (empty cells) first typed it null, and the first number raised.
+    text = OFF.replace("chunk_size = 2", 'chunk_size = 20000\nformat = "csv"').replace(
+        '"truss.length" = [-1.0, 25.0, 240.0]\n"truss.flexural_stiffness" = [8e6]\n"blanket.tension_x" = [60.0]',
+        '"blanket.tension_x" = [-1.0, 60.0]\n"truss.length" = { start = 20.0, stop = 40.0, count = 16000 }',
+    )
+    spec = small_spec(text)
+    first = run_sweep(spec, tmp_path / "big.csv", progress=False)
+    again = run_sweep(spec, tmp_path / "big.csv", progress=False)
+    assert again.statuses == first.statuses == {"ok": 16000, "invalid": 16000, "failed": 0}
+    assert again.notes == first.notes
+
+
+def test_a_finished_result_without_the_omega0_column_is_counted_by_status(tmp_path):
+    # A result written before sweeps wrote omega0_error has the same spec hash: it is done, and
+    # counted without the check (the CSV reader raised on the missing column).
+    spec = small_spec(OFF.replace("chunk_size = 2", 'chunk_size = 2\nformat = "csv"'))
+    path = tmp_path / "off.csv"
+    summary = run_sweep(spec, path, progress=False)
+    lines = [line.rsplit(",", 3) for line in path.read_text().splitlines()]
+    path.write_text("".join(f"{head},{status},{reason}\n" for head, _, status, reason in lines))
+    again = run_sweep(spec, path, progress=False)
+    assert again.statuses == summary.statuses and again.notes == ()
+
+
 def test_csv_is_plain_with_its_units_in_a_sidecar_and_the_same_values(tmp_path):
     spec = small_spec()
     run_sweep(spec, tmp_path / "out.parquet", progress=False)

@@ -47,6 +47,7 @@ from __future__ import annotations
 
 import asyncio
 import contextlib
+import csv
 import errno
 import hashlib
 import json
@@ -1134,12 +1135,31 @@ class _Merger:
 
 
 def _count(output: Path, spec: SweepSpec) -> _Tally:
-    """The tally of a finished result, read a batch at a time (memory: one batch)."""
+    """The tally of a finished result, read a batch at a time (memory: one batch).
+
+    The omega_0 check needs the file's ``omega0_error`` column, which a result written before
+    thermovib wrote that column lacks (its spec hash is the same): such a file is counted by status.
+    """
     tally = _Tally()
-    checked = ["design", "status", "omega0_error"] if "omega0_error" in spec.output_columns() else ["status"]
-    for batch in iter_results(output, columns=checked):
+    target = schema(spec)
+    checked = ["design", "status", "omega0_error"] if "omega0_error" in _result_names(output) else ["status"]
+    types = {name: target.field(name).type for name in checked}
+    for batch in iter_results(output, columns=checked, types=types):
         tally.add(batch)
     return tally
+
+
+def _result_names(path: Path) -> list[str]:
+    """The column names of a result file (Parquet schema, or the CSV's header line)."""
+    import pyarrow.parquet as pq
+
+    if path.suffix.lower() != ".csv":
+        return list(pq.read_schema(path).names)
+    with open(path, encoding="utf-8", newline="") as stream:
+        for line in stream:
+            if not line.startswith("#"):
+                return next(csv.reader([line]), [])
+    return []
 
 
 def _summary(
@@ -1177,8 +1197,14 @@ def _comment_lines(path: Path) -> int:
     return count
 
 
-def iter_results(path: str | Path, columns: list[str] | None = None) -> Iterator[Any]:
-    """A sweep result file (Parquet or CSV) as pyarrow record batches, one at a time."""
+def iter_results(
+    path: str | Path, columns: list[str] | None = None, types: dict[str, Any] | None = None
+) -> Iterator[Any]:
+    """A sweep result file (Parquet or CSV) as pyarrow record batches, one at a time.
+
+    ``types`` gives the Arrow type of CSV columns, which a CSV reader would otherwise guess from
+    its first block (a column whose first rows are empty, invalid designs, would be typed null).
+    """
     _pyarrow()
     import pyarrow.csv as pcsv
     import pyarrow.parquet as pq
@@ -1186,6 +1212,8 @@ def iter_results(path: str | Path, columns: list[str] | None = None) -> Iterator
     path = Path(path)
     if path.suffix.lower() == ".csv":
         options = _csv_convert_options()
+        if types:
+            options.column_types = {**options.column_types, **types}
         if columns:
             options.include_columns = columns
         skip = pcsv.ReadOptions(skip_rows=_comment_lines(path))
