@@ -159,3 +159,7 @@ def test_a_truss_mode_labelled_blanket_is_still_its_analytic_modescounterpart():
     assert counterpart(modes, "flexural", 1, 0.0881) == (modes[-1], "")
     # No FE mode of the symmetry within 5 %: the labelled one (or none), never a far neighbour.
     assert counterpart(modes, "flexural", 2, 0.3)[0] is None
+    # A blanket mode that leaves the truss at rest never stands in for a labelled truss mode, however
+    # near: the 1 % between the analytic and the FE truss mode is the model-form error to report.
+    near_blanket = (_mode(1, 0.10000, "blanket", True, 1e-15), _mode(2, 0.10100, "flexural", True, 0.5))
+    assert counterpart(near_blanket, "flexural", 1, 0.10005) == (near_blanket[1], "")

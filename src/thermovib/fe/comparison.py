@@ -24,7 +24,7 @@ import numpy as np
 
 from thermovib.config import SolarArray
 from thermovib.fe.model import MeshSpec, Structure
-from thermovib.fe.modes import DEFAULT_MESH, ConvergenceStudy, FEMode, convergence_study
+from thermovib.fe.modes import COUPLED_ENERGY, DEFAULT_MESH, ConvergenceStudy, FEMode, convergence_study
 from thermovib.plotting import fe as fe_plots
 from thermovib.results import Result, Table
 from thermovib.structure.modes import blanket_modes, flexural_modes, torsional_modes
@@ -46,7 +46,16 @@ CLOSER = 10.0
 """An FE mode of the right symmetry this many times closer in frequency than the labelled one is the counterpart."""
 
 NEAR = 0.05
-"""... provided it lies within this relative distance of the analytic frequency."""
+"""... provided it lies within this relative distance of the analytic frequency ...
+
+and carries at least :data:`ENERGY_SHARE` of the labelled mode's share of kinetic energy in truss
+and bar (and of :data:`~thermovib.fe.modes.COUPLED_ENERGY`): a blanket mode that leaves the truss
+at rest (shares of 1e-15 and below) never stands in for a truss mode, however near its frequency.
+The truss modes the labels miss carry 4e-5 (first flexural mode of a 5 m truss) to 3e-4 (slack
+blanket, F_x = 10 N/m)."""
+
+ENERGY_SHARE = 1e-3
+"""Smallest share of truss and bar kinetic energy of a counterpart, relative to the labelled mode's."""
 
 
 def counterpart(modes: tuple[FEMode, ...], family: str, index: int, analytic_hz: float) -> tuple[FEMode | None, str]:
@@ -61,17 +70,22 @@ def counterpart(modes: tuple[FEMode, ...], family: str, index: int, analytic_hz:
     the second, a spurious +100 %).
     """
     labelled = _nth(modes, family, index)
-    same = [mode for mode in modes if mode.symmetric == (family == "flexural")]
+    floor = ENERGY_SHARE * max(COUPLED_ENERGY, labelled.truss_bar_energy_fraction if labelled is not None else 0.0)
+    same = [
+        mode for mode in modes if mode.symmetric == (family == "flexural") and mode.truss_bar_energy_fraction >= floor
+    ]
 
     def distance(mode: FEMode | None) -> float:
-        return math.inf if mode is None else abs(mode.frequency_hz - analytic_hz) / analytic_hz
+        return math.inf if mode is None else abs(mode.frequency_hz - analytic_hz) / max(abs(analytic_hz), 1e-300)
 
     best = min(same, key=distance, default=None)
     if best is None or best is labelled or distance(best) > NEAR or distance(best) * CLOSER > distance(labelled):
         return labelled, ""
     return best, (
-        f"; paired with FE mode {best.index}, the nearest {'even' if family == 'flexural' else 'odd'} one in y, "
-        f"labelled {best.family} (truss and bar carry {best.truss_bar_energy_fraction:.2g} of its kinetic energy)"
+        f"; paired with FE mode {best.index}, the nearest {'even' if family == 'flexural' else 'odd'} one in y "
+        f"(labelled {best.family}, truss and bar carrying {best.truss_bar_energy_fraction:.2g} of its kinetic "
+        f"energy), not with {f'FE mode {labelled.index}' if labelled is not None else 'none'}, labelled {family} "
+        f"number {index}"
     )
 
 
@@ -171,8 +185,11 @@ def _truss_rows(array, family, modes, top_hz, diagnostics: Diagnostics) -> list[
     return rows
 
 
-def _blanket_rows(array, modes, top_hz, diagnostics: Diagnostics) -> tuple[list[dict[str, Any]], set[int]]:
-    rows, used = [], set()
+def _blanket_rows(
+    array, modes, top_hz, diagnostics: Diagnostics, paired: set[int] | None = None
+) -> tuple[list[dict[str, Any]], set[int]]:
+    """The blanket rows, and the FE modes they use; FE modes in ``paired`` (truss rows') are not used again."""
+    rows, used = [], set(paired or ())
     for pair in blanket_modes(array, below_hz=top_hz):
         m, n, analytic_hz = pair.axial_order, pair.transverse_order, pair.frequency_hz
         candidates = [
@@ -325,7 +342,8 @@ def model_form_comparison(
     top_hz = max(mode.frequency_hz for mode in study.modes)
     rows = _truss_rows(array, "flexural", study.all_modes, top_hz, diagnostics)
     rows += _truss_rows(array, "torsional", study.all_modes, top_hz, diagnostics)
-    blanket_rows, _ = _blanket_rows(array, study.all_modes, top_hz, diagnostics)
+    paired = {row["fe_index"] for row in rows if row["fe_index"] is not None}
+    blanket_rows, _ = _blanket_rows(array, study.all_modes, top_hz, diagnostics, paired)
     rows += blanket_rows
     rows.sort(key=lambda row: row["analytic_hz"] if row["analytic_hz"] is not None else math.inf)
     return FEAnalysis(array, reported, diagnostics, rows, diagnostic)
