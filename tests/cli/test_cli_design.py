@@ -212,18 +212,31 @@ def test_sensitivity_entries_that_cannot_be_certified_have_no_value(monkeypatch,
 
 
 @pytest.mark.parametrize(
-    "parameter, conditions, line",
+    "parameter, conditions, line, searched",
     [
-        ("damping_ratio", ["--theta-s-deg", "80", "--damping", "0.02,0.002"], "theta_s = 80 deg, zeta = searched"),
-        ("solar_angle_deg", ["--theta-s-deg", "40,80", "--damping", "0.002"], "theta_s = searched, zeta = 0.002"),
+        (
+            "damping_ratio",
+            ["--theta-s-deg", "80", "--damping", "0.02,0.002"],
+            "theta_s = 80 deg, zeta = searched (listed 0.02,0.002)",
+            "damping_ratio",
+        ),
+        (
+            "solar_angle_deg",
+            ["--theta-s-deg", "40,80", "--damping", "0.002"],
+            "theta_s = searched (listed 40,80 deg), zeta = 0.002",
+            "solar_angle",
+        ),
     ],
 )
-def test_critical_of_a_condition_does_not_list_it_as_a_condition(parameter, conditions, line, capsys):
+def test_critical_of_a_condition_does_not_list_it_as_a_condition(parameter, conditions, line, searched, capsys):
     # The searched damping (or angle) replaces the listed values; those only give the case value.
     code, out, _ = run(["critical", parameter, *conditions], capsys)
-    listed = conditions[3] if parameter == "damping_ratio" else conditions[1] + " deg"
-    assert code == 0 and f"conditions: {line}, gamma = the case's; the case value is the most severe listed" in out
-    assert f"({listed})" in out
+    assert code == 0 and f"conditions: {line}, gamma = the case's; each design at its own" in out
+    code, out, _ = run(["critical", parameter, *conditions, "--json"], capsys)
+    data = json.loads(out)["conditions"]
+    assert data["searched"] == searched and "only give the case value" in data["rule"]
+    code, out, _ = run(["critical", "truss.length", "--json"], capsys)
+    assert json.loads(out)["conditions"]["searched"] is None
 
 
 def test_critical_prints_a_critical_value_whose_case_value_is_zero(tmp_path, capsys):
@@ -259,3 +272,24 @@ def test_the_worst_solar_angle_is_written_as_such_not_in_degrees(capsys):
     code, out, err = run(["critical", "truss.length", "--theta-s-deg", "worst", "--damping", "0.0005"], capsys)
     assert code == 0, err
     assert "theta_s = worst (the most severe in (0, 90) deg)," in out and "worst deg" not in out
+
+
+def test_condition_angles_are_written_back_as_given(capsys):
+    # They came back as 29.999999999999996 and 59.99999999999999 (math.degrees of the radians).
+    code, out, _ = run(["critical", "solar_angle_deg", "--json"], capsys)
+    assert code == 0 and json.loads(out)["conditions"]["solar_angle_deg"] == [
+        5.0,
+        10.0,
+        20.0,
+        30.0,
+        40.0,
+        50.0,
+        60.0,
+        70.0,
+        80.0,
+    ]
+    code, out, _ = run(["sensitivity", "--theta-s-deg", "60", "--cant-deg", "60", "--json"], capsys)
+    data = json.loads(out)
+    assert data["conditions"]["cant_angle_deg"] == 60.0 and data["conditions"]["solar_angle_deg"] == [60.0]
+    rows = {row["parameter"]: row for row in data["sensitivities"]}
+    assert rows["solar_angle"]["value"] == 60.0 and rows["truss.cant_angle"]["value"] == 60.0

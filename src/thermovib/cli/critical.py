@@ -177,13 +177,13 @@ def _render(data: dict[str, Any]) -> str:
     conditions = data["conditions"]
     if conditions["used"]:
         theta, zeta = angles_text(conditions), ",".join(f"{v:g}" for v in conditions["damping_ratio"])
-        rule = conditions["rule"]
-        if data["parameter"] in SEARCHED_CONDITIONS:  # the searched parameter replaces its listed values
-            symbol = SEARCHED_CONDITIONS[data["parameter"]]
-            listed = theta if symbol == "theta_s" else zeta
-            theta, zeta = ("searched", zeta) if symbol == "theta_s" else (theta, "searched")
-            rule = f"the case value is the most severe listed {symbol} ({listed}); each design at the most severe other condition"
-        lines.append(f"conditions: theta_s = {theta}, zeta = {zeta}, gamma = {cant_text(conditions)}; {rule}")
+        if conditions["searched"] == "solar_angle":  # its listed values only give the case value
+            theta = f"searched (listed {theta})"
+        elif conditions["searched"] == "damping_ratio":
+            zeta = f"searched (listed {zeta})"
+        lines.append(
+            f"conditions: theta_s = {theta}, zeta = {zeta}, gamma = {cant_text(conditions)}; {conditions['rule']}"
+        )
     lines.append(f"preload: {data['preload']}")
     searched, requested = data["range"]["searched"], data["range"]["requested"]
     lines.append(
@@ -193,10 +193,6 @@ def _render(data: dict[str, Any]) -> str:
         if data["range"][side]:
             lines.append(f"{side.replace('_', ' ')}: {data['range'][side]}")
     return "\n".join(line for line in lines if line)
-
-
-SEARCHED_CONDITIONS = {"solar_angle": "theta_s", "damping_ratio": "zeta"}
-"""Analysis parameters that can be searched, and their symbol in the conditions line."""
 
 
 def angles_text(conditions: dict[str, Any]) -> str:

@@ -20,7 +20,7 @@ from typing import Any
 
 import numpy as np
 
-from thermovib.config import SolarArray
+from thermovib.config import SolarArray, degrees
 from thermovib.designs import DesignBatch, check_parameter
 from thermovib.errors import ConvergenceError, InputError
 from thermovib.evaluation import evaluate_designs
@@ -89,9 +89,9 @@ class Conditions:
     def to_dict(self) -> dict[str, Any]:
         """Plain data, angles in degrees (``solar_angle_deg`` is ``"worst"`` for the most severe)."""
         return {
-            "solar_angle_deg": WORST if self.solar_angles is None else [math.degrees(a) for a in self.solar_angles],
+            "solar_angle_deg": WORST if self.solar_angles is None else [degrees(a) for a in self.solar_angles],
             "damping_ratio": list(self.damping_ratios),
-            "cant_angle_deg": None if self.cant_angle is None else math.degrees(self.cant_angle),
+            "cant_angle_deg": None if self.cant_angle is None else degrees(self.cant_angle),
             "rule": (
                 "each design at its most severe listed (theta_s, zeta), the smallest eta_cr/eta"
                 + (

@@ -43,7 +43,7 @@ from typing import Any
 import numpy as np
 
 from thermovib import validation
-from thermovib.config import RELATIONS, SolarArray, array_buckling_load, case_checks
+from thermovib.config import RELATIONS, SolarArray, array_buckling_load, case_checks, degrees
 from thermovib.design.conditions import Conditions, condition_outputs
 from thermovib.designs import ANALYSIS_PARAMETERS, PARAMETERS, DesignBatch, check_parameter
 from thermovib.errors import ConvergenceError, InputError
@@ -141,7 +141,7 @@ class CriticalValue(Result):
         """A value [SI] in the output unit (degrees for angles)."""
         if value is None:
             return None
-        return math.degrees(value) if PARAMETERS[self.parameter]["unit"] == "rad" else value
+        return degrees(value) if PARAMETERS[self.parameter]["unit"] == "rad" else value
 
     @property
     def ratio_to_base(self) -> float | None:
@@ -156,6 +156,18 @@ class CriticalValue(Result):
         if self.bracket is None:
             return None
         return _relative_width(*self.bracket)
+
+    def _conditions(self) -> dict[str, Any]:
+        """The conditions, and for a searched condition (theta_s, zeta) what its listed values mean."""
+        conditions = {**self.conditions.to_dict(), "used": self.criterion == "flutter", "searched": None}
+        symbol = SEARCHED_CONDITIONS.get(self.parameter)
+        if symbol is not None:
+            conditions["searched"] = self.parameter
+            conditions["rule"] = (
+                f"each design at its own {symbol} and the most severe other listed condition; the listed "
+                f"{symbol} values only give the case value, the most severe of them"
+            )
+        return conditions
 
     def summary(self) -> dict[str, Any]:
         """The answer and its certificate (values in the parameter's output unit)."""
@@ -172,7 +184,7 @@ class CriticalValue(Result):
             "base_value": self.shown(self.base_value),
             "ratio_to_base": self.ratio_to_base,
             "margin_at_base": self.margin_at_base,
-            "conditions": {**self.conditions.to_dict(), "used": self.criterion == "flutter"},
+            "conditions": self._conditions(),
             "preload": self.preload,
             "range": {
                 "requested": [self.shown(value) for value in self.requested_range],
@@ -388,6 +400,10 @@ def _buckling_margins(array: SolarArray, parameter: str) -> MarginFunction:
         return result, status, reason
 
     return margin
+
+
+SEARCHED_CONDITIONS = {"solar_angle": "theta_s", "damping_ratio": "zeta"}
+"""Analysis parameters that can be the searched parameter, and their symbols."""
 
 
 def _base_value(array: SolarArray, parameter: str, conditions: Conditions, criterion: str) -> float:

@@ -30,13 +30,12 @@ method (``method["check"]``) then says how many entries it refused.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
-from thermovib.config import SolarArray
+from thermovib.config import SolarArray, degrees
 from thermovib.design.conditions import COLUMNS, OUTPUTS, Conditions, condition_outputs
 from thermovib.designs import PARAMETERS
 from thermovib.errors import ConvergenceError, InputError
@@ -104,7 +103,7 @@ class Sensitivity:
     @property
     def shown_value(self) -> float:
         """The value in the output unit (degrees for angles)."""
-        return math.degrees(self.value) if PARAMETERS[self.parameter]["unit"] == "rad" else self.value
+        return degrees(self.value) if PARAMETERS[self.parameter]["unit"] == "rad" else self.value
 
     @property
     def influence(self) -> tuple[float, float]:

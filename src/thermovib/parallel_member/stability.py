@@ -330,7 +330,7 @@ def _points_table(points) -> Table:
             ("stable", "", "eta < eta_critical"),
         ],
         [
-            [math.degrees(p.solar_angle) for p in points],
+            [degrees(p.solar_angle) for p in points],
             [p.damping_ratio for p in points],
             [p.kappa for p in points],
             [p.eta for p in points],

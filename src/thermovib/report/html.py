@@ -8,7 +8,7 @@ import math
 from pathlib import Path
 from typing import Any
 
-from thermovib.config import SolarArray, field_table
+from thermovib.config import SolarArray, degrees, field_table
 from thermovib.results import thermovib_version
 
 STYLESHEET = """
@@ -95,7 +95,7 @@ def inputs_html(array: SolarArray) -> str:
     for row in field_table(array):
         value, unit = row["value"], row["unit"]
         if unit == "rad":
-            value, unit = math.degrees(value), "deg"
+            value, unit = degrees(value), "deg"
         rows.append(
             [
                 escape(f"{row['section']}.{row['name']}"),
