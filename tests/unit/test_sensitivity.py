@@ -144,7 +144,9 @@ def test_a_step_outside_the_model_gives_no_value_with_the_reason(ssf):
 
 def test_the_step_study_is_reported_and_a_disagreement_gives_no_value(ssf, table, monkeypatch):
     check = table.method["check"]
-    assert check["passed"] is True and check["refused"] == 0 and 0 <= check["largest_error_estimate"] <= TOLERANCE
+    assert (
+        check["passed"] is True and check["refused"] == 0 and 0 <= check["largest_relative_error_estimate"] <= TOLERANCE
+    )
     assert table.method["steps"] == [1e-3, 5e-4, 2.5e-4]
     monkeypatch.setattr(sensitivity_module, "TOLERANCE", 0.0)
     found = sensitivities(ssf, solar_angles=THETA_80, damping_ratios=0.002, cant_angle=0.0, parameters=["truss.length"])
@@ -161,7 +163,7 @@ def test_the_check_is_relative_as_the_rule_it_applies(table):
         for name, error in row.errors.items()
         if error is not None and row.derivatives[name] is not None
     )
-    assert table.method["check"]["largest_error_estimate"] == worst
+    assert table.method["check"]["largest_relative_error_estimate"] == worst
 
 
 def test_next_to_buckling_the_entries_the_steps_cannot_resolve_have_no_value(ssf):

@@ -70,7 +70,7 @@ def _cell(value: Any) -> str:
 
 def _check_text(check: dict[str, Any]) -> str:
     """The step study's verdict: passed, or how many entries it refused (they have no value)."""
-    agreement = f"largest |R(h/2) - R(h)| / max(1, |value|) = {check['largest_error_estimate']:.2g}"
+    agreement = f"largest |R(h/2) - R(h)| / max(1, |value|) = {check['largest_relative_error_estimate']:.2g}"
     if check["refused"]:
         return (
             f"refused {check['refused']} entries, given no value (see the notes); the others agree, "

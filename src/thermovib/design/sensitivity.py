@@ -175,7 +175,7 @@ class Sensitivities(Result):
             "check": {
                 "compares": "R(h/2) against R(h) = (4 D(h/2) - D(h)) / 3, relative to max(1, |R(h/2)|)",
                 "tolerance": TOLERANCE,
-                "largest_error_estimate": self.largest_error,
+                "largest_relative_error_estimate": self.largest_error,
                 "refused": self.refused,
                 "passed": self.refused == 0 and self.largest_error <= TOLERANCE,
             },
@@ -297,7 +297,8 @@ def sensitivities(
                 derivatives[output] = None
                 refused += 1
                 reasons.append(
-                    f"d ln({output}) / d ln({name}): the step study disagrees by {relative:.2g} (steps "
+                    f"d ln({output}) / d ln({name}): the step study disagrees by {error:.2g} ({relative:.2g} "
+                    f"relative to max(1, |value|); steps "
                     f"{', '.join(f'{h:g}' for h in STEPS)}, tolerance {TOLERANCE:g}); no value is given"
                 )
             else:

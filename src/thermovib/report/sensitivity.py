@@ -76,7 +76,7 @@ def sensitivity_step(array: SolarArray, context: dict[str, Any]) -> Section:
         f"parameter) at &theta;<sub>s</sub> = {number(angle_deg, 3)} deg, &zeta; = {number(damping, 3)}, &gamma; = 0 "
         f"(the Fig. 12 point with the smallest margin), preload {escape(array.preload)}. Method: central differences "
         f"in ln(parameter) at steps {', '.join(f'{h:g}' for h in result.method['steps'])} with Richardson "
-        f"extrapolation; the two extrapolations agree to {number(check['largest_error_estimate'], 2)} relative to "
+        f"extrapolation; the two extrapolations agree to {number(check['largest_relative_error_estimate'], 2)} relative to "
         f"max(1, |value|) (tolerance {number(check['tolerance'], 2)}){refused}. Sorted by the influence on the "
         f"flutter margin. {distance}</p>"
         + table(["parameter", "value", "unit", *HEADERS], rows, numeric={1, 3, 4, 5, 6, 7, 8})
