@@ -171,7 +171,11 @@ def _quoted_line(text: str, message: str) -> str:
     lines = text.splitlines()
     if found is None or not 1 <= int(found.group(1)) <= len(lines):
         return ""
-    line = lines[int(found.group(1)) - 1].split(" #", 1)[0].strip()  # without a trailing comment
+    line = lines[int(found.group(1)) - 1]
+    comment = line.find(" #")
+    if comment >= 0 and line.count('"', 0, comment) % 2 == 0 and line.count("'", 0, comment) % 2 == 0:
+        line = line[:comment]  # a trailing comment, not a # inside a string
+    line = line.strip()
     return f": `{escape(line if len(line) <= 60 else line[:57] + '...')}`" if line else ""
 
 

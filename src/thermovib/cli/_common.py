@@ -252,23 +252,18 @@ def write_table(path: str, table: Table) -> None:
 def save_outputs(csv: str | None, table: Callable[[], Table], plot: str | None, figure: Callable[[], Any]) -> None:
     """The CSV of ``table()`` at ``csv`` and the figure ``figure()`` at ``plot``: both or neither.
 
-    Each goes to a temporary file beside it and the two are renamed once both are written, so a
-    figure that cannot be written leaves no CSV behind (and the other way round). A path that is a
-    folder is refused before anything is written.
+    The CSV goes to a temporary file beside it, renamed into place once the figure is saved (by
+    :meth:`thermovib.plotting.Plot.save`, atomically), so a figure that cannot be written leaves no
+    CSV behind. A path that is a folder is refused before anything is written.
     """
     for option, path in (("--csv", csv), ("--plot", plot)):
         if path is not None and Path(path).is_dir():
             raise InputError(f"{option} = {escape(path)!r}: is a folder; give a file name")
-    with contextlib.ExitStack() as stack:
+    with contextlib.ExitStack() as stack:  # the CSV is renamed into place after the figure is saved
         if csv is not None:
             stack.enter_context(atomic_target(csv)).write_text(table().to_csv(), encoding="utf-8")
         if plot is not None:
-            drawn = figure()
-            target = stack.enter_context(atomic_target(plot, suffix=Path(plot).suffix))
-            try:
-                drawn.figure.savefig(target, format=Path(plot).suffix.lstrip(".").lower())
-            finally:
-                drawn.close()
+            figure().save(plot)
 
 
 def emit(data: dict[str, Any], as_json: bool, render: Callable[[dict[str, Any]], str]) -> None:
