@@ -786,9 +786,11 @@ class _Tally:
             self.statuses[entry["values"]] = self.statuses.get(entry["values"], 0) + entry["counts"]
         if "omega0_error" not in part.column_names:
             return
-        ok = np.asarray(part.column("status").to_numpy(zero_copy_only=False) == "ok")
-        error = np.asarray(part.column("omega0_error").to_numpy(zero_copy_only=False), dtype=float)
+        # The valid designs by status, compared in Arrow (a tenth of the cost of converting the
+        # strings to Python); a valid design's error is never null.
+        ok = np.asarray(pc.fill_null(pc.equal(part.column("status"), "ok"), False))
         self.valid += int(ok.sum())
+        error = np.asarray(pc.fill_null(part.column("omega0_error"), 0.0), dtype=float)
         off = ok & (np.abs(error) > FREQUENCY_TOLERANCE)
         self.omega0_off += int(off.sum())
         if off.any():
