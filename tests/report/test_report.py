@@ -310,6 +310,9 @@ def _start_report(target: Path):
         stderr=subprocess.PIPE,
         stdout=subprocess.PIPE,
         text=True,
+        # SIGINT as at a terminal: a child inherits an ignored SIGINT (a Dask cluster of an earlier
+        # test in this worker can leave it so), and Python then installs no KeyboardInterrupt handler.
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
     )
 
 

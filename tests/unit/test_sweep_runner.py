@@ -242,7 +242,14 @@ def _start(spec_path: Path, out: Path):
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
+        # SIGINT as at a terminal: a child inherits an ignored SIGINT, and then Python installs no
+        # KeyboardInterrupt handler (CI once ran this after a Dask cluster left this worker so).
+        preexec_fn=_default_sigint,
     )
+
+
+def _default_sigint() -> None:
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
 
 
 def _wait_for_parts(out: Path, count: int, process, timeout: float = 60.0) -> None:
