@@ -697,25 +697,19 @@ def run_sweep(
         state = _prepare(spec, output, overwrite=overwrite)
         _notify(state.notes)
         if state.done:
-            tally = _count(output, spec)
-            found = [note] if (note := tally.note()) else []
-            _notify(found)
-            return _summary(spec, output, [], started, tally.statuses, [*state.notes, *found])
+            return _summary(spec, output, [], started, _count(output, spec), state.notes)
         missing = [index for index in range(spec.chunks) if index not in state.sound]
         notes: list[str] = []
         thrifty = _check_disk(spec, output, sum(stop - start for start, stop in map(spec.chunk_range, missing)), notes)
         _notify(notes)
         state.notes += notes
         tally = _run(spec, output, state, missing, workers, scheduler, client, progress, thrifty)
-        found = [note] if (note := tally.note()) else []
-        _notify(found)
-        state.notes += found
         try:
             _remove_folder(state.folder)
         except InputError as error:  # the result is complete; what is left is not ours to delete
             state.notes.append(str(error))
             _notify([str(error)])
-    return _summary(spec, output, missing, started, tally.statuses, state.notes)
+    return _summary(spec, output, missing, started, tally, state.notes)
 
 
 def _run(spec, output, state, missing, workers, scheduler, client, progress, thrifty=False) -> _Tally:
@@ -1165,20 +1159,23 @@ def _result_names(path: Path) -> list[str]:
 
 
 def _summary(
-    spec: SweepSpec, output: Path, computed: list[int], started: float, statuses: dict[str, int], notes: list[str]
+    spec: SweepSpec, output: Path, computed: list[int], started: float, tally: _Tally, notes: list[str]
 ) -> SweepSummary:
+    """The run's summary; the finished result's omega_0 warning, if any, is printed and added to the notes."""
     designs = sum(stop - start for start, stop in map(spec.chunk_range, computed))
+    found = [note] if (note := tally.note()) else []
+    _notify(found)
     return SweepSummary(
         output,
-        sum(statuses.values()),
-        statuses,
+        sum(tally.statuses.values()),
+        tally.statuses,
         spec.chunks,
         len(computed),
         designs,
         time.perf_counter() - started,
         spec.digest(),
         spec.base,
-        tuple(notes),
+        (*notes, *found),
     )
 
 
