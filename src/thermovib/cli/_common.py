@@ -259,9 +259,9 @@ def save_outputs(csv: str | None, table: Callable[[], Table], plot: str | None, 
     for option, path in (("--csv", csv), ("--plot", plot)):
         if path is not None and Path(path).is_dir():
             raise InputError(f"{option} = {escape(path)!r}: is a folder; give a file name")
-    with contextlib.ExitStack() as stack:  # the CSV is renamed into place after the figure is saved
-        if csv is not None:
-            stack.enter_context(atomic_target(csv)).write_text(table().to_csv(), encoding="utf-8")
+    with atomic_target(csv) if csv is not None else contextlib.nullcontext() as temporary:
+        if temporary is not None:
+            temporary.write_text(table().to_csv(), encoding="utf-8")
         if plot is not None:
             figure().save(plot)
 
