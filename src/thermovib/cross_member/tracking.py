@@ -206,8 +206,10 @@ class CrossShadowHistory(Result):
 
     @property
     def shadowed(self) -> bool:
-        """Whether some section's rotation ever reaches the shadow band (else nothing below applies)."""
-        return self.longest_section_shadow[1] is not None
+        """Whether some section's rotation ever reaches the shadow band (else nothing below applies):
+        its amplitude exceeds gamma - epsilon on :attr:`sections`, which is where
+        :attr:`longest_section_shadow` finds a shadow, without its root search."""
+        return self.largest_rotation_amplitude > self.band[0]
 
     @property
     def largest_rotation_amplitude(self) -> float:
@@ -571,7 +573,7 @@ class CrossShadowHistory(Result):
             "tip_elastic_amplification": self.response.tip_elastic_amplification,
             "modes_used": self.response.modes_used,
             "rotation": self.rotation,
-            "shadowed": self.shadowed,
+            "shadowed": where is not None,
             "largest_rotation_amplitude_deg": math.degrees(self.largest_rotation_amplitude),
             "cant_angle_deg": degrees(self.cant_angle),
             "tolerance_deg": degrees(self.tolerance_angle),
