@@ -1,11 +1,12 @@
 """The coupled response through the real sunrise (parallel_member.eclipse_exit, parallel_member.sunrise)."""
 
+import dataclasses
 import math
 
 import numpy as np
 import pytest
 
-from thermovib.environment.orbit import CircularOrbit, sunrise_temperature
+from thermovib.environment.orbit import CircularOrbit, case_orbit, sunrise_temperature
 from thermovib.errors import InputError
 from thermovib.parallel_member.eclipse_exit import eclipse_exit
 from thermovib.parallel_member.response import thermal_response
@@ -32,9 +33,33 @@ def test_amplitude_ratio_is_the_fourier_transform_of_the_emergence(ssf):
         result.profile_time, result.profile_fraction, result.real.flutter.omega0_rad_s
     )
     measured = result.vibratory_amplitude / result.step_vibratory_amplitude
-    # Sampled maxima (32 per period) are low by up to 1 - cos(pi/32) = 0.5 % in each run.
-    assert measured == pytest.approx(predicted, rel=1e-2)
+    # Fitted amplitudes: only the neglected damping and coupling (zeta = 1e-4, theta_s = 2 deg) differ.
+    assert measured == pytest.approx(predicted, rel=1e-3)
     assert measured < 0.5  # an 8 s emergence against an 8.7 s period: the real sunrise excites far less
+
+
+@pytest.mark.parametrize("zeta", [0.002, 0.02])
+def test_a_slow_emergence_gives_its_vibration_not_the_damping_lag(ssf, zeta):
+    # GEO: a 127 s emergence against the 8.7 s period leaves a vibration of some 0.5 % of the
+    # step's, smaller than the damping lag -(2 zeta / omega_0) U_qs' that U - U_qs also holds
+    # (its largest value in the window gave a ratio of 0.12 at zeta = 0.02). The fitted amplitude
+    # follows the prediction with the coupled root of Eq. (34) to the integrator's accuracy.
+    orbit = dataclasses.replace(case_orbit(ssf), altitude=35_786e3)
+    result = eclipse_exit(ssf, orbit, damping_ratio=zeta)
+    measured = result.vibratory_amplitude / result.step_vibratory_amplitude
+    assert measured == pytest.approx(result.predicted_amplitude_ratio, rel=1e-3)
+    assert measured < 0.01
+    inside = (result.real.time >= result.window[0]) & (result.real.time <= result.window[1])
+    assert np.max(np.abs(result.real.vibratory[inside])) > 1.5 * result.vibratory_amplitude  # the lag it leaves out
+
+
+def test_the_prediction_with_a_decaying_root_is_that_of_a_damped_ramp():
+    # A linear ramp over T compared with a step at T / 2: |2 sinh(lambda T / 2) / (lambda T)|.
+    time = np.linspace(0.0, 2.0, 2001)
+    root = complex(-0.4, 3.0)
+    expected = abs(2 * np.sinh(root) / (2 * root))
+    ratio = emergence_amplitude_ratio(time, time / 2.0, root.imag, growth_rate=root.real, step_time=1.0)
+    assert ratio == pytest.approx(expected, rel=1e-9)
 
 
 def test_fourier_ratio_limits():

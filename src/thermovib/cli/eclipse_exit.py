@@ -73,7 +73,7 @@ def _run(arguments) -> int:
             ("model, theta_s [deg]", f"{data['model']}, {data['solar_angle_deg']:g}"),
             ("quasi-static tip deflection [m]", f"{data['quasi_static_tip_deflection_m']:.4g}"),
             ("vibratory amplitude, real / instant [m]", pair("vibratory_amplitude_m", "step_vibratory_amplitude_m")),
-            ("amplitude ratio (Fourier prediction)", f"{data['amplitude_ratio']:.4f} ({data['predicted_amplitude_ratio']:.4f})"),
+            ("amplitude ratio (prediction)", f"{data['amplitude_ratio']:.4f} ({data['predicted_amplitude_ratio']:.4f})"),
             ("peak root moment, real / instant [N m]", pair("peak_root_moment_n_m", "step_peak_root_moment_n_m")),
             ("peak dynamic amplification", f"{data['peak_dynamic_amplification']:.4f}"),
         ]  # fmt: skip

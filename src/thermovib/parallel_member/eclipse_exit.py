@@ -9,6 +9,17 @@ penumbra duration), the step that delivers the same heat by the end of the penum
 vibratory parts are compared over the same window, from one period after the penumbra for two
 periods (:data:`WINDOW_PERIODS`).
 
+The vibration's amplitude is fitted in that window, not read off as the largest |U - U_qs|:
+U_qs, the response without inertia, leaves out the damping lag of the quasi-static deflection,
+about -(2 zeta / omega_0) U_qs', so U - U_qs holds that slow offset beside the vibration. It is
+small against the vibration of an instant sunrise, but a slow emergence (a long penumbra, high
+orbits) leaves a vibration smaller than the lag: in GEO at zeta = 0.02 the largest |U - U_qs|
+gave 17 times the vibration. The fit, U - U_qs = c_0 + c_1 (t - t_w) + exp(Re lambda (t - t_w))
+(a cos + b sin)(Im lambda (t - t_w)) by least squares, lambda the oscillatory root of Eq. (34)
+(the linear model's), takes the offset and its drift into c_0 + c_1 t and gives the amplitude
+hypot(a, b) at the window's start t_w. The prediction of the ratio uses the same lambda
+(:func:`~thermovib.parallel_member.sunrise.emergence_amplitude_ratio`).
+
 Outputs: the tip deflection U(t), its quasi-static part U_qs and the vibratory part U - U_qs;
 the root bending moment carried by the vibration, EI N_b''(0) (U - U_qs) (single-mode shape,
 N_b(L) = 1; the quasi-static thermal bow is not included); the peak dynamic amplification
@@ -36,7 +47,7 @@ from thermovib.results import Result, Table
 from thermovib.structure.modes import flexural_modes
 
 WINDOW_PERIODS = (1.0, 3.0)
-"""The vibratory amplitude is the largest |U - U_qs| from T_p + 1 to T_p + 3 periods 2 pi / omega_0."""
+"""The vibration's amplitude is fitted from T_p + 1 to T_p + 3 periods 2 pi / omega_0 (module docstring)."""
 
 PROFILE_SAMPLES = 401
 """Samples of nu(t) across the penumbra (interpolated linearly in between)."""
@@ -77,18 +88,44 @@ class EclipseExit(Result):
     root_moment_per_tip_displacement: float
     window: tuple[float, float]
 
+    @property
+    def vibration_root(self) -> complex:
+        """lambda [1/s]: the free vibration exp(lambda t) the amplitudes are fitted with (module docstring).
+
+        The oscillatory root of Eq. (34) of the linear model; for a design whose three roots are
+        real, that of the structure alone, -zeta omega_0 + i omega_0 sqrt(1 - zeta^2).
+        """
+        root = self.real.flutter.oscillatory_root
+        if root is not None:
+            return root
+        omega0, zeta = self.real.flutter.omega0_rad_s, self.real.damping_ratio
+        return complex(-zeta * omega0, omega0 * math.sqrt(1.0 - zeta**2))
+
     def _amplitude(self, response: ThermalResponse) -> float:
+        """Amplitude of the vibration exp(lambda t) at the start of the window, fitted (module docstring) [m]."""
         inside = (response.time >= self.window[0]) & (response.time <= self.window[1])
-        return float(np.max(np.abs(response.vibratory[inside])))
+        elapsed = response.time[inside] - self.window[0]
+        root = self.vibration_root
+        envelope = np.exp(root.real * elapsed)
+        basis = np.column_stack(
+            (
+                np.ones_like(elapsed),
+                elapsed,
+                envelope * np.cos(root.imag * elapsed),
+                envelope * np.sin(root.imag * elapsed),
+            )
+        )
+        coefficients = np.linalg.lstsq(basis, response.vibratory[inside], rcond=None)[0]
+        return float(math.hypot(coefficients[2], coefficients[3]))
 
     @property
     def vibratory_amplitude(self) -> float:
-        """Largest |U - U_qs| in the window, real sunrise [m]."""
+        """Amplitude of the vibration at the start of the window, real sunrise [m] (module docstring)."""
         return self._amplitude(self.real)
 
     @property
     def step_vibratory_amplitude(self) -> float:
-        """Largest |U - U_qs| in the window, instant sunrise [m]."""
+        """Amplitude of the vibration at the start of the window, instant sunrise [m]."""
         return self._amplitude(self.step)
 
     @property
@@ -98,8 +135,14 @@ class EclipseExit(Result):
 
     @property
     def predicted_amplitude_ratio(self) -> float:
-        """|int nu' exp(-i omega_0 t) dt| [-]: the linear single-mode, undamped prediction of the ratio."""
-        return emergence_amplitude_ratio(self.profile_time, self.profile_fraction, self.real.flutter.omega0_rad_s)
+        """|int nu' exp(lambda (t_step - t)) dt| [-]: the linear single-mode prediction of the ratio.
+
+        lambda is :attr:`vibration_root` (with damping and the thermal coupling), t_step :attr:`step_time`.
+        """
+        root = self.vibration_root
+        return emergence_amplitude_ratio(
+            self.profile_time, self.profile_fraction, root.imag, growth_rate=root.real, step_time=self.step_time
+        )
 
     def summary(self) -> dict[str, Any]:
         real = self.real

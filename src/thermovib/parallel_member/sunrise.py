@@ -24,7 +24,11 @@ few seconds of the penumbra and scales a flux that is itself small then).
 For a linear single-mode model the vibratory part V = U - U_qs obeys, neglecting damping and
 c_0, V'' + omega_0^2 V = (b_0 / omega_0^2) nu'(t), so the vibration left after the transition
 has the amplitude of the step's times |int nu'(t) exp(-i omega_0 t) dt|, the Fourier transform of
-the emergence rate at omega_0 (:func:`emergence_amplitude_ratio`).
+the emergence rate at omega_0 (:func:`emergence_amplitude_ratio`). With damping and the thermal
+coupling the free vibration goes as exp(lambda t), lambda the oscillatory root of Eq. (34), and
+each part of the emergence excites its share of it: against an instant sunrise at t_step the ratio
+is |int nu'(t) exp(lambda (t_step - t)) dt|, which the undamped transform approaches when the
+emergence is short against 1 / |Re lambda|.
 """
 
 from __future__ import annotations
@@ -54,8 +58,14 @@ VisibleFraction = Callable[[float], float]
 """nu(t): visible fraction of the solar disk [-] at time t [s] after the start of the record."""
 
 
-def emergence_amplitude_ratio(time, visible_fraction, omega: float) -> float:
-    """|int nu'(t) exp(-i omega t) dt| over a sampled emergence nu(t) from 0 to 1 [-] (module docstring).
+def emergence_amplitude_ratio(
+    time, visible_fraction, omega: float, *, growth_rate: float = 0.0, step_time: float = 0.0
+) -> float:
+    """|int nu'(t) exp(lambda (t_step - t)) dt|, lambda = growth_rate + i omega, over a sampled emergence [-].
+
+    The vibration left by the emergence nu(t) from 0 to 1 against that of an instant sunrise at
+    ``step_time``, for a free vibration exp(lambda t) (module docstring). With ``growth_rate`` 0
+    (undamped) it is the modulus of the Fourier transform of nu' at omega, whatever ``step_time``.
 
     Parameters
     ----------
@@ -64,21 +74,26 @@ def emergence_amplitude_ratio(time, visible_fraction, omega: float) -> float:
     visible_fraction : array_like
         nu at those times [-], 0 at the first and 1 at the last.
     omega : float
-        omega_0 [rad/s].
+        Angular frequency of the free vibration, Im lambda [rad/s] (omega_0 undamped).
+    growth_rate : float, optional
+        Re lambda [1/s], negative for a decaying vibration (default 0: undamped).
+    step_time : float, optional
+        Time of the instant sunrise compared with [s] (only matters with a ``growth_rate``).
 
     Notes
     -----
-    nu is taken piecewise linear between the samples, for which the transform is exact:
-    on each interval the rate is constant, and int exp(-i omega t) dt is written in closed form.
+    nu is taken piecewise linear between the samples, for which the integral is exact:
+    on each interval the rate is constant, and int exp(lambda (t_step - t)) dt is written in closed form.
     """
     time = np.asarray(time, dtype=float)
     fraction = np.asarray(visible_fraction, dtype=float)
     start, end = time[:-1], time[1:]
     rate = np.diff(fraction) / np.diff(time)
+    root = complex(growth_rate, omega)
     integral = np.where(
-        omega * (end - start) > 1e-12,
-        (np.exp(-1j * omega * start) - np.exp(-1j * omega * end)) / (1j * omega),
-        end - start,
+        abs(root) * (end - start) > 1e-12,
+        (np.exp(root * (step_time - start)) - np.exp(root * (step_time - end))) / (root if root != 0 else 1.0),
+        (end - start) * np.exp(root * (step_time - 0.5 * (start + end))),
     )
     return float(abs(np.sum(rate * integral)))
 

@@ -25,7 +25,7 @@ def plot_eclipse_exit(result: Any, axes: Any = None) -> Plot:
     top.grid(True, alpha=0.3)
     bottom.plot(step.time, 1e3 * step.vibratory, color="0.5", lw=0.8, label="instant sunrise")
     bottom.plot(real.time, 1e3 * real.vibratory, color="C0", label="real sunrise")
-    bottom.axvspan(*result.window, color="0.9", label="amplitude window")
+    bottom.axvspan(*result.window, color="0.9", label="amplitude window (fitted)")
     bottom.set_xlabel("time after the end of the umbra [s]")
     bottom.set_ylabel("vibratory tip deflection [mm]")
     bottom.legend(fontsize="small")

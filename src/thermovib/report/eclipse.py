@@ -50,8 +50,10 @@ def eclipse_exit_step(array: SolarArray, context: dict[str, Any]) -> Section:
         f"{number(data['damping_ratio'], 3)}, &gamma; = {number(data['cant_angle_deg'], 3)} deg, as the time-domain "
         "section) leaves a vibration of "
         f"{vibration} &micro;m at the tip against {step} "
-        f"&micro;m after an instant sunrise: a ratio of {number(data['amplitude_ratio'], 4)} (the Fourier transform of the "
-        f"emergence at &omega;<sub>0</sub> predicts {number(data['predicted_amplitude_ratio'], 4)}). The vibration's root "
+        f"&micro;m after an instant sunrise: a ratio of {number(data['amplitude_ratio'], 4)} (the emergence rate "
+        "weighted by the free vibration, the oscillatory root &lambda; of Eq. 34, predicts "
+        f"{number(data['predicted_amplitude_ratio'], 4)}). Amplitudes are fitted in the window, apart from the "
+        "quasi-static deflection's damping lag. The vibration's root "
         f"moment peaks at {moment} N m (instant sunrise: {step_moment} N m). "
         f"Model: thermovib.parallel_member.eclipse_exit; <code>thermovib eclipse-exit</code> runs the other models.</p>"
     )
