@@ -117,10 +117,10 @@ def _case_with_environment(tmp_path, orbit: str, selected: str = "nominal") -> s
 @pytest.mark.parametrize(
     ("orbit", "selected", "fragment"),
     [
-        ("beta_angle_deg = 95.0", "nominal", "orbit.beta_angle = 95 deg: must be in (-90, 90) deg"),
-        ("altitude = 0.0", "nominal", "orbit.altitude = 0 m: must be > 0"),
+        ("beta_angle_deg = 95.0", "nominal", "environment.orbit.beta_angle_deg = 95 deg: must be in (-90, 90) deg"),
+        ("altitude = 0.0", "nominal", "environment.orbit.altitude = 0 m: must be > 0"),
         # 400 km written as 400: the file is in m, and no orbit lasts below 100 km.
-        ("altitude = 400.0", "nominal", "orbit.altitude = 400 m: must be at least 100 km = 100000 m"),
+        ("altitude = 400.0", "nominal", "environment.orbit.altitude = 400 m: must be at least 100 km = 100000 m"),
         ("beta_angle_deg = 10.0", "warm", "environment = 'warm': no such set"),
     ],
 )

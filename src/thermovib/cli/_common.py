@@ -118,11 +118,31 @@ def load(arguments: argparse.Namespace) -> SolarArray:
         try:
             case_orbit(array)
         except InputError as error:
-            raise InputError(f"{arguments.case}: [environment]: {error}") from None
+            raise InputError(f"{arguments.case}: [environment]: {_in_case_file_terms(error)}") from None
     warning = preload_warning(array)
     if warning is not None:
         warn(warning)
     return array
+
+
+CASE_FILE_ORBIT_KEYS = {
+    "orbit.altitude": "environment.orbit.altitude",
+    "orbit.beta_angle": "environment.orbit.beta_angle_deg",
+    "orbit.inclination": "environment.orbit.inclination_deg",
+    "orbit.ascending_node": "environment.orbit.ascending_node_deg",
+    "orbit.date": "environment.orbit.date",
+    "orbit.tle": "environment.orbit.tle",
+}
+"""The case-file key of each orbit field the library names (angles: the message gives degrees)."""
+
+
+def _in_case_file_terms(error: InputError) -> str:
+    """The message of an error in a case's ``[environment]``, naming the case file's key."""
+    message = str(error)
+    key = CASE_FILE_ORBIT_KEYS.get(error.field or "")
+    if key is not None and message.startswith(error.field or ""):
+        return key + message[len(error.field or "") :]
+    return message
 
 
 def warn_reduction(reduction: Any) -> None:
