@@ -229,6 +229,24 @@ def test_envelope_rate_recovers_synthetic_rate(rate):
     assert envelope_rate(time, signal) == pytest.approx(rate, rel=1e-3)
 
 
+@pytest.mark.parametrize("zeta", [0.002, 0.02])
+def test_a_decayed_vibration_is_not_read_off_the_damping_lag(ssf, reduction, zeta):
+    # U - U_qs also holds the quasi-static part's damping lag, about -(2 zeta / omega_0) U_qs'
+    # (2.6e-7 m at zeta = 0.02). After 1800 s at zeta = 0.02 the vibration has decayed by e^-26,
+    # below that lag: the largest |U - U_qs| of the last eighth read 2.6e-7 m, and the extrema
+    # there, the lag's curvature, put the fitted rate 0.4 % off Eq. (34)'s.
+    response = thermal_response(
+        ssf, solar_angle=math.radians(80), damping_ratio=zeta, duration=1800.0, reduction=reduction
+    )
+    assert response.fitted_rate == pytest.approx(response.predicted_rate, rel=1e-4)
+    start, end = response.vibratory_amplitudes
+    if zeta == 0.02:
+        assert end is None  # decayed into the lag: no amplitude to give
+    else:  # the envelope exp(rate t) between the first and the last eighth, to the window's edges
+        decay = math.exp(response.predicted_rate * (7 / 8) * response.time[-1])
+        assert end == pytest.approx(start * decay, rel=2e-2)
+
+
 def test_envelope_rate_needs_extrema():
     time = np.linspace(0, 10, 101)
     with pytest.raises(ConvergenceError, match="extrema"):

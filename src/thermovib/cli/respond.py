@@ -21,7 +21,7 @@ from thermovib.cli._common import (
 )
 from thermovib.errors import InputError
 from thermovib.parallel_member.reduction import sdof_reduction
-from thermovib.parallel_member.response import MODELS, thermal_response
+from thermovib.parallel_member.response import AMPLITUDE_FLOOR, MODELS, thermal_response
 
 OPTIONS = {**SUNRISE_OPTIONS, "rtol": Option("--rtol")}
 
@@ -76,7 +76,12 @@ def _run(arguments) -> int:
             ("final quasi-static U [m]", number(data["final_quasi_static_m"])),
             (
                 "vibratory amplitude start / end [m]",
-                f"{number(data['vibratory_amplitude_start_m'])} / {number(data['vibratory_amplitude_end_m'])}",
+                f"{number(data['vibratory_amplitude_start_m'])} / "
+                + (
+                    number(data["vibratory_amplitude_end_m"])
+                    if data["vibratory_amplitude_end_m"] is not None
+                    else f"below {AMPLITUDE_FLOOR:g} of the largest"
+                ),
             ),
             ("final Delta T [K]", number(data["final_temperature_difference_k"])),
             ("fitted rate [1/s]", number(data["fitted_rate_per_s"])),

@@ -84,6 +84,49 @@ def _finite_or_none(value: float) -> float | None:
     return None if math.isnan(value) else float(value)
 
 
+AMPLITUDE_FLOOR = 1e-4
+"""Extrema whose amplitude is below this fraction of the largest are not the vibration: there
+U - U_qs is the curvature of the quasi-static part's damping lag and the integrator's error. They
+are left out of the envelope fit (at zeta = 0.02 over 1800 s they put the fitted rate 0.4 % off
+Eq. (34)'s; without them it agrees to 6e-6) and of the amplitudes of the summary."""
+
+
+def extremum_amplitudes(time, signal) -> tuple[np.ndarray, np.ndarray]:
+    """Times [s] and amplitudes of an oscillation's extrema, an offset linear in time removed.
+
+    Parameters
+    ----------
+    time : array_like
+        Uniformly sampled times [s].
+    signal : array_like
+        Oscillating signal, sampled densely enough to resolve each extremum (>= 8 per period).
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        t_k, the extrema (parabolic refinement), and a_k = |e_k - (e_(k-1) + e_(k+1)) / 2| / 2,
+        the second-difference amplitude: the amplitude of a sinusoid plus any offset linear in
+        time (such as the damping lag of the quasi-static part, about -(2 zeta / omega_0) U_qs',
+        in U - U_qs), proportional to the envelope for an exponential one. The first and last
+        extrema have no neighbour and are left out; empty if fewer than 3 extrema.
+    """
+    time, signal = np.asarray(time, dtype=float), np.asarray(signal, dtype=float)
+    if time.shape != signal.shape or time.ndim != 1:
+        raise InputError("time and signal: must be 1-D arrays of the same length", field="time")
+    slope = np.diff(signal)
+    index = np.nonzero(slope[:-1] * slope[1:] < 0)[0] + 1
+    if index.size < 3:
+        return np.empty(0), np.empty(0)
+    left, centre, right = signal[index - 1], signal[index], signal[index + 1]
+    curvature = left - 2.0 * centre + right
+    offset = np.where(curvature != 0, 0.5 * (left - right) / np.where(curvature != 0, curvature, 1.0), 0.0)
+    step = time[1] - time[0]
+    times = time[index] + offset * step
+    values = centre - 0.25 * (left - right) * offset
+    amplitudes = 0.5 * np.abs(values[1:-1] - 0.5 * (values[:-2] + values[2:]))
+    return times[1:-1], amplitudes
+
+
 def envelope_rate(time, signal, *, skip_periods: float = 0.0) -> float:
     """Exponential growth (> 0) or decay (< 0) rate of an oscillation's envelope [1/s].
 
@@ -99,35 +142,25 @@ def envelope_rate(time, signal, *, skip_periods: float = 0.0) -> float:
     Returns
     -------
     float
-        The slope of a least-squares line through log a_k against t_k, where t_k are the
-        extrema (parabolic refinement) and a_k = |e_k - (e_(k-1) + e_(k+1)) / 2| the
-        second-difference amplitude, which removes an offset linear in time and is
-        proportional to the envelope for an exponential envelope.
+        The slope of a least-squares line through log a_k against t_k, the extrema and their
+        amplitudes of :func:`extremum_amplitudes` (an offset linear in time removed), those below
+        :data:`AMPLITUDE_FLOOR` times the largest left out.
 
     Raises
     ------
     ConvergenceError
         If fewer than 5 extrema are found.
     """
-    time, signal = np.asarray(time, dtype=float), np.asarray(signal, dtype=float)
-    if time.shape != signal.shape or time.ndim != 1:
-        raise InputError("time and signal: must be 1-D arrays of the same length", field="time")
-    slope = np.diff(signal)
-    index = np.nonzero(slope[:-1] * slope[1:] < 0)[0] + 1
-    if index.size < 5:
-        raise ConvergenceError(f"envelope rate: {index.size} extrema found, need >= 5 (simulate longer)")
-    left, centre, right = signal[index - 1], signal[index], signal[index + 1]
-    curvature = left - 2.0 * centre + right
-    offset = np.where(curvature != 0, 0.5 * (left - right) / np.where(curvature != 0, curvature, 1.0), 0.0)
-    step = time[1] - time[0]
-    times = time[index] + offset * step
-    values = centre - 0.25 * (left - right) * offset
-    amplitudes = np.abs(values[1:-1] - 0.5 * (values[:-2] + values[2:]))
-    times = times[1:-1]
+    times, amplitudes = extremum_amplitudes(time, signal)
+    if times.size < 3:
+        raise ConvergenceError("envelope rate: fewer than 5 extrema found, need >= 5 (simulate longer)")
     if skip_periods > 0 and times.size > 2:
         period = 2.0 * np.mean(np.diff(times))
-        keep = times >= time[0] + skip_periods * period
+        keep = times >= float(np.asarray(time)[0]) + skip_periods * period
         times, amplitudes = times[keep], amplitudes[keep]
+    if amplitudes.size:
+        above = amplitudes >= AMPLITUDE_FLOOR * np.max(amplitudes)
+        times, amplitudes = times[above], amplitudes[above]
     if times.size < 3 or np.any(amplitudes <= 0):
         raise ConvergenceError("envelope rate: too few usable extrema to fit an envelope")
     return float(np.polyfit(times, np.log(amplitudes), 1)[0])
@@ -193,10 +226,32 @@ class ThermalResponse(Result):
         """fitted_rate / predicted_rate - 1 [-]."""
         return self.fitted_rate / self.predicted_rate - 1.0
 
+    @property
+    def vibratory_amplitudes(self) -> tuple[float | None, float | None]:
+        """Largest vibration amplitude in the first and in the last eighth of the record [m].
+
+        The amplitudes of the extrema of U - U_qs with an offset linear in time removed
+        (:func:`extremum_amplitudes`): U - U_qs also holds the damping lag of the quasi-static
+        part, about -(2 zeta / omega_0) U_qs', which a decayed vibration falls below (at zeta =
+        0.02 after 1800 s the largest |U - U_qs| was that lag, 2.6e-7 m, for a vibration some
+        1e-15 m). None where the eighth holds no extremum with a neighbour on each side, or only
+        extrema below :data:`AMPLITUDE_FLOOR` times the largest (the vibration has decayed into the lag).
+        """
+        times, amplitudes = extremum_amplitudes(self.time, self.vibratory)
+        if amplitudes.size:
+            above = amplitudes >= AMPLITUDE_FLOOR * np.max(amplitudes)
+            times, amplitudes = times[above], amplitudes[above]
+        eighth = (self.time[-1] - self.time[0]) / 8.0
+        first = amplitudes[times <= self.time[0] + eighth]
+        last = amplitudes[times >= self.time[-1] - eighth]
+        return (
+            float(np.max(first)) if first.size else None,
+            float(np.max(last)) if last.size else None,
+        )
+
     def summary(self) -> dict[str, Any]:
         """Scalars of the response, without the history."""
-        vibratory = np.abs(self.vibratory)
-        quarter = max(len(self.time) // 8, 1)
+        start, end = self.vibratory_amplitudes
         return {
             "model": self.model,
             "solar_angle_deg": degrees(self.solar_angle),
@@ -208,8 +263,8 @@ class ThermalResponse(Result):
             "final_tip_displacement_m": float(self.tip_displacement[-1]),
             "final_quasi_static_m": float(self.quasi_static[-1]),
             "max_abs_tip_displacement_m": float(np.max(np.abs(self.tip_displacement))),
-            "vibratory_amplitude_start_m": float(np.max(vibratory[:quarter])),
-            "vibratory_amplitude_end_m": float(np.max(vibratory[-quarter:])),
+            "vibratory_amplitude_start_m": start,
+            "vibratory_amplitude_end_m": end,
             "final_temperature_difference_k": float(self.temperature_difference[-1]),
             "fitted_rate_per_s": _finite_or_none(self.fitted_rate),
             "predicted_rate_per_s": _finite_or_none(self.predicted_rate),
