@@ -4,7 +4,8 @@ import pickle
 
 import pytest
 
-from thermovib.report.fe import REPORT_MODES, fe_step
+from thermovib.report.fe import QUICK_MESH, REPORT_MODES, fe_step
+from thermovib.report.model import ReportOptions
 from thermovib.report.steps import STEPS
 
 
@@ -33,3 +34,12 @@ def test_section_figure_can_be_handed_to_the_renderer(section):
 def test_step_runs_before_the_conclusions():
     keys = [key for key, _, _ in STEPS]
     assert keys.index("fe") == keys.index("conclusions") - 1
+
+
+def test_quick_runs_the_study_on_the_coarser_meshes(ssf, section):
+    quick = fe_step(ssf, {"options": ReportOptions(quick=True)})
+    assert quick.results["mesh"]["nx"] == QUICK_MESH.refined(2).axial < section.results["mesh"]["nx"]
+    assert f"finest NX = {QUICK_MESH.refined(2).axial}" in quick.html
+    for family in ("flexural", "torsional"):  # the first modes' model-form differences are unchanged
+        fine, coarse = (s.results["first_mode_differences"][family]["relative_difference"] for s in (section, quick))
+        assert coarse == pytest.approx(fine, abs=1e-4)

@@ -85,7 +85,7 @@ def _add_analysis_options(parser) -> None:
     group.add_argument(
         "--quick",
         action="store_true",
-        help="reduced resolution (coarser grids, response of at most 300 s) for a fast look; not for publication",
+        help="reduced resolution (coarser grids and FE meshes, response of at most 300 s) for a fast look; not for publication",
     )
 
 

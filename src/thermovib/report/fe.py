@@ -8,13 +8,18 @@ from thermovib.config import SolarArray
 from thermovib.fe.comparison import model_form_comparison
 from thermovib.fe.model import MeshSpec
 from thermovib.report.html import escape, number, table
-from thermovib.report.model import Figure, Section
+from thermovib.report.model import Figure, Section, options_of
 
 REPORT_MODES = 16
 """FE modes in the report (up to the second flexural and torsional modes for SSF)."""
 
 REPORT_MESH = MeshSpec(6, 4, 6)
 """Coarsest mesh of the report's study (halved twice: 24 x 16 x 24 on the finest, about 1 s of CPU)."""
+
+QUICK_MESH = MeshSpec(3, 2, 3)
+"""Coarsest mesh under ``--quick`` (12 x 8 x 12 on the finest, half the CPU): the first flexural
+and torsional differences of the SSF variants are those of :data:`REPORT_MESH` to 1e-5, the
+estimated discretisation error over the 16 modes some 8 % instead of 0.2 % (the report states it)."""
 
 
 def _percent(value: float | None) -> str:
@@ -47,7 +52,8 @@ def _conclusion(analysis) -> str:
 
 def fe_step(array: SolarArray, context: dict[str, Any]) -> Section:
     """FE modes of the whole array (scikit-fem), their discretisation errors and the analytic model's error."""
-    analysis = model_form_comparison(array, count=REPORT_MODES, mesh=REPORT_MESH)
+    quick = options_of(context).quick
+    analysis = model_form_comparison(array, count=REPORT_MODES, mesh=QUICK_MESH if quick else REPORT_MESH)
     data = analysis.to_dict()
     largest_error = data["largest_relative_discretisation_error"]
     results = {

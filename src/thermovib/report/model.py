@@ -80,8 +80,8 @@ class ReportOptions:
     response_duration_s : float
         Duration of the time-domain response [s] (1800).
     quick : bool
-        Reduced resolution (coarser grids, looser integrator tolerance, shorter response) for
-        smoke tests; the numbers are then not the report's published ones.
+        Reduced resolution (coarser grids and FE meshes, looser integrator tolerance, shorter
+        response) for smoke tests; the numbers are then not the report's published ones.
     """
 
     excitation_amplitude_deg: float = 5.0
