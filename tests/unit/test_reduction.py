@@ -8,6 +8,7 @@ from scipy.integrate import quad
 
 from thermovib.errors import InputError
 from thermovib.parallel_member.reduction import USER_QUADRATURE_ORDER, sdof_reduction
+from thermovib.report.prose import reduction_warning
 from thermovib.structure.modes import flexural_modes
 
 
@@ -75,6 +76,21 @@ def test_table1_preload_shifts_omega0_by_the_rounding_of_p(ssf, reduction):
     blanket_term = reduction.stiffness_terms[2] / ssf.truss.axial_load
     expected = math.sqrt(1 + excess * blanket_term / (reduction.first_flexural_omega_rad_s**2 * reduction.mass)) - 1
     assert reduction.frequency_error == pytest.approx(expected, rel=1e-6)
+
+
+@pytest.mark.parametrize("preload", [2000.0, 11_300.0])
+def test_a_stated_preload_far_from_the_pull_is_named_as_the_cause(ssf, preload):
+    # Eq. (31b) as printed puts P in its blanket term; the modes (Eq. 16) have 2 b F_x at the bar.
+    # With 2 b F_x there, the Rayleigh quotient of the exact first mode is its frequency again.
+    reduction = sdof_reduction(ssf.replace(**{"truss.axial_load": preload}))
+    assert reduction.frequency_error > 0.5  # +64 % and +534 %: not a single-mode approximation error
+    assert reduction.blanket_pull_omega0_rad_s == pytest.approx(reduction.first_flexural_omega_rad_s, rel=1e-9)
+    warning = reduction_warning(reduction)
+    assert "stated preload" in warning and "2 b F_x" in warning and "verdicts may change" in warning
+    assert f"{reduction.blanket_pull_omega0_rad_s:.6g} rad/s" in warning
+    assert reduction.summary()["blanket_pull_omega0_rad_s"] == reduction.blanket_pull_omega0_rad_s
+    # The SSF preset (P = 2 b F_x rounded) keeps Eq. (31b) as printed, with no warning.
+    assert reduction_warning(sdof_reduction(ssf)) is None
 
 
 def _polynomial_shapes(length):

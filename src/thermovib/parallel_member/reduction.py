@@ -10,6 +10,9 @@ Eq. (31b) is implemented as printed: the blanket term is P int N_sb'^2. The mode
 blanket force 2 b F_x of Eq. (9a) in Eq. (16); with the Table 1 preload P = 667.2 N
 (2 b F_x = 667.185 N rounded) omega_0 therefore differs from the exact first flexural frequency
 in the fifth digit, and equals it to rounding when P = 2 b F_x (``preload = "equilibrium"``).
+A stated P far from 2 b F_x moves omega_0 far from the modes' frequency (P = 11,300 N on SSF:
++534 %); :attr:`SdofReduction.blanket_pull_omega0_rad_s` gives omega_0 with 2 b F_x in that term,
+and the warnings name it (:func:`thermovib.report.prose.reduction_warning`).
 
 The reduction of many designs (:func:`reductions`) and of one (:func:`sdof_reduction`) are the
 same computation: :func:`eq31` assembles K and M from the integrals of the shapes, which come
@@ -381,6 +384,21 @@ class SdofReduction(Result):
         return math.sqrt(self.stiffness / self.mass)
 
     @property
+    def blanket_pull_omega0_rad_s(self) -> float:
+        """omega_0 [rad/s] with the blankets' pull 2 b F_x in the blanket term of Eq. (31b) instead of P.
+
+        The modes (Eq. 16) take the blanket force at the bar as 2 b F_x; Eq. (31b) as printed takes
+        P, equal to it in equilibrium. For a stated P far from 2 b F_x this is the Rayleigh quotient
+        of the structure the modes describe (with the default shapes, the exact first frequency);
+        ``omega0_rad_s`` stays Eq. (31b) as printed (module docstring).
+        """
+        blanket_slope_squared = self.stiffness_terms[2] / self.array.truss.axial_load
+        pull_stiffness = self.stiffness + (self.array.blanket.total_tension - self.array.truss.axial_load) * (
+            blanket_slope_squared
+        )
+        return math.sqrt(pull_stiffness / self.mass) if pull_stiffness > 0 else math.nan
+
+    @property
     def first_flexural_hz(self) -> float:
         """Exact first flexural frequency [Hz]."""
         return self.first_flexural_omega_rad_s / (2.0 * math.pi)
@@ -404,6 +422,7 @@ class SdofReduction(Result):
             "first_flexural_omega_rad_s": self.first_flexural_omega_rad_s,
             "first_flexural_hz": self.first_flexural_hz,
             "frequency_error": self.frequency_error,
+            "blanket_pull_omega0_rad_s": self.blanket_pull_omega0_rad_s,
             "slope_curvature_integral_per_m2": self.slope_curvature_integral,
             "curvature_integral_per_m": self.curvature_integral,
             "tip_slope_per_m": self.tip_slope,

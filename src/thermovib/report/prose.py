@@ -170,8 +170,18 @@ def reduction_warning(reduction: Any) -> str | None:
     """The single-mode omega_0 (Eq. 31) more than 1 % off the exact first flexural frequency, worded; or None."""
     if abs(reduction.frequency_error) <= FREQUENCY_TOLERANCE:
         return None
-    return (
+    text = (
         f"the single-mode omega_0 = {reduction.omega0_rad_s:.6g} rad/s differs from the exact first "
         f"flexural frequency {reduction.first_flexural_omega_rad_s:.6g} rad/s by "
         f"{100 * reduction.frequency_error:+.1f} %; kappa and the flutter margin inherit that error"
+    )
+    if preload_warning(reduction.array) is None:
+        return text
+    pulled = reduction.blanket_pull_omega0_rad_s
+    error = pulled / reduction.first_flexural_omega_rad_s - 1.0
+    off = "the exact frequency to rounding" if abs(error) < 1e-9 else f"{100 * error:+.2g} % off"
+    return (
+        f"{text}, and the verdicts may change: it comes from the stated preload, which Eq. (31b) as printed puts "
+        f"in its blanket term P int N_sb'^2 where the modes (Eq. 16) have the blankets' pull 2 b F_x "
+        f"(with 2 b F_x there, omega_0 = {pulled:.6g} rad/s, {off})"
     )
