@@ -8,6 +8,7 @@ import pytest
 from thermovib import InputError, flutter_point
 from thermovib.config import array_buckling_load, euler_buckling_load, static_tip_stiffness
 from thermovib.design.critical import CERTIFIED_WIDTH, critical_value
+from thermovib.report.prose import critical_omega0_warning
 
 THETA_80 = math.radians(80.0)
 
@@ -232,3 +233,18 @@ def test_flutter_criterion_needs_conditions_and_a_valid_start(ssf):
         critical_value(ssf, "truss.length")
     with pytest.raises(InputError, match="starts at an invalid design"):
         critical_value(ssf, "truss.length", solar_angles=THETA_80, damping_ratios=0.002, search_range=(300.0, 400.0))
+
+
+def test_a_critical_value_resting_on_a_preload_off_the_pull_says_so(ssf):
+    # Widening the blankets of a 120 m truss with P as given: the critical width has P = 667.2 N
+    # against a pull 2 b F_x of 5404 N, and Eq. (31b) as printed (P in its blanket term) puts
+    # omega_0 61 % below the modes' frequency. With P = 2 b F_x per design omega_0 is exact.
+    array = ssf.replace(**{"truss.length": 120.0})
+    settings = dict(solar_angles=math.radians(80), damping_ratios=0.0002)
+    stated = critical_value(array, "blanket.width", **settings)
+    assert stated.omega0_error == pytest.approx(-0.614, abs=1e-3)
+    assert stated.to_dict()["omega0_error_at_critical"] == stated.omega0_error
+    warning = critical_omega0_warning(stated)
+    assert "stated preload" in warning and "2 b F_x = 5404.19 N" in warning
+    balanced = critical_value(array.replace(preload="equilibrium"), "blanket.width", **settings)
+    assert abs(balanced.omega0_error) < 1e-9 and critical_omega0_warning(balanced) is None

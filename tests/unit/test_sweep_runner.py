@@ -103,6 +103,7 @@ def test_outputs_that_inherit_omega0_come_with_its_error_and_a_warning(tmp_path,
     expected = "2 of 2 valid designs have the single-mode omega_0 (Eq. 31a) more than 1 % off"
     assert len(summary.notes) == 1 and summary.notes[0].startswith(expected)
     assert "worst: design 2, +46.4 %" in summary.notes[0]
+    assert "sweep.axial_load = 'equilibrium'" in summary.notes[0]  # P as given, off the pull: the cause
     assert expected in capsys.readouterr().err
     # Run again on the finished result: the same warning, from the file.
     again = run_sweep(spec, tmp_path / "off.parquet", progress=False)
@@ -111,6 +112,9 @@ def test_outputs_that_inherit_omega0_come_with_its_error_and_a_warning(tmp_path,
     plain = small_spec(OFF.replace('["flexural_hz", "margin"]', '["flexural_hz"]'))
     assert list(plain.output_columns()) == ["flexural_1_hz"]
     assert run_sweep(plain, tmp_path / "plain.parquet", progress=False).notes == ()
+    # With P = 2 b F_x per design those omega_0 are the exact frequencies: no warning.
+    balanced = small_spec(OFF.replace("[sweep]\n", '[sweep]\naxial_load = "equilibrium"\n'))
+    assert run_sweep(balanced, tmp_path / "balanced.parquet", progress=False).notes == ()
 
 
 def test_a_finished_csv_whose_first_megabyte_is_invalid_designs_runs_again(tmp_path):

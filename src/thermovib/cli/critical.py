@@ -18,12 +18,14 @@ from thermovib.cli._common import (
     finite_float,
     float_list,
     load,
+    warn,
 )
 from thermovib.cli.flutter import FIG12_DAMPING_RATIOS, FIG12_SOLAR_ANGLES_DEG
 from thermovib.design.conditions import WORST
 from thermovib.design.critical import CRITERIA, critical_value
 from thermovib.designs import PARAMETERS
 from thermovib.errors import InputError
+from thermovib.report.prose import critical_omega0_warning
 
 OPTIONS = {
     "solar_angle": Option("--theta-s-deg", scale=DEGREES),
@@ -147,6 +149,9 @@ def _run(arguments) -> int:
     result = critical_value(
         load(arguments), parameter, criterion=arguments.criterion, search_range=search_range, **conditions
     )
+    warning = critical_omega0_warning(result)
+    if warning is not None:
+        warn(warning)
     if arguments.plot is not None:
         result.plot().save(arguments.plot)
     emit(result.to_dict(), arguments.json, _render)

@@ -110,6 +110,9 @@ class CriticalValue(Result):
         Why there is no crossing ("" if there is one).
     values, margins : numpy.ndarray
         The scanned values [SI] that were good, and their margins [-].
+    omega0_error : float or None
+        omega_0 / omega_1 - 1 of the design at the critical value (flutter criterion): the error of
+        the single-mode frequency of Eq. (31a) that its margin rests on; None without a crossing.
     """
 
     array: SolarArray = field(repr=False)
@@ -130,6 +133,7 @@ class CriticalValue(Result):
     reason: str
     values: np.ndarray = field(repr=False)
     margins: np.ndarray = field(repr=False)
+    omega0_error: float | None = None
 
     @property
     def unit(self) -> str:
@@ -194,6 +198,7 @@ class CriticalValue(Result):
             },
             "crossings_on_scan": self.crossings,
             "reason": self.reason,
+            "omega0_error_at_critical": self.omega0_error,
         }
 
     def details(self) -> dict[str, Any]:
@@ -319,14 +324,24 @@ def critical_value(
     bracket, bracket_margins = _refine_crossing(margin, ends, end_margins)
     ordered = sorted(zip(bracket, bracket_margins))
     bracket, bracket_margins = (ordered[0][0], ordered[1][0]), (ordered[0][1], ordered[1][1])
+    critical = _interpolate(bracket, bracket_margins)
     return CriticalValue(
         **common,
-        critical_value=_interpolate(bracket, bracket_margins),
+        critical_value=critical,
         bracket=bracket,
         bracket_margins=bracket_margins,
         crossings=int(changes.size),
         reason="",
+        omega0_error=_omega0_error(array, parameter, conditions, critical) if criterion == "flutter" else None,
     )
+
+
+def _omega0_error(array: SolarArray, parameter: str, conditions: Conditions, value: float) -> float | None:
+    """omega_0 / omega_1 - 1 of the design with ``parameter`` = ``value`` (None if it cannot be evaluated)."""
+    found = condition_outputs(array, {parameter: np.array([value])}, conditions, outputs=("flexural_hz", "omega0"))
+    if found.status[0] != "ok":
+        return None
+    return float(found.columns["omega0"][0] / (2.0 * math.pi * found.columns["flexural_1_hz"][0]) - 1.0)
 
 
 def _check_question(array: SolarArray, parameter: str, criterion: str) -> None:

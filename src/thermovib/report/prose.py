@@ -166,6 +166,33 @@ def preload_warning(array: SolarArray) -> str | None:
     )
 
 
+def critical_omega0_warning(found: Any) -> str | None:
+    """The single-mode omega_0 of the design at a critical value more than 1 % off its exact frequency, worded.
+
+    ``found`` is a :class:`~thermovib.design.critical.CriticalValue`; None if its omega_0 is within
+    :data:`FREQUENCY_TOLERANCE` or there is no crossing. Names a stated preload off the blankets'
+    pull at that design as the cause (as :func:`reduction_warning`).
+    """
+    error = found.omega0_error
+    if error is None or abs(error) <= FREQUENCY_TOLERANCE:
+        return None
+    text = (
+        f"at the critical {found.parameter} the single-mode omega_0 (Eq. 31a) is {100 * error:+.1f} % off the "
+        "exact first flexural frequency; the critical value inherits that error"
+    )
+    design = found.array
+    if found.parameter in design.values():
+        design = design.replace(**{found.parameter: found.critical_value})
+    if preload_warning(design) is None:
+        return text
+    pull = design.blanket.total_tension
+    return (
+        f"{text}. It comes from the stated preload: there P = {design.truss.axial_load:.6g} N and the blankets "
+        f"pull 2 b F_x = {pull:.6g} N, and Eq. (31b) as printed puts P in its blanket term where the modes "
+        '(Eq. 16) have 2 b F_x (write axial_load = "equilibrium" in the case file for P = 2 b F_x)'
+    )
+
+
 def reduction_warning(reduction: Any) -> str | None:
     """The single-mode omega_0 (Eq. 31) more than 1 % off the exact first flexural frequency, worded; or None."""
     if abs(reduction.frequency_error) <= FREQUENCY_TOLERANCE:

@@ -792,15 +792,22 @@ class _Tally:
             if self.worst is None or abs(error[index]) > abs(self.worst[0]):
                 self.worst = (float(error[index]), int(part.column("design")[index].as_py()))
 
-    def note(self) -> str | None:
-        """The warning for designs whose omega_0 is off, or None."""
+    def note(self, axial_load: str = "case") -> str | None:
+        """The warning for designs whose omega_0 is off, or None; ``axial_load`` is the spec's preload rule."""
         if not self.omega0_off or self.worst is None:
             return None
         error, design = self.worst
-        return (
+        text = (
             f"{self.omega0_off} of {self.valid} valid designs have the single-mode omega_0 (Eq. 31a) more than "
             f"{100 * FREQUENCY_TOLERANCE:g} % off the exact first flexural frequency (worst: design {design}, "
             f"{100 * error:+.1f} %); their kappa and flutter margin inherit that error (column omega0_error)"
+        )
+        if axial_load == "equilibrium":
+            return text
+        return (
+            f"{text}. With P as given (sweep.axial_load = 'case'), a P off the blankets' pull 2 b F_x is a "
+            "cause: Eq. (31b) as printed puts P in its blanket term, where the modes (Eq. 16) have 2 b F_x; "
+            "sweep.axial_load = 'equilibrium' gives each design P = 2 b F_x"
         )
 
 
@@ -1163,7 +1170,7 @@ def _summary(
 ) -> SweepSummary:
     """The run's summary; the finished result's omega_0 warning, if any, is printed and added to the notes."""
     designs = sum(stop - start for start, stop in map(spec.chunk_range, computed))
-    found = [note] if (note := tally.note()) else []
+    found = [note] if (note := tally.note(spec.axial_load)) else []
     _notify(found)
     return SweepSummary(
         output,
