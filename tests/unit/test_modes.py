@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 import re
+import warnings
 
 import numpy as np
 import pytest
@@ -196,3 +197,14 @@ def test_cleared_flexural_equation_is_accurate_for_a_slender_truss(ssf):
     mode = modes[-1]
     curvature = np.abs(mode.truss_shape(np.linspace(0, array.truss.length, 101), 2)).max()
     assert abs(float(mode.truss_shape(array.truss.length, 2))) <= 1e-12 * curvature
+
+
+def test_a_root_on_a_clamped_pinned_frequency_is_found_without_a_numpy_warning(ssf):
+    # sigma_sb tuned so that the blanket string's frequency is the truss's clamped-pinned one
+    # (2.41394 Hz): the truss element's tip stiffness is 0 there, and its Schur complement in the
+    # eigenvalue count is -inf (a count, not a failure); numpy's divide warning reached stderr.
+    array = ssf.replace(**{"blanket.mass_per_area": 0.0030055394295520972})
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        frequencies = [mode.frequency_hz for mode in flexural_modes(array, count=3)]
+    assert frequencies[1] == pytest.approx(2.4139433, abs=1e-7)

@@ -215,7 +215,9 @@ def frf_step(array: SolarArray, context: dict[str, Any]) -> Section:
     body = (
         f"<p>Steady-state response to the base rotation &theta;<sub>0</sub> sin &Omega;t (Eqs. 21-23) with the "
         f"quadrant-correct phase of Eq. 23c, &zeta; = {number(damping, 3)}, "
-        f"{data['modes_used']} torsional modes (series converged to {number(data['series_change'], 2)} &theta;<sub>0</sub>). "
+        f"{data['modes_used']} torsional modes: doubling the series' cut-off changed the response by at most "
+        f"{number(data['series_change'], 2)} &theta;<sub>0</sub> (the test of convergence, not a bound of the "
+        "truncation error: the series is not monotone). "
         "Each resonance peak is located by refinement, not read off the grid.</p>"
         + (
             table(

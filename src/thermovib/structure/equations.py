@@ -449,8 +449,10 @@ def flexural_count(p: FlexuralParameters, omega) -> np.ndarray:
     elements = _elements_needed(p, omega)
     if np.all(elements == 1):
         k00, k01, k11 = _tip_stiffness_one_element(p, omega)
-        # Schur complement on the tip displacement, as in _assembled_negative_eigenvalues.
-        schur = k00 + _tip_string_and_mass(p, omega) - k01 * k01 / k11
+        # Schur complement on the tip displacement, as in _assembled_negative_eigenvalues. At a
+        # clamped-pinned frequency of the truss k11 is 0 and the complement -inf: a count, not a failure.
+        with np.errstate(divide="ignore"):
+            schur = k00 + _tip_string_and_mass(p, omega) - k01 * k01 / k11
         return fixed_end_count(p.slowness * omega * p.length) + (k11 < 0) + (schur < 0)
     negative = np.empty(omega.shape, dtype=np.int64)
     for count in np.unique(elements):
@@ -459,7 +461,8 @@ def flexural_count(p: FlexuralParameters, omega) -> np.ndarray:
         if count == 1:
             k00, k01, k11 = _tip_stiffness_one_element(sub, at)
             # Schur complement on the tip displacement, as in _assembled_negative_eigenvalues.
-            schur = k00 + _tip_string_and_mass(sub, at) - k01 * k01 / k11
+            with np.errstate(divide="ignore"):  # k11 = 0 at a clamped-pinned frequency (above)
+                schur = k00 + _tip_string_and_mass(sub, at) - k01 * k01 / k11
             value = (k11 < 0).astype(np.int64) + (schur < 0)
         else:
             value = _assembled_negative_eigenvalues(sub, at, int(count))

@@ -405,7 +405,10 @@ class TorsionalResponse(Result):
     basis : TorsionalModalBasis
         The modes used (every torsional mode below ``basis.cutoff_hz``).
     series_change : float
-        Change of the elastic response (relative to theta_0) on the last cut-off doubling [-].
+        Change of the elastic response (relative to theta_0) on the last cut-off doubling [-]:
+        the convergence test, below ``tolerance``; not a bound of the truncation error, since the
+        series is not monotone (a slack blanket's series with 96 modes changed by 1.4e-7 on the
+        doubling and was 6.5e-7 from its limit).
     """
 
     array: SolarArray = field(repr=False)
