@@ -293,3 +293,15 @@ def test_condition_angles_are_written_back_as_given(capsys):
     assert data["conditions"]["cant_angle_deg"] == 60.0 and data["conditions"]["solar_angle_deg"] == [60.0]
     rows = {row["parameter"]: row for row in data["sensitivities"]}
     assert rows["solar_angle"]["value"] == 60.0 and rows["truss.cant_angle"]["value"] == 60.0
+
+
+@pytest.mark.parametrize("command", [["sensitivity"], ["critical", "truss.length"]])
+def test_the_omega0_of_a_stated_preload_off_the_pull_is_warned_of(tmp_path, capsys, command):
+    # As flutter does: with P = 11,300 N against a pull of 667 N, omega_0 of Eq. (31b) as printed
+    # is +534 % off, and every elasticity of kappa, eta and the margin (every margin) rests on it.
+    path = _case_file(tmp_path, **{"truss.axial_load": 11_300.0})
+    code, _, err = run([*command, "--case", str(path), "--theta-s-deg", "80", "--damping", "0.002"], capsys)
+    assert code == 0
+    assert "the single-mode omega_0" in err and "+534.0 %" in err and "stated preload" in err
+    _, _, err = run([*command, "--theta-s-deg", "80", "--damping", "0.002"], capsys)
+    assert "omega_0" not in err  # the preset's P is its pull rounded

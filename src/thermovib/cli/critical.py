@@ -19,12 +19,14 @@ from thermovib.cli._common import (
     float_list,
     load,
     warn,
+    warn_reduction,
 )
 from thermovib.cli.flutter import FIG12_DAMPING_RATIOS, FIG12_SOLAR_ANGLES_DEG
 from thermovib.design.conditions import WORST
 from thermovib.design.critical import CRITERIA, critical_value
 from thermovib.designs import PARAMETERS
 from thermovib.errors import InputError
+from thermovib.parallel_member.reduction import sdof_reduction
 from thermovib.report.prose import critical_omega0_warning
 
 OPTIONS = {
@@ -146,9 +148,10 @@ def _run(arguments) -> int:
     conditions = condition_arguments(arguments)
     if arguments.criterion == "buckling":  # only the cant angle can matter (a searched cant angle)
         conditions = {"cant_angle": conditions["cant_angle"]}
-    result = critical_value(
-        load(arguments), parameter, criterion=arguments.criterion, search_range=search_range, **conditions
-    )
+    array = load(arguments)
+    if arguments.criterion == "flutter":  # the omega_0 of the case value's margin
+        warn_reduction(sdof_reduction(array))
+    result = critical_value(array, parameter, criterion=arguments.criterion, search_range=search_range, **conditions)
     warning = critical_omega0_warning(result)
     if warning is not None:
         warn(warning)

@@ -12,10 +12,12 @@ from thermovib.cli._common import (
     emit,
     load,
     table,
+    warn_reduction,
 )
 from thermovib.cli.critical import OPTIONS, add_condition_options, angles_text, cant_text, condition_arguments
 from thermovib.design.conditions import OUTPUTS
 from thermovib.design.sensitivity import elasticity_key, sensitivities
+from thermovib.parallel_member.reduction import sdof_reduction
 from thermovib.plotting.design import OUTPUT_LABELS
 
 HEADERS = {
@@ -54,7 +56,9 @@ def register(subparsers) -> None:
 
 def _run(arguments) -> int:
     check_plot_file(arguments.plot)
-    result = sensitivities(load(arguments), **condition_arguments(arguments))
+    array = load(arguments)
+    warn_reduction(sdof_reduction(array))  # the omega_0 every elasticity of kappa, eta and the margin rests on
+    result = sensitivities(array, **condition_arguments(arguments))
     if arguments.plot is not None:
         result.plot(output=arguments.output).save(arguments.plot)
     emit(result.to_dict(), arguments.json, _render)
