@@ -9,7 +9,12 @@ from scipy.integrate import solve_ivp
 
 from thermovib.errors import ConvergenceError, InputError
 from thermovib.parallel_member.reduction import sdof_reduction
-from thermovib.parallel_member.response import envelope_rate, thermal_response
+from thermovib.parallel_member.response import (
+    above_amplitude_floor,
+    envelope_rate,
+    extremum_amplitudes,
+    thermal_response,
+)
 from thermovib.parallel_member.stability import flutter_point, thermal_coupling_coefficient
 from thermovib.parallel_member.thermal import temperature_difference_without_radiation
 
@@ -245,6 +250,15 @@ def test_a_decayed_vibration_is_not_read_off_the_damping_lag(ssf, reduction, zet
     else:  # the envelope exp(rate t) between the first and the last eighth, to the window's edges
         decay = math.exp(response.predicted_rate * (7 / 8) * response.time[-1])
         assert end == pytest.approx(start * decay, rel=2e-2)
+
+
+def test_a_vibration_growing_past_the_floor_keeps_every_extremum():
+    # The floor is relative to the vibration at the start: a flutter record growing by e^30 is fitted whole.
+    time = np.linspace(0.0, 3000.0, 120_001)
+    signal = 1e-6 * np.exp(1e-2 * time) * np.cos(0.72 * time) + 1e-3 + 1e-7 * time
+    times, amplitudes = extremum_amplitudes(time, signal)
+    assert above_amplitude_floor(times, amplitudes)[0].size == times.size
+    assert envelope_rate(time, signal) == pytest.approx(1e-2, rel=1e-3)
 
 
 def test_envelope_rate_needs_extrema():

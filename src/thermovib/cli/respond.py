@@ -80,7 +80,7 @@ def _run(arguments) -> int:
                 + (
                     number(data["vibratory_amplitude_end_m"])
                     if data["vibratory_amplitude_end_m"] is not None
-                    else f"below {AMPLITUDE_FLOOR:g} of the largest"
+                    else f"below {AMPLITUDE_FLOOR:g} of the start"
                 ),
             ),
             ("final Delta T [K]", number(data["final_temperature_difference_k"])),

@@ -85,10 +85,20 @@ def _finite_or_none(value: float) -> float | None:
 
 
 AMPLITUDE_FLOOR = 1e-4
-"""Extrema whose amplitude is below this fraction of the largest are not the vibration: there
-U - U_qs is the curvature of the quasi-static part's damping lag and the integrator's error. They
-are left out of the envelope fit (at zeta = 0.02 over 1800 s they put the fitted rate 0.4 % off
-Eq. (34)'s; without them it agrees to 6e-6) and of the amplitudes of the summary."""
+"""Extrema whose amplitude is below this fraction of the vibration at the start (the largest of
+the first eighth of the extrema) are not the vibration: there U - U_qs is the curvature of the
+quasi-static part's damping lag and the integrator's error, both far below the vibration a sunrise
+excites. They are left out of the envelope fit (at zeta = 0.02 over 1800 s they put the fitted
+rate 0.4 % off Eq. (34)'s; without them it agrees to 6e-6) and of the amplitudes of the summary.
+A growing vibration keeps every extremum."""
+
+
+def above_amplitude_floor(times: np.ndarray, amplitudes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The extrema (times [s], amplitudes) at or above :data:`AMPLITUDE_FLOOR` times the starting vibration."""
+    if not amplitudes.size:
+        return times, amplitudes
+    keep = amplitudes >= AMPLITUDE_FLOOR * np.max(amplitudes[: max(1, amplitudes.size // 8)])
+    return times[keep], amplitudes[keep]
 
 
 def extremum_amplitudes(time, signal) -> tuple[np.ndarray, np.ndarray]:
@@ -144,7 +154,7 @@ def envelope_rate(time, signal, *, skip_periods: float = 0.0) -> float:
     float
         The slope of a least-squares line through log a_k against t_k, the extrema and their
         amplitudes of :func:`extremum_amplitudes` (an offset linear in time removed), those below
-        :data:`AMPLITUDE_FLOOR` times the largest left out.
+        the floor of :func:`above_amplitude_floor` left out.
 
     Raises
     ------
@@ -158,9 +168,7 @@ def envelope_rate(time, signal, *, skip_periods: float = 0.0) -> float:
         period = 2.0 * np.mean(np.diff(times))
         keep = times >= float(np.asarray(time)[0]) + skip_periods * period
         times, amplitudes = times[keep], amplitudes[keep]
-    if amplitudes.size:
-        above = amplitudes >= AMPLITUDE_FLOOR * np.max(amplitudes)
-        times, amplitudes = times[above], amplitudes[above]
+    times, amplitudes = above_amplitude_floor(times, amplitudes)
     if times.size < 3 or np.any(amplitudes <= 0):
         raise ConvergenceError("envelope rate: too few usable extrema to fit an envelope")
     return float(np.polyfit(times, np.log(amplitudes), 1)[0])
@@ -235,12 +243,9 @@ class ThermalResponse(Result):
         part, about -(2 zeta / omega_0) U_qs', which a decayed vibration falls below (at zeta =
         0.02 after 1800 s the largest |U - U_qs| was that lag, 2.6e-7 m, for a vibration some
         1e-15 m). None where the eighth holds no extremum with a neighbour on each side, or only
-        extrema below :data:`AMPLITUDE_FLOOR` times the largest (the vibration has decayed into the lag).
+        extrema below the floor of :func:`above_amplitude_floor` (the vibration has decayed into the lag).
         """
-        times, amplitudes = extremum_amplitudes(self.time, self.vibratory)
-        if amplitudes.size:
-            above = amplitudes >= AMPLITUDE_FLOOR * np.max(amplitudes)
-            times, amplitudes = times[above], amplitudes[above]
+        times, amplitudes = above_amplitude_floor(*extremum_amplitudes(self.time, self.vibratory))
         eighth = (self.time[-1] - self.time[0]) / 8.0
         first = amplitudes[times <= self.time[0] + eighth]
         last = amplitudes[times >= self.time[-1] - eighth]
