@@ -305,3 +305,12 @@ def test_the_omega0_of_a_stated_preload_off_the_pull_is_warned_of(tmp_path, caps
     assert "the single-mode omega_0" in err and "+534.0 %" in err and "stated preload" in err
     _, _, err = run([*command, "--theta-s-deg", "80", "--damping", "0.002"], capsys)
     assert "omega_0" not in err  # the preset's P is its pull rounded
+
+
+def test_critical_warns_when_its_answer_rests_on_a_preload_off_the_pull(tmp_path, capsys):
+    path = _case_file(tmp_path, **{"truss.length": 120.0})
+    command = ["critical", "blanket.width", "--case", str(path), "--theta-s-deg", "80", "--damping", "0.0002"]
+    code, out, err = run(command, capsys)
+    assert code == 0 and out.startswith("critical blanket.width")
+    assert "at the critical blanket.width the single-mode omega_0 (Eq. 31a) is -61.4 % off" in err
+    assert "It comes from the stated preload" in err

@@ -122,6 +122,13 @@ def _case_with_environment(tmp_path, orbit: str, selected: str = "nominal") -> s
         # 400 km written as 400: the file is in m, and no orbit lasts below 100 km.
         ("altitude = 400.0", "nominal", "environment.orbit.altitude = 400 m: must be at least 100 km = 100000 m"),
         ("beta_angle_deg = 10.0", "warm", "environment = 'warm': no such set"),
+        # The altitude of a TLE (mean motion 0.004 rev/day) is the TLE's, not a key of the file.
+        (
+            'tle = ["1 25544U 98067A   19343.69339541  .00001764  00000-0  38792-4 0  9991", '
+            '"2 25544  51.6439 211.2001 0007417  17.6667  85.6398  0.00400000202488"]',
+            "nominal",
+            "environment.orbit.tle: gives orbit.altitude = 1.67614e+09 m: must be at most",
+        ),
     ],
 )
 def test_a_bad_environment_in_the_case_is_refused_at_load_by_every_command(tmp_path, capsys, orbit, selected, fragment):

@@ -42,4 +42,4 @@ def test_quick_runs_the_study_on_the_coarser_meshes(ssf, section):
     assert f"finest NX = {QUICK_MESH.refined(2).axial}" in quick.html
     for family in ("flexural", "torsional"):  # the first modes' model-form differences are unchanged
         fine, coarse = (s.results["first_mode_differences"][family]["relative_difference"] for s in (section, quick))
-        assert coarse == pytest.approx(fine, abs=1e-4)
+        assert coarse == pytest.approx(fine, abs=1e-5)

@@ -242,9 +242,9 @@ def test_a_critical_value_resting_on_a_preload_off_the_pull_says_so(ssf):
     array = ssf.replace(**{"truss.length": 120.0})
     settings = dict(solar_angles=math.radians(80), damping_ratios=0.0002)
     stated = critical_value(array, "blanket.width", **settings)
-    assert stated.omega0_error == pytest.approx(-0.614, abs=1e-3)
-    assert stated.to_dict()["omega0_error_at_critical"] == stated.omega0_error
+    assert stated.omega0_error_at_critical == pytest.approx(-0.614, abs=1e-3)
+    assert stated.to_dict()["omega0_error_at_critical"] == stated.omega0_error_at_critical
     warning = critical_omega0_warning(stated)
     assert "stated preload" in warning and "2 b F_x = 5404.19 N" in warning
     balanced = critical_value(array.replace(preload="equilibrium"), "blanket.width", **settings)
-    assert abs(balanced.omega0_error) < 1e-9 and critical_omega0_warning(balanced) is None
+    assert abs(balanced.omega0_error_at_critical) < 1e-9 and critical_omega0_warning(balanced) is None

@@ -93,6 +93,14 @@ def test_a_stated_preload_far_from_the_pull_is_named_as_the_cause(ssf, preload):
     assert reduction_warning(sdof_reduction(ssf)) is None
 
 
+def test_no_preload_has_a_blanket_pull_omega0(ssf):
+    # P = 0: Eq. (31b)'s blanket term vanishes as printed; with the pull it is the exact frequency.
+    reduction = sdof_reduction(ssf.replace(**{"truss.axial_load": 0.0}))
+    assert reduction.stiffness_terms[2] == 0.0 and reduction.blanket_slope_squared > 0
+    assert reduction.blanket_pull_omega0_rad_s == pytest.approx(reduction.first_flexural_omega_rad_s, rel=1e-9)
+    assert reduction.summary()["blanket_pull_omega0_rad_s"] == reduction.blanket_pull_omega0_rad_s
+
+
 def _polynomial_shapes(length):
     """Static cantilever tip-load shape for the truss, a straight line for the blanket."""
 

@@ -252,6 +252,14 @@ def test_a_decayed_vibration_is_not_read_off_the_damping_lag(ssf, reduction, zet
         assert end == pytest.approx(start * decay, rel=2e-2)
 
 
+def test_a_short_record_still_gives_its_amplitudes(ssf, reduction):
+    # 30 s, 3.4 periods: each window is at least 1.5 periods, so it holds an extremum.
+    settings = dict(solar_angle=math.radians(80), damping_ratio=0.002, reduction=reduction)
+    start, end = thermal_response(ssf, duration=30.0, **settings).vibratory_amplitudes
+    assert start == pytest.approx(end, rel=0.05) and start > 1e-6
+    assert thermal_response(ssf, duration=10.0, **settings).vibratory_amplitudes == (None, None)  # < 1.5 periods
+
+
 def test_a_vibration_growing_past_the_floor_keeps_every_extremum():
     # The floor is relative to the vibration at the start: a flutter record growing by e^30 is fitted whole.
     time = np.linspace(0.0, 3000.0, 120_001)

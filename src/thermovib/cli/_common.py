@@ -118,7 +118,7 @@ def load(arguments: argparse.Namespace) -> SolarArray:
         try:
             case_orbit(array)
         except InputError as error:
-            raise InputError(f"{arguments.case}: [environment]: {_in_case_file_terms(error)}") from None
+            raise InputError(f"{arguments.case}: [environment]: {_in_case_file_terms(error, array)}") from None
     warning = preload_warning(array)
     if warning is not None:
         warn(warning)
@@ -136,13 +136,19 @@ CASE_FILE_ORBIT_KEYS = {
 """The case-file key of each orbit field the library names (angles: the message gives degrees)."""
 
 
-def _in_case_file_terms(error: InputError) -> str:
-    """The message of an error in a case's ``[environment]``, naming the case file's key."""
-    message = str(error)
-    key = CASE_FILE_ORBIT_KEYS.get(error.field or "")
-    if key is not None and message.startswith(error.field or ""):
-        return key + message[len(error.field or "") :]
-    return message
+def _in_case_file_terms(error: InputError, array: SolarArray) -> str:
+    """The message of an error in a case's ``[environment]``, naming the case file's key.
+
+    An altitude or beta angle that comes from the case's TLE is named as the TLE's.
+    """
+    message, field = str(error), error.field or ""
+    key = CASE_FILE_ORBIT_KEYS.get(field)
+    if key is None or not message.startswith(field):
+        return message
+    statement = array.environment.orbit if array.environment is not None else None
+    if statement is not None and statement.tle is not None and field in ("orbit.altitude", "orbit.beta_angle"):
+        return f"environment.orbit.tle: gives {message}"
+    return key + message[len(field) :]
 
 
 def warn_reduction(reduction: Any) -> None:

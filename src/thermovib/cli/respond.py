@@ -78,9 +78,9 @@ def _run(arguments) -> int:
                 "vibratory amplitude start / end [m]",
                 f"{number(data['vibratory_amplitude_start_m'])} / "
                 + (
-                    number(data["vibratory_amplitude_end_m"])
-                    if data["vibratory_amplitude_end_m"] is not None
-                    else f"below {AMPLITUDE_FLOOR:g} of the start"
+                    f"below {AMPLITUDE_FLOOR:g} of the start"
+                    if data["vibratory_amplitude_end_m"] is None and data["vibratory_amplitude_start_m"] is not None
+                    else number(data["vibratory_amplitude_end_m"])
                 ),
             ),
             ("final Delta T [K]", number(data["final_temperature_difference_k"])),

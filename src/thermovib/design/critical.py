@@ -110,7 +110,7 @@ class CriticalValue(Result):
         Why there is no crossing ("" if there is one).
     values, margins : numpy.ndarray
         The scanned values [SI] that were good, and their margins [-].
-    omega0_error : float or None
+    omega0_error_at_critical : float or None
         omega_0 / omega_1 - 1 of the design at the critical value (flutter criterion): the error of
         the single-mode frequency of Eq. (31a) that its margin rests on; None without a crossing.
     """
@@ -133,7 +133,7 @@ class CriticalValue(Result):
     reason: str
     values: np.ndarray = field(repr=False)
     margins: np.ndarray = field(repr=False)
-    omega0_error: float | None = None
+    omega0_error_at_critical: float | None = None
 
     @property
     def unit(self) -> str:
@@ -198,7 +198,7 @@ class CriticalValue(Result):
             },
             "crossings_on_scan": self.crossings,
             "reason": self.reason,
-            "omega0_error_at_critical": self.omega0_error,
+            "omega0_error_at_critical": self.omega0_error_at_critical,
         }
 
     def details(self) -> dict[str, Any]:
@@ -332,7 +332,9 @@ def critical_value(
         bracket_margins=bracket_margins,
         crossings=int(changes.size),
         reason="",
-        omega0_error=_omega0_error(array, parameter, conditions, critical) if criterion == "flutter" else None,
+        omega0_error_at_critical=_omega0_error(array, parameter, conditions, critical)
+        if criterion == "flutter"
+        else None,
     )
 
 

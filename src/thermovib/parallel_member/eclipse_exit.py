@@ -18,11 +18,13 @@ gave 17 times the vibration. The fit, U - U_qs = c_0 + c_1 (t - t_w) + exp(Re la
 (a cos + b sin)(Im lambda (t - t_w)) by least squares, lambda the oscillatory root of Eq. (34)
 (the linear model's), takes the offset and its drift into c_0 + c_1 t and gives the amplitude
 hypot(a, b) at the window's start t_w. The prediction of the ratio uses the same lambda
-(:func:`~thermovib.parallel_member.sunrise.emergence_amplitude_ratio`).
+(:func:`~thermovib.parallel_member.sunrise.emergence_amplitude_ratio`), that of the full sun: while
+the disk emerges, the thermal coupling of the linear model grows with nu, which the prediction
+leaves out (SSF: 1e-5; a strongly coupled, fluttering variant: 1.2 %).
 
 Outputs: the tip deflection U(t), its quasi-static part U_qs and the vibratory part U - U_qs;
-the root bending moment carried by the vibration, EI N_b''(0) (U - U_qs) (single-mode shape,
-N_b(L) = 1; the quasi-static thermal bow is not included); the peak dynamic amplification
+the root bending moment of U - U_qs, EI N_b''(0) (U - U_qs) (single-mode shape, N_b(L) = 1; the
+vibration's and the damping lag's below, not the quasi-static thermal bow); the peak dynamic amplification
 max |U| / max |U_qs| over the record. An orbit without umbra (penumbra only, or no eclipse) has no
 sunrise and is refused.
 """
@@ -130,7 +132,7 @@ class EclipseExit(Result):
 
     @property
     def root_moment(self) -> np.ndarray:
-        """Root bending moment of the vibration, EI N_b''(0) (U - U_qs) [N m]."""
+        """Root bending moment of U - U_qs, EI N_b''(0) (U - U_qs) [N m]: the vibration's and the damping lag's."""
         return self.root_moment_per_tip_displacement * self.real.vibratory
 
     @property
@@ -198,7 +200,7 @@ class EclipseExit(Result):
                 ("tip_displacement_m", "m", "U(t), real sunrise"),
                 ("quasi_static_m", "m", "quasi-static part U_qs(t), real sunrise"),
                 ("vibratory_m", "m", "U - U_qs, real sunrise"),
-                ("root_moment_n_m", "N m", "root bending moment of the vibration, real sunrise"),
+                ("root_moment_n_m", "N m", "root bending moment of U - U_qs, real sunrise"),
                 ("temperature_difference_k", "K", "curvature-weighted front-rear temperature difference"),
                 ("step_tip_displacement_m", "m", "U(t), instant sunrise at step_time_s"),
                 ("step_vibratory_m", "m", "U - U_qs, instant sunrise"),

@@ -355,6 +355,8 @@ class SdofReduction(Result):
         N_b'(L) [1/m].
     tip_value : float
         N_b(L) [-] (1 for the shapes accepted here).
+    blanket_slope_squared : float
+        int_0^L N_sb'^2 dx [1/m], the integral of the blanket term of Eq. (31b).
     stiffness_terms : tuple of float
         (EI int N_b''^2, -P int N_b'^2, P int N_sb'^2) [N/m], the three terms of Eq. (31b).
     mass_terms : tuple of float
@@ -373,6 +375,7 @@ class SdofReduction(Result):
     curvature_integral: float
     tip_slope: float
     tip_value: float
+    blanket_slope_squared: float
     stiffness_terms: tuple[float, ...]
     mass_terms: tuple[float, ...]
     shape_name: str
@@ -392,9 +395,8 @@ class SdofReduction(Result):
         of the structure the modes describe (with the default shapes, the exact first frequency);
         ``omega0_rad_s`` stays Eq. (31b) as printed (module docstring).
         """
-        blanket_slope_squared = self.stiffness_terms[2] / self.array.truss.axial_load
         pull_stiffness = self.stiffness + (self.array.blanket.total_tension - self.array.truss.axial_load) * (
-            blanket_slope_squared
+            self.blanket_slope_squared
         )
         return math.sqrt(pull_stiffness / self.mass) if pull_stiffness > 0 else math.nan
 
@@ -596,6 +598,7 @@ def sdof_reduction(array: SolarArray, shape: Any = None, *, quadrature_order: in
         curvature_integral=float(integrals.curvature[0]),
         tip_slope=float(integrals.tip_slope[0]),
         tip_value=float(integrals.tip_value[0]),
+        blanket_slope_squared=float(integrals.blanket_slope_squared[0]),
         stiffness_terms=stiffness_values,
         mass_terms=mass_values,
         shape_name=name,

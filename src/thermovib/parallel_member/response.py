@@ -84,13 +84,15 @@ def _finite_or_none(value: float) -> float | None:
     return None if math.isnan(value) else float(value)
 
 
-AMPLITUDE_FLOOR = 1e-4
+AMPLITUDE_FLOOR = 1e-5
 """Extrema whose amplitude is below this fraction of the vibration at the start (the largest of
-the first eighth of the extrema) are not the vibration: there U - U_qs is the curvature of the
-quasi-static part's damping lag and the integrator's error, both far below the vibration a sunrise
-excites. They are left out of the envelope fit (at zeta = 0.02 over 1800 s they put the fitted
-rate 0.4 % off Eq. (34)'s; without them it agrees to 6e-6) and of the amplitudes of the summary.
-A growing vibration keeps every extremum."""
+the first eighth of the extrema) are not taken for the vibration: far down the decay, U - U_qs is
+the curvature of the quasi-static part's damping lag and the integrator's error. In SSF's 1800 s
+records (zeta = 0.005 to 0.05) they reach 1 % of an extremum's amplitude only below 5e-7 to 2e-6
+of the start, and the extrema above this floor follow the envelope of Eq. (34) to 1e-3. They are
+left out of the envelope fit (at zeta = 0.02 they put the fitted rate 0.4 % off Eq. (34)'s;
+without them it agrees to 3e-6) and of the amplitudes of the summary. A growing vibration keeps
+every extremum."""
 
 
 def above_amplitude_floor(times: np.ndarray, amplitudes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -162,8 +164,11 @@ def envelope_rate(time, signal, *, skip_periods: float = 0.0) -> float:
         If fewer than 5 extrema are found.
     """
     times, amplitudes = extremum_amplitudes(time, signal)
-    if times.size < 3:
-        raise ConvergenceError("envelope rate: fewer than 5 extrema found, need >= 5 (simulate longer)")
+    if times.size < 3:  # the first and last extremum have no neighbour: fewer than 5 in all
+        found = 0 if not times.size else times.size + 2
+        raise ConvergenceError(
+            f"envelope rate: {found if found else 'fewer than 3'} extrema found, need >= 5 (simulate longer)"
+        )
     if skip_periods > 0 and times.size > 2:
         period = 2.0 * np.mean(np.diff(times))
         keep = times >= float(np.asarray(time)[0]) + skip_periods * period
@@ -236,19 +241,21 @@ class ThermalResponse(Result):
 
     @property
     def vibratory_amplitudes(self) -> tuple[float | None, float | None]:
-        """Largest vibration amplitude in the first and in the last eighth of the record [m].
+        """Largest vibration amplitude at the start and at the end of the record [m].
 
         The amplitudes of the extrema of U - U_qs with an offset linear in time removed
-        (:func:`extremum_amplitudes`): U - U_qs also holds the damping lag of the quasi-static
-        part, about -(2 zeta / omega_0) U_qs', which a decayed vibration falls below (at zeta =
-        0.02 after 1800 s the largest |U - U_qs| was that lag, 2.6e-7 m, for a vibration some
-        1e-15 m). None where the eighth holds no extremum with a neighbour on each side, or only
-        extrema below the floor of :func:`above_amplitude_floor` (the vibration has decayed into the lag).
+        (:func:`extremum_amplitudes`), in the first and the last eighth of the record, or 1.5
+        periods 2 pi / omega_0 where that is longer. U - U_qs also holds the damping lag of the
+        quasi-static part, about -(2 zeta / omega_0) U_qs', which a decayed vibration falls below
+        (at zeta = 0.02 after 1800 s the largest |U - U_qs| of the last eighth was that lag,
+        2.6e-7 m, for a vibration some 1e-15 m). None where the window holds no extremum with a
+        neighbour on each side (a record shorter than about 1.5 periods), or only extrema below the
+        floor of :func:`above_amplitude_floor` (the vibration has decayed into the lag).
         """
         times, amplitudes = above_amplitude_floor(*extremum_amplitudes(self.time, self.vibratory))
-        eighth = (self.time[-1] - self.time[0]) / 8.0
-        first = amplitudes[times <= self.time[0] + eighth]
-        last = amplitudes[times >= self.time[-1] - eighth]
+        window = max((self.time[-1] - self.time[0]) / 8.0, 1.5 * 2.0 * math.pi / self.flutter.omega0_rad_s)
+        first = amplitudes[times <= self.time[0] + window]
+        last = amplitudes[times >= self.time[-1] - window]
         return (
             float(np.max(first)) if first.size else None,
             float(np.max(last)) if last.size else None,

@@ -28,7 +28,9 @@ the emergence rate at omega_0 (:func:`emergence_amplitude_ratio`). With damping 
 coupling the free vibration goes as exp(lambda t), lambda the oscillatory root of Eq. (34), and
 each part of the emergence excites its share of it: against an instant sunrise at t_step the ratio
 is |int nu'(t) exp(lambda (t_step - t)) dt|, which the undamped transform approaches when the
-emergence is short against 1 / |Re lambda|.
+emergence is short against 1 / |Re lambda|. lambda is that of the full sun: during the emergence
+the coupling c_0 of the linear model grows with nu, which this leaves out (small unless the design
+is strongly coupled: 1.2 % for a fluttering variant).
 """
 
 from __future__ import annotations

@@ -53,8 +53,9 @@ def eclipse_exit_step(array: SolarArray, context: dict[str, Any]) -> Section:
         f"&micro;m after an instant sunrise: a ratio of {number(data['amplitude_ratio'], 4)} (the emergence rate "
         "weighted by the free vibration, the oscillatory root &lambda; of Eq. 34, predicts "
         f"{number(data['predicted_amplitude_ratio'], 4)}). Amplitudes are fitted in the window, apart from the "
-        "quasi-static deflection's damping lag. The vibration's root "
-        f"moment peaks at {moment} N m (instant sunrise: {step_moment} N m). "
+        "quasi-static deflection's damping lag. The root "
+        f"moment of U - U<sub>qs</sub> (the vibration and that lag) peaks at {moment} N m (instant sunrise: "
+        f"{step_moment} N m). "
         f"Model: thermovib.parallel_member.eclipse_exit; <code>thermovib eclipse-exit</code> runs the other models.</p>"
     )
     figure = Figure(

@@ -173,7 +173,7 @@ def critical_omega0_warning(found: Any) -> str | None:
     :data:`FREQUENCY_TOLERANCE` or there is no crossing. Names a stated preload off the blankets'
     pull at that design as the cause (as :func:`reduction_warning`).
     """
-    error = found.omega0_error
+    error = found.omega0_error_at_critical
     if error is None or abs(error) <= FREQUENCY_TOLERANCE:
         return None
     text = (
