@@ -20,7 +20,8 @@ def test_orbit_json(capsys):
 def test_orbit_bad_altitude(capsys):
     assert main(["orbit", "--altitude-km", "-3"]) == 2
     err = capsys.readouterr().err
-    assert err == "thermovib: error: --altitude-km = -3 km: must be > 0\n"  # the option and unit the user typed
+    # The option and unit the user typed, and the limit that holds (not "> 0": 100 km).
+    assert err.startswith("thermovib: error: --altitude-km = -3 km: must be at least 100 km") and err.count("\n") == 1
 
 
 def test_orbit_without_eclipse_says_so(capsys):
@@ -50,7 +51,7 @@ def test_orbit_altitude_limit_is_refused_at_once(capsys):
 
 def test_orbit_negative_altitude_names_the_option(capsys):
     assert main(["orbit", "--altitude-km", "-100"]) == 2
-    assert capsys.readouterr().err == "thermovib: error: --altitude-km = -100 km: must be > 0\n"
+    assert capsys.readouterr().err.startswith("thermovib: error: --altitude-km = -100 km: must be at least 100 km")
 
 
 def test_unknown_environment_set(capsys):
@@ -118,7 +119,7 @@ def _case_with_environment(tmp_path, orbit: str, selected: str = "nominal") -> s
     ("orbit", "selected", "fragment"),
     [
         ("beta_angle_deg = 95.0", "nominal", "environment.orbit.beta_angle_deg = 95 deg: must be in (-90, 90) deg"),
-        ("altitude = 0.0", "nominal", "environment.orbit.altitude = 0 m: must be > 0"),
+        ("altitude = 0.0", "nominal", "environment.orbit.altitude = 0 m: must be at least 100 km"),
         # 400 km written as 400: the file is in m, and no orbit lasts below 100 km.
         ("altitude = 400.0", "nominal", "environment.orbit.altitude = 400 m: must be at least 100 km = 100000 m"),
         ("beta_angle_deg = 10.0", "warm", "environment = 'warm': no such set"),

@@ -1,5 +1,6 @@
 """Orbital heating of a longeron (environment.orbit): geometry, energy balance, limits, bad input."""
 
+import dataclasses
 import math
 import re
 
@@ -73,6 +74,18 @@ def test_sunrise_is_near_the_coldest_point(ssf):
     assert result.sunrise_temperature == sunrise_temperature(ssf)
 
 
+@pytest.mark.parametrize("altitude", [35_786e3, 1e9])
+def test_the_extremes_are_not_read_off_the_sampled_history(ssf, altitude):
+    # The coldest point lies in the exit penumbra, between the samples of the history (one per
+    # period / 2000): in GEO 17 mK and at 1e6 km 0.78 K below the coarse grid's minimum.
+    orbit = dataclasses.replace(case_orbit(ssf), altitude=altitude)
+    result = orbit_temperature(ssf, orbit)
+    dense = orbit_temperature(ssf, orbit, points=400_001)
+    assert result.minimum_temperature == pytest.approx(dense.temperature.min(), abs=1e-4)
+    assert result.maximum_temperature == pytest.approx(dense.temperature.max(), abs=1e-4)
+    assert result.minimum_temperature < result.temperature.min() - 1e-3
+
+
 def test_shadowed_member_is_colder(ssf):
     from thermovib.geometry.shadow import member_shadow_factor
 
@@ -96,7 +109,7 @@ def test_highest_altitude_is_bounded(ssf):
 @pytest.mark.parametrize(
     "changes, fragment",
     [
-        ({"altitude": -1.0}, "orbit.altitude = -1 m: must be > 0"),
+        ({"altitude": -1.0}, "orbit.altitude = -1 m: must be at least 100 km"),
         ({"altitude": 1e12}, "orbit.altitude = 1e+12 m: must be at most"),
         ({"albedo": 1.5}, "orbit.albedo = 1.5: must be in [0, 1]"),
         ({"beta_angle": math.radians(95)}, "orbit.beta_angle = 95 deg: must be in (-90, 90) deg"),

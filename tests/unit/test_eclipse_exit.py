@@ -6,6 +6,7 @@ import math
 import numpy as np
 import pytest
 
+from thermovib.environment.eclipse import eclipse_events
 from thermovib.environment.orbit import CircularOrbit, case_orbit, sunrise_temperature
 from thermovib.errors import InputError
 from thermovib.parallel_member.eclipse_exit import eclipse_exit
@@ -105,3 +106,28 @@ def test_environment_set_flux_drives_the_response(ssf):
     # The quasi-static bow grows with the absorbed flux (linear model: proportional to q_s).
     ratio = hot.real.quasi_static[-1] / nominal.real.quasi_static[-1]
     assert ratio == pytest.approx(1414.0 / ssf.sun.flux, rel=1e-6)
+
+
+def test_a_long_penumbra_is_sampled_finely_enough(ssf):
+    # GEO at beta = 8.4 deg: a 92 rad emergence (omega_0 T_p) whose vibration is a deep cancellation.
+    # 401 samples of nu(t) lost 8 % of it; the ratio now agrees with one on a profile 4 times finer.
+    orbit = dataclasses.replace(case_orbit(ssf), altitude=35_786e3, beta_angle=math.radians(8.4))
+    result = eclipse_exit(ssf, orbit)
+    geometry = orbit.shadow(ssf)
+    events = eclipse_events(geometry)
+    fine = np.linspace(0.0, events.penumbra_duration, 4 * result.profile_time.size)
+    fraction = geometry.visible_fraction(geometry.mean_motion * (events.umbra_exit_time + fine))
+    fraction[-1] = 1.0
+    root = result.vibration_root
+    step_time = events.penumbra_duration - float(np.trapezoid(fraction, fine))
+    reference = emergence_amplitude_ratio(fine, fraction, root.imag, growth_rate=root.real, step_time=step_time)
+    assert result.predicted_amplitude_ratio == pytest.approx(reference, rel=1e-4)
+    measured = result.vibratory_amplitude / result.step_vibratory_amplitude
+    assert measured == pytest.approx(reference, rel=1e-3)
+
+
+@pytest.mark.parametrize("model", ["linear", "nonlinear"])
+def test_a_sunrise_temperature_below_zero_kelvin_is_refused_by_every_model(ssf, model):
+    # The linear and nonlinear models only report it, but reported it as given (-50 K).
+    with pytest.raises(InputError, match="initial_temperature = -50 K: must be > 0"):
+        eclipse_exit(ssf, model=model, initial_temperature=-50.0)

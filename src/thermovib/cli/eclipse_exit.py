@@ -55,11 +55,9 @@ def _run(arguments) -> int:
     array = load(arguments)
     warn_reduction(sdof_reduction(array))
     orbit = orbit_from_arguments(array, arguments)
-    if arguments.model != "linear":
-        print(
-            f"thermovib: integrating the {arguments.model} model twice (real and instant sunrise)...", file=sys.stderr
-        )
-    result = eclipse_exit(array, orbit, **sunrise_arguments(arguments))
+    result = eclipse_exit(
+        array, orbit, **sunrise_arguments(arguments), progress=lambda text: print(f"thermovib: {text}", file=sys.stderr)
+    )
     save_outputs(arguments.csv, result.to_table, arguments.plot, result.plot)
 
     def render(data):

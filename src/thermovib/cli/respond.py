@@ -75,7 +75,7 @@ def _run(arguments) -> int:
             ("final U [m]", number(data["final_tip_displacement_m"])),
             ("final quasi-static U [m]", number(data["final_quasi_static_m"])),
             (
-                "vibratory amplitude start / end [m]",
+                "largest vibration amplitude, first / last eighth [m]",
                 f"{number(data['vibratory_amplitude_start_m'])} / "
                 + (
                     f"below {AMPLITUDE_FLOOR:g} of the start"

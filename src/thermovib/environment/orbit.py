@@ -36,6 +36,7 @@ from typing import Any
 
 import numpy as np
 from scipy.integrate import solve_ivp
+from scipy.optimize import brentq
 
 from thermovib import validation
 from thermovib.config import STEFAN_BOLTZMANN, SolarArray, degrees
@@ -106,8 +107,9 @@ class CircularOrbit:
     set_name: str = ""
 
     def __post_init__(self) -> None:
+        # The altitude's rule is its range below (a negative one is under 100 km too).
+        object.__setattr__(self, "altitude", validation.number(self.altitude, "orbit.altitude"))
         for name, rule, unit in (
-            ("altitude", "positive", "m"),
             ("beta_angle", "angle", "rad"),
             ("earth_infrared_flux", "nonnegative", "W/m^2"),
             ("albedo", "shadow_factor", ""),
@@ -231,7 +233,7 @@ class OrbitTemperature(Result):
         The sunrise temperature [K]: at the end of the umbra, where the sun starts to emerge, or
         at orbit midnight (deepest shadow) for an orbit with penumbra only; nan without eclipse.
     maximum_temperature, minimum_temperature : float
-        Extremes over the period [K].
+        Extremes over the period [K], refined where dT/dt = 0 (not read off the ``time`` grid).
     events : EclipseEvents
     period : float
         Orbital period [s].
@@ -425,6 +427,25 @@ def orbit_temperature(
                 out[inside] = sol(times[inside])[0]
         return out
 
+    def extreme(sign: float) -> float:
+        """The largest (sign 1) or smallest (sign -1) temperature of the cycle [K]: the best of the
+        flux table's nodes (dense in the penumbrae), refined to where dT/dt = 0 beside it."""
+        values = evaluate(table_time)
+        best = int(np.argmax(sign * values))
+        found = float(values[best])
+
+        def slope(time: float) -> float:
+            return float(rate(time, evaluate(time)[0]))
+
+        for low, high in ((best - 1, best), (best, best + 1)):
+            if low < 0 or high >= table_time.size:
+                continue
+            left, right = float(table_time[low]), float(table_time[high])
+            if slope(left) * slope(right) < 0:
+                where = brentq(slope, left, right, xtol=1e-12 * period)
+                found = max(found, float(evaluate(where)[0]), key=lambda value: sign * value)
+        return found
+
     grid = np.linspace(0.0, period, points)
     history = evaluate(grid)
     if events.has_umbra:
@@ -441,8 +462,8 @@ def orbit_temperature(
         visible_fraction=geometry.visible_fraction(2.0 * math.pi * grid / period),
         view_factor=view,
         end_of_eclipse_temperature=sunrise,
-        maximum_temperature=float(history.max()),
-        minimum_temperature=float(np.nanmin([history.min(), sunrise])),
+        maximum_temperature=extreme(1.0),
+        minimum_temperature=float(np.nanmin([extreme(-1.0), sunrise])),
         events=events,
         period=period,
         shadow_factor=shadow_factor,

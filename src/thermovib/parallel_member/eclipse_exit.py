@@ -32,11 +32,13 @@ sunrise and is refused.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
+from thermovib import validation
 from thermovib.config import SolarArray, degrees
 from thermovib.environment.eclipse import EclipseEvents, eclipse_events
 from thermovib.environment.orbit import CircularOrbit, case_orbit, sunrise_temperature
@@ -52,7 +54,13 @@ WINDOW_PERIODS = (1.0, 3.0)
 """The vibration's amplitude is fitted from T_p + 1 to T_p + 3 periods 2 pi / omega_0 (module docstring)."""
 
 PROFILE_SAMPLES = 401
-"""Samples of nu(t) across the penumbra (interpolated linearly in between)."""
+"""Fewest samples of nu(t) across the penumbra (interpolated linearly in between)."""
+
+SAMPLES_PER_RADIAN = 300
+"""Samples of nu(t) per radian of omega_0 T_p, if that gives more: linear interpolation of nu
+shrinks the vibration it excites by about (omega_0 h)^2 / 12 (h the spacing), here 1e-6. With
+401 samples the 127 s penumbra of GEO, 92 rad of omega_0 T_p, lost 0.4 % of the vibration, and up
+to 8 % where the ratio is a deep cancellation (beta = 8.4 deg)."""
 
 
 @dataclass(frozen=True)
@@ -234,6 +242,7 @@ def eclipse_exit(
     cant_angle: float | None = None,
     initial_temperature: float | None = None,
     rtol: float = 1e-9,
+    progress: Callable[[str], None] | None = None,
 ) -> EclipseExit:
     """The coupled response through the exit penumbra, and with an instant sunrise (module docstring).
 
@@ -257,6 +266,9 @@ def eclipse_exit(
         Longeron temperature at the end of the umbra [K]; default :func:`sunrise_temperature`.
     rtol : float, optional
         Integrator relative tolerance.
+    progress : callable, optional
+        Called with one line of text before the two integrations (nonlinear and radiation models,
+        which take seconds), once the inputs are checked.
 
     Returns
     -------
@@ -279,6 +291,8 @@ def eclipse_exit(
             value=orbit.beta_angle,
             allowed=f"{what} at this beta angle: no sunrise to simulate",
         )
+    if initial_temperature is not None:  # the radiation model starts from it; every model reports it
+        initial_temperature = validation.checked(initial_temperature, "initial_temperature", "positive", "K")
     temperature = sunrise_temperature(array, orbit) if initial_temperature is None else initial_temperature
     if orbit.flux(array) != array.sun.flux:  # the environment set's solar flux drives the response too
         array = array.replace(**{"sun.flux": orbit.flux(array)})
@@ -286,7 +300,8 @@ def eclipse_exit(
     period = 2.0 * math.pi / reduction.omega0_rad_s
     penumbra = events.penumbra_duration
     start = events.umbra_exit_time
-    profile_time = np.linspace(0.0, penumbra, PROFILE_SAMPLES)
+    samples = max(PROFILE_SAMPLES, math.ceil(SAMPLES_PER_RADIAN * reduction.omega0_rad_s * penumbra) + 1)
+    profile_time = np.linspace(0.0, penumbra, samples)
     profile = geometry.visible_fraction(geometry.mean_motion * (start + profile_time))
     profile[-1] = 1.0
     if duration is None:
@@ -317,6 +332,8 @@ def eclipse_exit(
         "rtol": rtol,
         "reduction": reduction,
     }
+    if progress is not None and model != "linear":
+        progress(f"integrating the {model} model twice (real and instant sunrise)...")
     kinks = [float(t) for t in profile_time]
     real = sunrise_response(array, visible_fraction=emerging, breakpoints=[kinks[0], kinks[-1]], **settings)
     step = sunrise_response(array, visible_fraction=instant, breakpoints=[step_time], **settings)
