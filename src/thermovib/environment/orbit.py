@@ -427,12 +427,13 @@ def orbit_temperature(
                 out[inside] = sol(times[inside])[0]
         return out
 
+    node_values = evaluate(table_time)
+
     def extreme(sign: float) -> float:
         """The largest (sign 1) or smallest (sign -1) temperature of the cycle [K]: the best of the
         flux table's nodes (dense in the penumbrae), refined to where dT/dt = 0 beside it."""
-        values = evaluate(table_time)
-        best = int(np.argmax(sign * values))
-        found = float(values[best])
+        best = int(np.argmax(sign * node_values))
+        found = float(node_values[best])
 
         def slope(time: float) -> float:
             return float(rate(time, evaluate(time)[0]))
