@@ -51,6 +51,13 @@ FREQUENCY_TOLERANCE = 0.01
 beyond it the single-mode frequency of Eq. (31a) misses the exact first flexural frequency of
 Eq. (16) by more than 1 %, and kappa and the flutter margin (Eqs. 36-37) inherit that error."""
 
+PRELOAD_CAUSE = (
+    "Eq. (31b) as printed puts P in its blanket term P int N_sb'^2, where the modes (Eq. 16) have the "
+    "blankets' pull 2 b F_x"
+)
+"""Why a stated P far from 2 b F_x moves omega_0 off the modes' frequency (module docstring), in
+the words of every warning that names it."""
+
 USER_QUADRATURE_ORDER = 32
 """Gauss-Legendre points on [0, L] for user-supplied shapes (the default shapes choose their own)."""
 

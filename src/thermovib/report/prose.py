@@ -14,7 +14,7 @@ from typing import Any
 from thermovib.config import SolarArray
 from thermovib.cross_member.segment import ShadowedSegmentTemperature
 from thermovib.cross_member.tracking import CrossShadowHistory
-from thermovib.parallel_member.reduction import FREQUENCY_TOLERANCE
+from thermovib.parallel_member.reduction import FREQUENCY_TOLERANCE, PRELOAD_CAUSE
 
 RATE_AGREEMENT = 0.1
 """Largest relative difference of the fitted vibration rate from Eq. (34)'s prediction stated
@@ -188,8 +188,8 @@ def critical_omega0_warning(found: Any) -> str | None:
     pull = design.blanket.total_tension
     return (
         f"{text}. It comes from the stated preload: there P = {design.truss.axial_load:.6g} N and the blankets "
-        f"pull 2 b F_x = {pull:.6g} N, and Eq. (31b) as printed puts P in its blanket term where the modes "
-        '(Eq. 16) have 2 b F_x (write axial_load = "equilibrium" in the case file for P = 2 b F_x)'
+        f'pull 2 b F_x = {pull:.6g} N, and {PRELOAD_CAUSE} (write axial_load = "equilibrium" in the case file '
+        "for P = 2 b F_x)"
     )
 
 
@@ -208,7 +208,6 @@ def reduction_warning(reduction: Any) -> str | None:
     error = pulled / reduction.first_flexural_omega_rad_s - 1.0
     off = "the exact frequency to rounding" if abs(error) < 1e-9 else f"{100 * error:+.2g} % off"
     return (
-        f"{text}, and the verdicts may change: it comes from the stated preload, which Eq. (31b) as printed puts "
-        f"in its blanket term P int N_sb'^2 where the modes (Eq. 16) have the blankets' pull 2 b F_x "
+        f"{text}, and the verdicts may change: it comes from the stated preload, and {PRELOAD_CAUSE} "
         f"(with 2 b F_x there, omega_0 = {pulled:.6g} rad/s, {off})"
     )

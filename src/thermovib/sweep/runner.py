@@ -68,7 +68,7 @@ import numpy as np
 
 from thermovib.errors import InputError
 from thermovib.evaluation import STATUSES, evaluate_designs
-from thermovib.parallel_member.reduction import FREQUENCY_TOLERANCE
+from thermovib.parallel_member.reduction import FREQUENCY_TOLERANCE, PRELOAD_CAUSE
 from thermovib.results import atomic_target, error_about, provenance, thermovib_version, write_atomic
 from thermovib.sweep.spec import SweepSpec
 from thermovib.text import escape
@@ -806,8 +806,7 @@ class _Tally:
             return text
         return (
             f"{text}. With P as given (sweep.axial_load = 'case'), a P off the blankets' pull 2 b F_x is a "
-            "cause: Eq. (31b) as printed puts P in its blanket term, where the modes (Eq. 16) have 2 b F_x; "
-            "sweep.axial_load = 'equilibrium' gives each design P = 2 b F_x"
+            f"cause: {PRELOAD_CAUSE}; sweep.axial_load = 'equilibrium' gives each design P = 2 b F_x"
         )
 
 
