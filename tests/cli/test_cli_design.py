@@ -314,3 +314,14 @@ def test_critical_warns_when_its_answer_rests_on_a_preload_off_the_pull(tmp_path
     assert code == 0 and out.startswith("critical blanket.width")
     assert "at the critical blanket.width the single-mode omega_0 (Eq. 31a) is -61.4 % off" in err
     assert "It comes from the stated preload" in err
+
+
+def test_flutter_with_the_pull_in_the_blanket_term(tmp_path, capsys):
+    path = _case_file(tmp_path, **{"truss.axial_load": 11_300.0})
+    command = ["flutter", "--case", str(path), "--theta-s-deg", "80", "--damping", "0.0002"]
+    code, out, err = run([*command, "--json"], capsys)
+    assert code == 0 and json.loads(out)["all_stable"] and "--blanket-force pull" in err
+    code, out, err = run([*command, "--blanket-force", "pull", "--json"], capsys)
+    data = json.loads(out)
+    assert code == 0 and not data["all_stable"] and data["blanket_force"] == "pull"
+    assert "single-mode omega_0" not in err  # omega_0 is the exact frequency

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 from scipy.integrate import quad
 
+from thermovib import flutter_point
 from thermovib.errors import InputError
 from thermovib.parallel_member.reduction import USER_QUADRATURE_ORDER, sdof_reduction
 from thermovib.report.prose import reduction_warning
@@ -91,6 +92,28 @@ def test_a_stated_preload_far_from_the_pull_is_named_as_the_cause(ssf, preload):
     assert reduction.summary()["blanket_pull_omega0_rad_s"] == reduction.blanket_pull_omega0_rad_s
     # The SSF preset (P = 2 b F_x rounded) keeps Eq. (31b) as printed, with no warning.
     assert reduction_warning(sdof_reduction(ssf)) is None
+
+
+def test_the_pull_in_the_blanket_term_gives_the_modes_frequency_and_the_flutter_it_hides(ssf):
+    # P = 11,300 N stated: Eq. (31b) as printed gives omega_0 6.3 times f_1 and a margin of 84;
+    # with 2 b F_x in the blanket term omega_0 is f_1 and the point flutters (margin 0.33).
+    array = ssf.replace(**{"truss.axial_load": 11_300.0})
+    printed, pulled = (sdof_reduction(array, blanket_force=force) for force in ("printed", "pull"))
+    assert pulled.omega0_rad_s == pytest.approx(pulled.first_flexural_omega_rad_s, rel=1e-12)
+    assert pulled.omega0_rad_s == pytest.approx(printed.blanket_pull_omega0_rad_s, rel=1e-12)
+    assert pulled.blanket_pull_omega0_rad_s == pytest.approx(pulled.omega0_rad_s, rel=1e-12)
+    assert pulled.stiffness_terms[2] == pytest.approx(ssf.blanket.total_tension * pulled.blanket_slope_squared)
+    assert reduction_warning(pulled) is None and pulled.summary()["blanket_force"] == "pull"
+    settings = dict(solar_angle=math.radians(80), damping_ratio=0.0002)
+    assert flutter_point(array, reduction=printed, **settings).stable
+    point = flutter_point(array, reduction=pulled, **settings)
+    assert not point.stable and point.margin == pytest.approx(0.3306, abs=1e-4)
+    assert point.to_dict()["blanket_force"] == "pull"
+    # In equilibrium the two are the same computation.
+    balanced = ssf.replace(preload="equilibrium")
+    assert sdof_reduction(balanced, blanket_force="pull").stiffness == sdof_reduction(balanced).stiffness
+    with pytest.raises(InputError, match="blanket_force = 'P': must be one of 'printed', 'pull'"):
+        sdof_reduction(ssf, blanket_force="P")
 
 
 def test_no_preload_has_a_blanket_pull_omega0(ssf):

@@ -21,6 +21,7 @@ from thermovib.cases import load_case
 from thermovib.config import SolarArray
 from thermovib.environment.orbit import case_orbit
 from thermovib.errors import InputError
+from thermovib.parallel_member.reduction import BLANKET_FORCES
 from thermovib.plotting import FIGURE_FORMATS
 from thermovib.report.prose import preload_warning, reduction_warning
 from thermovib.results import Table, atomic_target, to_json, write_atomic
@@ -149,6 +150,17 @@ def _in_case_file_terms(error: InputError, array: SolarArray) -> str:
     if statement is not None and statement.tle is not None and field in ("orbit.altitude", "orbit.beta_angle"):
         return f"environment.orbit.tle: gives {message}"
     return key + message[len(field) :]
+
+
+def add_blanket_force_option(parser: argparse.ArgumentParser) -> None:
+    """Add ``--blanket-force {printed,pull}``: the force of Eq. (31b)'s blanket term."""
+    parser.add_argument(
+        "--blanket-force",
+        choices=BLANKET_FORCES,
+        default="printed",
+        help="force of the blanket term of Eq. (31b): P as printed (default), or the blankets' pull 2 b F_x, "
+        "which the modes (Eq. 16) use; they differ only for a stated preload off the pull",
+    )
 
 
 def warn_reduction(reduction: Any) -> None:

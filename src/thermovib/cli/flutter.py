@@ -7,6 +7,7 @@ import math
 from thermovib.cli._common import (
     DEGREES,
     Option,
+    add_blanket_force_option,
     add_case_option,
     add_json_option,
     add_number_option,
@@ -18,6 +19,7 @@ from thermovib.cli._common import (
     table,
     warn_reduction,
 )
+from thermovib.parallel_member.reduction import sdof_reduction
 from thermovib.parallel_member.stability import stability_map
 
 FIG12_SOLAR_ANGLES_DEG = (5.0, 10.0, 20.0, 30.0, 40.0, 50.0, 60.0, 70.0, 80.0)
@@ -63,6 +65,7 @@ def register(subparsers) -> None:
         metavar="LIST",
         help="damping ratios zeta, comma-separated (default 0.02,0.002,0.0002)",
     )
+    add_blanket_force_option(parser)
     add_plot_option(parser, "the stability map (Fig. 12)")
     parser.add_argument(
         "--check",
@@ -78,11 +81,13 @@ EXIT_FLUTTER = 3
 
 def _run(arguments) -> int:
     check_plot_file(arguments.plot)
+    array = load(arguments)
     result = stability_map(
-        load(arguments),
+        array,
         solar_angles=[math.radians(value) for value in arguments.theta_s_deg],
         damping_ratios=arguments.damping,
         cant_angle=None if arguments.cant_deg is None else math.radians(arguments.cant_deg),
+        reduction=sdof_reduction(array, blanket_force=arguments.blanket_force),
     )
     warn_reduction(result.reduction)
     if arguments.plot is not None:

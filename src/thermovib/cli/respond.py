@@ -5,6 +5,7 @@ from __future__ import annotations
 from thermovib.cli._common import (
     SUNRISE_OPTIONS,
     Option,
+    add_blanket_force_option,
     add_case_option,
     add_csv_option,
     add_json_option,
@@ -47,6 +48,7 @@ def register(subparsers) -> None:
         "integrator relative tolerance, nonlinear and radiation models (default 1e-10)",
         default=1e-10,
     )
+    add_blanket_force_option(parser)
     add_csv_option(parser, "the time history")
     add_plot_option(parser, "the response plot")
     parser.set_defaults(handler=_run, options=OPTIONS)
@@ -57,7 +59,7 @@ def _run(arguments) -> int:
     if arguments.initial_temperature_k is not None and arguments.model != "radiation":
         raise InputError("--initial-temperature-k: only used with --model radiation")
     array = load(arguments)
-    reduction = sdof_reduction(array)
+    reduction = sdof_reduction(array, blanket_force=arguments.blanket_force)
     warn_reduction(reduction)
     response = thermal_response(array, reduction=reduction, rtol=arguments.rtol, **sunrise_arguments(arguments))
     save_outputs(arguments.csv, response.to_table, arguments.plot, response.plot)

@@ -51,6 +51,12 @@ FREQUENCY_TOLERANCE = 0.01
 beyond it the single-mode frequency of Eq. (31a) misses the exact first flexural frequency of
 Eq. (16) by more than 1 %, and kappa and the flutter margin (Eqs. 36-37) inherit that error."""
 
+BLANKET_FORCES = ("printed", "pull")
+"""The force of the blanket term of Eq. (31b): "printed" P, as the paper writes it (the default), or
+"pull", the blankets' pull 2 b F_x that the modes (Eq. 16) have at the spreader bar. The two are
+equal in equilibrium; for a stated P far from 2 b F_x, "pull" is the Rayleigh quotient of the
+structure the modes describe (with the default shapes, omega_0 is then the exact first frequency)."""
+
 PRELOAD_CAUSE = (
     "Eq. (31b) as printed puts P in its blanket term P int N_sb'^2, where the modes (Eq. 16) have the "
     "blankets' pull 2 b F_x"
@@ -125,11 +131,14 @@ class ShapeIntegrals:
     load_slope_squared: Any = None
 
 
-def eq31(p: FlexuralParameters, blanket_mass: Any, integrals: ShapeIntegrals) -> tuple[tuple, tuple]:
+def eq31(
+    p: FlexuralParameters, blanket_mass: Any, integrals: ShapeIntegrals, blanket_force: Any = None
+) -> tuple[tuple, tuple]:
     """The three terms of K (Eq. 31b) [N/m] and of M (Eq. 31c) [kg].
 
     K = EI int N_b''^2 - P int N_b'^2 + P int N_sb'^2 (as printed, with P),
     M = m_x int N_b^2 + 2 b sigma_sb int N_sb^2 + M_s N_b(L)^2; ``blanket_mass`` is b sigma_sb.
+    ``blanket_force`` [N], if given, replaces P in the blanket term (:data:`BLANKET_FORCES`).
     """
     load_term = (
         p.load * integrals.slope_squared if integrals.load_slope_squared is None else integrals.load_slope_squared
@@ -137,7 +146,7 @@ def eq31(p: FlexuralParameters, blanket_mass: Any, integrals: ShapeIntegrals) ->
     stiffness_terms = (
         p.stiffness * integrals.curvature_squared,
         -load_term,
-        p.load * integrals.blanket_slope_squared,
+        (p.load if blanket_force is None else blanket_force) * integrals.blanket_slope_squared,
     )
     mass_terms = (
         p.mass * integrals.value_squared,
@@ -365,13 +374,16 @@ class SdofReduction(Result):
     blanket_slope_squared : float
         int_0^L N_sb'^2 dx [1/m], the integral of the blanket term of Eq. (31b).
     stiffness_terms : tuple of float
-        (EI int N_b''^2, -P int N_b'^2, P int N_sb'^2) [N/m], the three terms of Eq. (31b).
+        (EI int N_b''^2, -P int N_b'^2, P int N_sb'^2) [N/m], the three terms of Eq. (31b) (with
+        ``blanket_force = "pull"``, 2 b F_x int N_sb'^2 the third).
     mass_terms : tuple of float
         (m_x int N_b^2, 2 b sigma_sb int N_sb^2, M_s N_b(L)^2) [kg], the three terms of Eq. (31c).
     shape_name : str
         "first flexural mode" for the default shapes, else "user".
     quadrature_order : int
         Gauss-Legendre points used on [0, L] (0: int N_b^2 in closed form, see :func:`value_squared_closed_form`).
+    blanket_force : {"printed", "pull"}
+        The force of the blanket term of Eq. (31b) (:data:`BLANKET_FORCES`).
     """
 
     array: SolarArray = field(repr=False)
@@ -387,6 +399,7 @@ class SdofReduction(Result):
     mass_terms: tuple[float, ...]
     shape_name: str
     quadrature_order: int
+    blanket_force: str = "printed"
 
     @property
     def omega0_rad_s(self) -> float:
@@ -402,9 +415,8 @@ class SdofReduction(Result):
         of the structure the modes describe (with the default shapes, the exact first frequency);
         ``omega0_rad_s`` stays Eq. (31b) as printed (module docstring).
         """
-        pull_stiffness = self.stiffness + (self.array.blanket.total_tension - self.array.truss.axial_load) * (
-            self.blanket_slope_squared
-        )
+        used = self.array.truss.axial_load if self.blanket_force == "printed" else self.array.blanket.total_tension
+        pull_stiffness = self.stiffness + (self.array.blanket.total_tension - used) * self.blanket_slope_squared
         return math.sqrt(pull_stiffness / self.mass) if pull_stiffness > 0 else math.nan
 
     @property
@@ -432,6 +444,7 @@ class SdofReduction(Result):
             "first_flexural_hz": self.first_flexural_hz,
             "frequency_error": self.frequency_error,
             "blanket_pull_omega0_rad_s": self.blanket_pull_omega0_rad_s,
+            "blanket_force": self.blanket_force,
             "slope_curvature_integral_per_m2": self.slope_curvature_integral,
             "curvature_integral_per_m": self.curvature_integral,
             "tip_slope_per_m": self.tip_slope,
@@ -534,7 +547,9 @@ def _shape_pair(shape: Any) -> tuple[ShapeFunction, ShapeFunction]:
     return truss_shape, blanket_shape
 
 
-def sdof_reduction(array: SolarArray, shape: Any = None, *, quadrature_order: int | None = None) -> SdofReduction:
+def sdof_reduction(
+    array: SolarArray, shape: Any = None, *, quadrature_order: int | None = None, blanket_force: str = "printed"
+) -> SdofReduction:
     """Stiffness, mass and frequency of the single-degree-of-freedom model (Eqs. 30-31).
 
     Parameters
@@ -552,6 +567,9 @@ def sdof_reduction(array: SolarArray, shape: Any = None, *, quadrature_order: in
         Gauss-Legendre points on [0, L] (>= 4). Default: for the default shapes int N_b^2 in
         closed form (reported as order 0; see :func:`reductions`), :data:`USER_QUADRATURE_ORDER`
         for others.
+    blanket_force : {"printed", "pull"}, optional
+        The force of the blanket term of Eq. (31b): P as printed (default), or the blankets' pull
+        2 b F_x (:data:`BLANKET_FORCES`; they differ only for a stated P off the pull).
 
     Returns
     -------
@@ -576,6 +594,13 @@ def sdof_reduction(array: SolarArray, shape: Any = None, *, quadrature_order: in
     """
     if quadrature_order is not None:
         quadrature_order = validation.integer(quadrature_order, "quadrature_order", 4)
+    if blanket_force not in BLANKET_FORCES:
+        raise InputError(
+            f"blanket_force = {blanket_force!r}: must be one of {', '.join(map(repr, BLANKET_FORCES))}",
+            field="blanket_force",
+            value=blanket_force,
+            allowed=f"must be one of {', '.join(map(repr, BLANKET_FORCES))}",
+        )
     first = flexural_modes(array, count=1)[0]
     if shape is None or (isinstance(shape, FlexuralMode) and shape == first and quadrature_order is None):
         batch = DesignBatch.from_array(array)
@@ -590,7 +615,8 @@ def sdof_reduction(array: SolarArray, shape: Any = None, *, quadrature_order: in
         integrals = _user_integrals(truss_shape, blanket_shape, array.truss.length, order)
         name = "user"
     parameters = FlexuralParameters.of_array(array)
-    stiffness_terms, mass_terms = eq31(parameters, array.blanket.width * array.blanket.mass_per_area, integrals)
+    force = None if blanket_force == "printed" else parameters.tension
+    stiffness_terms, mass_terms = eq31(parameters, array.blanket.width * array.blanket.mass_per_area, integrals, force)
     stiffness_values = tuple(float(term[0]) for term in stiffness_terms)
     mass_values = tuple(float(term[0]) for term in mass_terms)
     stiffness, mass = math.fsum(stiffness_values), math.fsum(mass_values)
@@ -610,4 +636,5 @@ def sdof_reduction(array: SolarArray, shape: Any = None, *, quadrature_order: in
         mass_terms=mass_values,
         shape_name=name,
         quadrature_order=order,
+        blanket_force=blanket_force,
     )

@@ -286,6 +286,7 @@ class ThermalResponse(Result):
             "margin": self.flutter.margin,
             "stable": bool(self.flutter.stable),
             "omega0_rad_s": self.flutter.omega0_rad_s,
+            "blanket_force": self.flutter.blanket_force,
             "rtol": _finite_or_none(self.rtol),
             "nodes": self.nodes,
         }

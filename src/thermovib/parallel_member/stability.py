@@ -237,6 +237,9 @@ class FlutterPoint(Result):
         SHAD of the rear longeron [-].
     coefficients : tuple of float
         (1, 2 zeta omega_0, omega_0^2, c_0) of Eq. (34).
+    blanket_force : {"printed", "pull"}
+        The force of the blanket term of Eq. (31b) in the reduction omega_0 comes from
+        (:data:`~thermovib.parallel_member.reduction.BLANKET_FORCES`).
     """
 
     array: SolarArray = field(repr=False)
@@ -254,6 +257,7 @@ class FlutterPoint(Result):
     omega0_rad_s: float
     shadow_factor: float
     coefficients: tuple[float, float, float, float]
+    blanket_force: str = "printed"
 
     @property
     def oscillatory_root(self) -> complex | None:
@@ -299,6 +303,7 @@ class FlutterPoint(Result):
             "oscillation_frequency_rad_s": self.oscillation_frequency_rad_s,
             "thermal_root_per_s": self.thermal_root,
             "divergent": bool(self.divergent),
+            "blanket_force": self.blanket_force,
         }
 
     def details(self) -> dict[str, Any]:
@@ -369,6 +374,7 @@ def _points(
                 omega0_rad_s=omega0,
                 shadow_factor=shad,
                 coefficients=coefficients,
+                blanket_force=reduction.blanket_force,
             )
         )
     return tuple(points)
@@ -539,6 +545,7 @@ class StabilityMap(Result):
             "frequency_hz": reduction.frequency_hz,
             "first_flexural_hz": reduction.first_flexural_hz,
             "frequency_error": reduction.frequency_error,
+            "blanket_force": reduction.blanket_force,
             "slope_curvature_integral_per_m2": reduction.slope_curvature_integral,
             "radiation_temperature_k": self.radiation_temperature,
             "thermal_time_constant_s": self.thermal_time_constant,

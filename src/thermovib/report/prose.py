@@ -209,5 +209,6 @@ def reduction_warning(reduction: Any) -> str | None:
     off = "the exact frequency to rounding" if abs(error) < 1e-9 else f"{100 * error:+.2g} % off"
     return (
         f"{text}, and the verdicts may change: it comes from the stated preload, and {PRELOAD_CAUSE} "
-        f"(with 2 b F_x there, omega_0 = {pulled:.6g} rad/s, {off})"
+        f"(blanket_force = 'pull', --blanket-force pull in flutter and respond, puts 2 b F_x there: omega_0 = "
+        f"{pulled:.6g} rad/s, {off})"
     )
