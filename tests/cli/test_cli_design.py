@@ -303,6 +303,7 @@ def test_the_omega0_of_a_stated_preload_off_the_pull_is_warned_of(tmp_path, caps
     code, _, err = run([*command, "--case", str(path), "--theta-s-deg", "80", "--damping", "0.002"], capsys)
     assert code == 0
     assert "the single-mode omega_0" in err and "+534.0 %" in err and "stated preload" in err
+    assert "--blanket-force" not in err  # these commands have no such option
     _, _, err = run([*command, "--theta-s-deg", "80", "--damping", "0.002"], capsys)
     assert "omega_0" not in err  # the preset's P is its pull rounded
 
@@ -325,3 +326,13 @@ def test_flutter_with_the_pull_in_the_blanket_term(tmp_path, capsys):
     data = json.loads(out)
     assert code == 0 and not data["all_stable"] and data["blanket_force"] == "pull"
     assert "single-mode omega_0" not in err  # omega_0 is the exact frequency
+
+
+def test_respond_records_the_blanket_force_it_used(tmp_path, capsys):
+    path = _case_file(tmp_path, **{"truss.axial_load": 11_300.0})
+    code, out, err = run(
+        ["respond", "--case", str(path), "--duration", "60", "--blanket-force", "pull", "--json"], capsys
+    )
+    data = json.loads(out)
+    assert code == 0 and data["blanket_force"] == "pull" and "single-mode omega_0" not in err
+    assert data["omega0_rad_s"] == pytest.approx(2 * math.pi * 0.0302301, rel=1e-6)  # the exact f_1 of this array

@@ -216,3 +216,22 @@ def test_to_dict(reduction):
     )
     assert data["stiffness_n_per_m"] == reduction.stiffness
     assert sum(data["mass_terms_kg"]) == pytest.approx(reduction.mass, rel=1e-14)
+
+
+def test_the_preload_is_named_as_the_cause_only_where_it_is_one(ssf):
+    # With user shapes the single-mode error is the shapes': 2 b F_x in the blanket term does not
+    # bring omega_0 to f_1, so the warning gives no such remedy; under "pull" it never does.
+    array = ssf.replace(**{"truss.axial_load": 11_300.0})
+    for force in ("printed", "pull"):
+        user = sdof_reduction(array, _polynomial_shapes(array.truss.length), blanket_force=force)
+        warning = reduction_warning(user)
+        assert warning is not None and "stated preload" not in warning
+    pulled = sdof_reduction(array, _polynomial_shapes(array.truss.length), blanket_force="pull")
+    assert (
+        pulled.term_names[2] == "2 b F_x int N_sb'^2" and list(pulled.to_table().rows())[2][0] == pulled.term_names[2]
+    )
+    # A caller with the option names it; one without says it uses Eq. (31b) as printed.
+    printed = sdof_reduction(array)
+    assert "--blanket-force pull puts 2 b F_x there" in reduction_warning(printed, pull_option="--blanket-force pull")
+    bare = reduction_warning(printed)
+    assert "--blanket-force" not in bare and "this command uses Eq. (31b) as printed" in bare

@@ -163,9 +163,12 @@ def add_blanket_force_option(parser: argparse.ArgumentParser) -> None:
     )
 
 
-def warn_reduction(reduction: Any) -> None:
-    """Warn on stderr when the single-mode omega_0 (Eq. 31) is off the exact first flexural frequency."""
-    warning = reduction_warning(reduction)
+def warn_reduction(reduction: Any, *, pull_option: str | None = None) -> None:
+    """Warn on stderr when the single-mode omega_0 (Eq. 31) is off the exact first flexural frequency.
+
+    ``pull_option``: the command's option for 2 b F_x in Eq. (31b)'s blanket term, if it has one.
+    """
+    warning = reduction_warning(reduction, pull_option=pull_option)
     if warning is not None:
         warn(warning)
 

@@ -89,7 +89,7 @@ def _run(arguments) -> int:
         cant_angle=None if arguments.cant_deg is None else math.radians(arguments.cant_deg),
         reduction=sdof_reduction(array, blanket_force=arguments.blanket_force),
     )
-    warn_reduction(result.reduction)
+    warn_reduction(result.reduction, pull_option="--blanket-force pull")
     if arguments.plot is not None:
         result.plot().save(arguments.plot)
 
@@ -109,7 +109,8 @@ def _run(arguments) -> int:
                 )
             )
         return (
-            f"K = {data['stiffness_n_per_m']:.6g} N/m, M = {data['mass_kg']:.6g} kg (Eq. 31); "
+            f"K = {data['stiffness_n_per_m']:.6g} N/m, M = {data['mass_kg']:.6g} kg "
+            f"(Eq. 31{'' if data['blanket_force'] == 'printed' else ', blanket term with 2 b F_x'}); "
             f"omega0 = {data['omega0_rad_s']:.6g} rad/s ({data['frequency_hz']:.6g} Hz; exact f1 = "
             f"{data['first_flexural_hz']:.6g} Hz)\n"
             f"SHAD = {data['shadow_factor']:.4f}, T_R = {data['radiation_temperature_k']:.5g} K, "

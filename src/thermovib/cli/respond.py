@@ -60,7 +60,7 @@ def _run(arguments) -> int:
         raise InputError("--initial-temperature-k: only used with --model radiation")
     array = load(arguments)
     reduction = sdof_reduction(array, blanket_force=arguments.blanket_force)
-    warn_reduction(reduction)
+    warn_reduction(reduction, pull_option="--blanket-force pull")
     response = thermal_response(array, reduction=reduction, rtol=arguments.rtol, **sunrise_arguments(arguments))
     save_outputs(arguments.csv, response.to_table, arguments.plot, response.plot)
 
@@ -69,7 +69,7 @@ def _run(arguments) -> int:
             return "n/a" if value is None else format(value, fmt)
 
         rows = [
-            ("model", data["model"]),
+            ("model", data["model"] + ("" if data["blanket_force"] == "printed" else " (Eq. 31b with 2 b F_x)")),
             ("theta_s / gamma [deg]", f"{data['solar_angle_deg']:g} / {data['cant_angle_deg']:g}"),
             ("damping ratio", f"{data['damping_ratio']:g}"),
             ("duration [s] (samples)", f"{data['duration_s']:g} ({data['samples']})"),

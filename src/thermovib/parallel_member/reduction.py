@@ -6,13 +6,14 @@ mass M of Eqs. (31b, 31c). The default shape functions are those of the paper ("
 Shadowing"): the first flexural mode of Eq. (15), N_b = phi, N_sb = psi, normalised to the tip,
 phi(L) = 1, so that U(t) is the tip deflection.
 
-Eq. (31b) is implemented as printed: the blanket term is P int N_sb'^2. The modes use the
+Eq. (31b) is implemented as printed by default: the blanket term is P int N_sb'^2. The modes use the
 blanket force 2 b F_x of Eq. (9a) in Eq. (16); with the Table 1 preload P = 667.2 N
 (2 b F_x = 667.185 N rounded) omega_0 therefore differs from the exact first flexural frequency
 in the fifth digit, and equals it to rounding when P = 2 b F_x (``preload = "equilibrium"``).
 A stated P far from 2 b F_x moves omega_0 far from the modes' frequency (P = 11,300 N on SSF:
 +534 %); :attr:`SdofReduction.blanket_pull_omega0_rad_s` gives omega_0 with 2 b F_x in that term,
-and the warnings name it (:func:`thermovib.report.prose.reduction_warning`).
+the warnings name it (:func:`thermovib.report.prose.reduction_warning`), and
+``sdof_reduction(array, blanket_force="pull")`` puts 2 b F_x there (:data:`BLANKET_FORCES`).
 
 The reduction of many designs (:func:`reductions`) and of one (:func:`sdof_reduction`) are the
 same computation: :func:`eq31` assembles K and M from the integrals of the shapes, which come
@@ -132,13 +133,13 @@ class ShapeIntegrals:
 
 
 def eq31(
-    p: FlexuralParameters, blanket_mass: Any, integrals: ShapeIntegrals, blanket_force: Any = None
+    p: FlexuralParameters, blanket_mass: Any, integrals: ShapeIntegrals, blanket_tension: Any = None
 ) -> tuple[tuple, tuple]:
     """The three terms of K (Eq. 31b) [N/m] and of M (Eq. 31c) [kg].
 
     K = EI int N_b''^2 - P int N_b'^2 + P int N_sb'^2 (as printed, with P),
     M = m_x int N_b^2 + 2 b sigma_sb int N_sb^2 + M_s N_b(L)^2; ``blanket_mass`` is b sigma_sb.
-    ``blanket_force`` [N], if given, replaces P in the blanket term (:data:`BLANKET_FORCES`).
+    ``blanket_tension`` [N], if given, replaces P in the blanket term (2 b F_x for :data:`BLANKET_FORCES` "pull").
     """
     load_term = (
         p.load * integrals.slope_squared if integrals.load_slope_squared is None else integrals.load_slope_squared
@@ -146,7 +147,7 @@ def eq31(
     stiffness_terms = (
         p.stiffness * integrals.curvature_squared,
         -load_term,
-        (p.load if blanket_force is None else blanket_force) * integrals.blanket_slope_squared,
+        (p.load if blanket_tension is None else blanket_tension) * integrals.blanket_slope_squared,
     )
     mass_terms = (
         p.mass * integrals.value_squared,
@@ -407,13 +408,20 @@ class SdofReduction(Result):
         return math.sqrt(self.stiffness / self.mass)
 
     @property
+    def term_names(self) -> tuple[str, ...]:
+        """The names of the terms of Eqs. (31b, 31c), the blanket term's with the force used."""
+        if self.blanket_force == "printed":
+            return TERM_NAMES
+        return (*TERM_NAMES[:2], "2 b F_x int N_sb'^2", *TERM_NAMES[3:])
+
+    @property
     def blanket_pull_omega0_rad_s(self) -> float:
         """omega_0 [rad/s] with the blankets' pull 2 b F_x in the blanket term of Eq. (31b) instead of P.
 
         The modes (Eq. 16) take the blanket force at the bar as 2 b F_x; Eq. (31b) as printed takes
         P, equal to it in equilibrium. For a stated P far from 2 b F_x this is the Rayleigh quotient
         of the structure the modes describe (with the default shapes, the exact first frequency);
-        ``omega0_rad_s`` stays Eq. (31b) as printed (module docstring).
+        it is ``omega0_rad_s`` itself with ``blanket_force = "pull"``.
         """
         used = self.array.truss.axial_load if self.blanket_force == "printed" else self.array.blanket.total_tension
         pull_stiffness = self.stiffness + (self.array.blanket.total_tension - used) * self.blanket_slope_squared
@@ -457,12 +465,12 @@ class SdofReduction(Result):
     def to_table(self) -> Table:
         return Table.of(
             [("term", "", "term of Eq. (31b) or (31c)"), ("value", "", "N/m for K, kg for M")],
-            [list(TERM_NAMES), [*self.stiffness_terms, *self.mass_terms]],
+            [list(self.term_names), [*self.stiffness_terms, *self.mass_terms]],
         )
 
     def plot(self, ax: Any = None) -> Any:
         """The three terms of K and of M, each as a share of its total."""
-        return flutter_plots.plot_reduction_terms(self, TERM_NAMES, ax=ax)
+        return flutter_plots.plot_reduction_terms(self, self.term_names, ax=ax)
 
 
 TERM_NAMES = (

@@ -193,8 +193,14 @@ def critical_omega0_warning(found: Any) -> str | None:
     )
 
 
-def reduction_warning(reduction: Any) -> str | None:
-    """The single-mode omega_0 (Eq. 31) more than 1 % off the exact first flexural frequency, worded; or None."""
+def reduction_warning(reduction: Any, *, pull_option: str | None = None) -> str | None:
+    """The single-mode omega_0 (Eq. 31) more than 1 % off the exact first flexural frequency, worded; or None.
+
+    Where the reduction uses Eq. (31b) as printed, its array states a preload off the blankets'
+    pull and 2 b F_x in the blanket term would bring omega_0 within the tolerance, the warning
+    names that cause and gives that omega_0; ``pull_option`` is how the caller's user asks for it
+    (e.g. ``"--blanket-force pull"``), None where the caller has no such option.
+    """
     if abs(reduction.frequency_error) <= FREQUENCY_TOLERANCE:
         return None
     text = (
@@ -202,13 +208,17 @@ def reduction_warning(reduction: Any) -> str | None:
         f"flexural frequency {reduction.first_flexural_omega_rad_s:.6g} rad/s by "
         f"{100 * reduction.frequency_error:+.1f} %; kappa and the flutter margin inherit that error"
     )
-    if preload_warning(reduction.array) is None:
-        return text
     pulled = reduction.blanket_pull_omega0_rad_s
     error = pulled / reduction.first_flexural_omega_rad_s - 1.0
+    if reduction.blanket_force != "printed" or preload_warning(reduction.array) is None:
+        return text
+    if not abs(error) <= FREQUENCY_TOLERANCE:  # not the preload's doing (user shapes): no remedy to give
+        return text
     off = "the exact frequency to rounding" if abs(error) < 1e-9 else f"{100 * error:+.2g} % off"
-    return (
-        f"{text}, and the verdicts may change: it comes from the stated preload, and {PRELOAD_CAUSE} "
-        f"(blanket_force = 'pull', --blanket-force pull in flutter and respond, puts 2 b F_x there: omega_0 = "
-        f"{pulled:.6g} rad/s, {off})"
+    remedy = (
+        f"{pull_option} puts 2 b F_x there: omega_0 = {pulled:.6g} rad/s, {off}"
+        if pull_option is not None
+        else f"with 2 b F_x there omega_0 = {pulled:.6g} rad/s, {off}; this command uses Eq. (31b) as printed, "
+        'and axial_load = "equilibrium" in the case file gives P = 2 b F_x'
     )
+    return f"{text}, and the verdicts may change: it comes from the stated preload, and {PRELOAD_CAUSE} ({remedy})"
