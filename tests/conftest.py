@@ -91,9 +91,6 @@ class _UndrawnRenderer(_NoRenderer):
         future.set_result(RenderedFigure(png=b"", svg=b""))
         return future
 
-    def take_back(self, name, future):
-        return None
-
     def result(self, name, future):
         return future.result()
 

@@ -1,9 +1,11 @@
 """The background renderer and the fixed figure layout.
 
-* The worker is a fork of this process (Linux) or a script that imports matplotlib only, and
-  either draws the same PNG as this process; the renderer tests run with both.
-* Figures the worker has not started can be taken back and drawn here, in any order, with the
-  same errors; the rest still come from the worker.
+* The worker is a fork of this process (Linux) or a script that imports matplotlib and pyvips
+  only, and either draws the same files; the renderer tests run with both.
+* The PNG is the SVG rasterised: it has the chosen resolution and shows what matplotlib's own
+  raster backend draws, and both files are reproducible.
+* libvips is never loaded in this process (a fork after it may hang), and a process that has
+  loaded it starts the script instead of forking.
 * Leaving the renderer ends its process, normally or by an exception.
 * A figure laid out with fixed margins has its panels where the margins say and, for the
   report's plots on the SSF case, no text outside the figure.
@@ -18,7 +20,7 @@ from pathlib import Path
 import pytest
 
 from thermovib.plotting import Margins, new_axes, render_worker, rendering
-from thermovib.plotting.rendering import BackgroundRenderer, RenderingError, render_figure
+from thermovib.plotting.rendering import BackgroundRenderer, RenderingError, render_figures
 
 DPI = 60
 
@@ -47,7 +49,7 @@ def test_the_worker_is_started_the_chosen_way(worker_start):
     assert renderer._process.returncode == 0
 
 
-def test_worker_script_imports_only_the_standard_library_and_matplotlib():
+def test_worker_script_imports_only_the_standard_library_matplotlib_and_pyvips():
     tree = ast.parse(Path(render_worker.__file__).read_text(encoding="utf-8"))
     imported = set()
     for node in ast.walk(tree):
@@ -56,52 +58,74 @@ def test_worker_script_imports_only_the_standard_library_and_matplotlib():
         elif isinstance(node, ast.ImportFrom):
             imported.add((node.module or "").split(".")[0])
     assert "thermovib" not in imported
-    assert "matplotlib" in imported
+    assert {"matplotlib", "pyvips"} <= imported
 
 
-@pytest.mark.usefixtures("worker_start")
-def test_worker_draws_what_this_process_draws():
-    import pickle
-
-    reference = _line_plot("same bytes")
-    here = render_figure(pickle.loads(pickle.dumps(reference.figure)), png_dpi=DPI)
-    with BackgroundRenderer(png_dpi=DPI) as renderer:
-        drawn = renderer.result("line", renderer.submit("line", reference))
-    assert drawn.png == here.png
-    assert drawn.svg.lstrip().startswith(b"<?xml") and b"<svg" in drawn.svg
+def test_the_forked_worker_and_the_script_draw_the_same_files(monkeypatch):
+    if not rendering.FORK_WORKER:
+        pytest.skip("this platform starts the worker as a script")
+    drawn = []
+    for forked in (True, False):
+        monkeypatch.setattr(rendering, "FORK_WORKER", forked)
+        drawn.append(render_figures([("line", _line_plot("same bytes"))], png_dpi=DPI)[0])
+    assert drawn[0] == drawn[1]
+    assert drawn[0].svg.lstrip().startswith(b"<?xml") and b"<svg" in drawn[0].svg
 
 
 def test_the_png_has_the_chosen_resolution_and_both_files_are_reproducible():
     import io
-    import pickle
 
     import matplotlib.image
 
-    plot = _line_plot("reproducible")
-    first, second = (render_figure(pickle.loads(pickle.dumps(plot.figure)), png_dpi=DPI) for _ in range(2))
-    assert first.svg == second.svg and first.png == second.png
+    first, second = render_figures([(name, _line_plot("reproducible")) for name in ("first", "second")], png_dpi=DPI)
+    assert first == second
     pixels = matplotlib.image.imread(io.BytesIO(first.png))
     assert pixels.shape[:2] == (round(2.0 * DPI), round(3.0 * DPI))  # figsize (3 in, 2 in) at DPI
     assert pixels[..., :3].min() < 0.5 and pixels[..., :3].max() == 1.0  # dark lines on the white figure
 
 
-@pytest.mark.usefixtures("worker_start")
-def test_figures_not_started_are_taken_back_and_the_rest_come_from_the_worker():
-    with BackgroundRenderer(png_dpi=DPI) as renderer:
-        futures = [renderer.submit(f"figure {index}", _line_plot(f"figure {index}")) for index in range(6)]
-        taken = []
-        for index in reversed(range(6)):
-            rendered = renderer.take_back(f"figure {index}", futures[index])
-            if rendered is None:
-                break
-            assert rendered.png[:8] == b"\x89PNG\r\n\x1a\n"
-            taken.append(index)
-        left = [index for index in range(6) if index not in taken]
-        assert left, "the worker had started none"
-        for index in left:
-            assert renderer.take_back(f"figure {index}", futures[index]) is None
-            assert renderer.result(f"figure {index}", futures[index]).png[:8] == b"\x89PNG\r\n\x1a\n"
-    assert renderer._process.returncode == 0
+def test_the_png_shows_what_matplotlib_draws():
+    """The rasterised SVG against matplotlib's own raster backend (Agg), for a figure with text, a
+    log axis (mathtext tick labels), a legend and an image: same size, and 6 x 6 pixel block
+    averages that differ only where the two rasterisers antialias glyphs and edges differently
+    (here at most 0.17 of full scale, 0.008 on average; the Agg image shifted by 2 pixels differs
+    from itself by 0.33 at most, and a missing label or image by more)."""
+    import io
+    import pickle
+
+    import matplotlib.image
+    import numpy as np
+
+    plot = new_axes(figsize=(4.0, 3.0))
+    plot.ax.semilogy([1.0, 2.0, 3.0], [1e-2, 1.0, 1e2], label="$\\theta_E/\\theta_0$")
+    plot.ax.imshow(np.arange(12.0).reshape(3, 4), extent=(1.5, 2.5, 1e-1, 1e1), aspect="auto")
+    plot.ax.set(title="rasterised", xlabel="frequency [Hz]")
+    plot.ax.legend()
+    plot.figure.set_layout_engine("none")
+    agg = io.BytesIO()
+    pickle.loads(pickle.dumps(plot.figure)).savefig(agg, format="png", dpi=DPI)
+    rendered = render_figures([("check", plot)], png_dpi=DPI)[0]
+    ours, reference = (matplotlib.image.imread(io.BytesIO(data))[..., :3] for data in (rendered.png, agg.getvalue()))
+    assert ours.shape == reference.shape
+
+    def blocks(pixels, size=6):
+        rows, columns = (extent // size * size for extent in pixels.shape[:2])
+        return pixels[:rows, :columns].reshape(rows // size, size, columns // size, size, 3).mean(axis=(1, 3))
+
+    difference = np.abs(blocks(ours) - blocks(reference))
+    assert difference.max() < 0.25 and difference.mean() < 0.015
+
+
+def test_libvips_is_never_loaded_here_and_a_process_that_has_it_does_not_fork(monkeypatch):
+    import sys
+    import types
+
+    render_figures([("line", _line_plot("no libvips here"))], png_dpi=DPI)
+    assert "pyvips" not in sys.modules
+    monkeypatch.setattr(rendering, "FORK_WORKER", True)
+    assert rendering._forkable()
+    monkeypatch.setitem(sys.modules, "pyvips", types.ModuleType("pyvips"))
+    assert not rendering._forkable()
 
 
 @pytest.mark.usefixtures("worker_start")
@@ -112,18 +136,9 @@ def test_a_figure_that_fails_to_draw_is_one_error_here_and_in_the_worker():
             renderer.result("broken", first)
         # The worker survives a figure it could not draw.
         assert renderer.result("fine", renderer.submit("fine", _line_plot("fine"))).png
-        blocker = renderer.submit("blocker", _line_plot("blocker"))
-        last = renderer.submit("broken again", _line_plot("$\\frac{1}{$"))
-        outcome = None
-        try:
-            outcome = renderer.take_back("broken again", last)
-        except RenderingError as error:
-            assert "ValueError" in str(error) and "\n" not in str(error)
-        else:
-            assert outcome is None  # the worker got it first
-            with pytest.raises(RenderingError, match="ValueError"):
-                renderer.result("broken again", last)
-        renderer.result("blocker", blocker)
+        with pytest.raises(RenderingError, match="ValueError") as raised:
+            render_figures([("broken again", _line_plot("$\\frac{1}{$"))], png_dpi=DPI)
+        assert "\n" not in str(raised.value)
 
 
 @pytest.mark.usefixtures("worker_start")

@@ -1,8 +1,14 @@
-"""The renderer process: draws pickled figures to PNG and SVG, one at a time.
+"""The renderer process: draws pickled figures to SVG and PNG, one at a time.
+
+Each figure is drawn once, by matplotlib, to SVG; the PNG is that SVG rasterised by libvips
+(through pyvips, whose wheels bundle it), so the two files show the same drawing and the figure's
+layout, ticks and text are computed once instead of once per format. libvips is loaded only in
+this process, never in the caller: a process that forks after libvips has started its threads can
+hang in the child (seen in 2 forks of 20), and the caller forks this worker.
 
 Run as a script (``python -P .../render_worker.py``), not imported as part of thermovib: it
-needs only matplotlib, so it starts in the time matplotlib takes to import instead of paying for
-thermovib, SciPy and the command-line interface as well. On Linux the caller forks instead and
+needs only matplotlib and pyvips, so it starts in the time they take to import instead of paying
+for thermovib, SciPy and the command-line interface as well. On Linux the caller forks instead and
 runs :func:`serve` in the child, which starts at once with matplotlib already imported. The parent writes ``(pickled figure,
 PNG resolution)`` pairs to its standard input and reads ``("ok", png, svg)`` or ``("error",
 "Type: message")`` from its standard output, one answer per figure. It ends when its standard
@@ -41,17 +47,36 @@ SVG_SETTINGS: dict[Any, Any] = {"svg.hashsalt": "thermovib"}
 gives the same file."""
 
 
+SVG_UNITS_PER_INCH = 72.0
+"""matplotlib's SVG user units (points): the figure's size in inches times this."""
+
+
+def rasterize(svg: bytes, *, png_dpi: float) -> bytes:
+    """PNG bytes of an SVG written by matplotlib, at ``png_dpi`` dots per inch (libvips' SVG loader).
+
+    libvips is told to use one thread: the caller computes on the other core.
+    """
+    os.environ.setdefault("VIPS_CONCURRENCY", "1")  # read when libvips starts, at the import
+    import pyvips  # not at the top: only this process loads libvips (see the module docstring)
+
+    image = pyvips.Image.svgload_buffer(svg, scale=png_dpi / SVG_UNITS_PER_INCH)
+    return bytes(image.write_to_buffer(".png"))
+
+
 def render_figure(figure: Any, *, png_dpi: float) -> tuple[bytes, bytes]:
-    """PNG and SVG bytes of ``figure`` from one draw each (its layout engine is switched off after the PNG)."""
+    """PNG and SVG bytes of ``figure`` from one draw: the SVG, then the PNG rasterised from it.
+
+    The SVG is drawn at ``png_dpi`` so that the artists it holds as images (rasterised ones) have
+    the PNG's resolution; the rest of it is vector and does not depend on the resolution.
+    """
     import matplotlib  # not at the top: main() sets the signals first
 
     pin_titles(figure)
-    png, svg = io.BytesIO(), io.BytesIO()
-    figure.savefig(png, format="png", dpi=png_dpi)
-    figure.set_layout_engine("none")
+    svg = io.BytesIO()
     with matplotlib.rc_context(SVG_SETTINGS):
-        figure.savefig(svg, format="svg", metadata={"Date": None})
-    return png.getvalue(), svg.getvalue()
+        figure.savefig(svg, format="svg", metadata={"Date": None}, dpi=png_dpi)
+    markup = svg.getvalue()
+    return rasterize(markup, png_dpi=png_dpi), markup
 
 
 def _exit_with_parent(parent: int) -> None:

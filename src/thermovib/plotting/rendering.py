@@ -1,16 +1,20 @@
-"""Draw figures to PNG and SVG in a background process while the caller goes on computing.
+"""Draw figures to SVG and PNG in a background process while the caller goes on computing.
 
 Drawing a figure is pure Python under the GIL (a thread rendering beside a computation made both
 slower: 7.1 s against 5.4 s one after the other, benchmarks/report.py machine), so the figures
-are pickled and drawn by one worker process. The worker only returns bytes; every file is written
-by the caller, so a killed or interrupted run cannot leave files behind through the worker.
+are pickled and drawn by one worker process. The worker draws each figure once, to SVG, and
+rasterises that SVG to the PNG with libvips (:mod:`thermovib.plotting.render_worker`); libvips is
+loaded in worker processes only, so this process stays safe to fork. The worker only returns
+bytes; every file is written by the caller, so a killed or interrupted run cannot leave files
+behind through the worker.
 
 On Linux, with a non-interactive matplotlib backend (the command line's Agg), the worker is a fork
 of the caller made when the first figure is handed over: it has matplotlib imported already, so it
 costs no start-up (a fresh interpreter importing matplotlib is about 1.3 s of CPU, which the first
 figures waited for). Elsewhere (macOS, where forking a process that has loaded system frameworks
-is unsafe, and Windows) it is a plain script that imports only matplotlib
-(:mod:`thermovib.plotting.render_worker`), started with the caller's interpreter. Either talks over
+is unsafe, and Windows), or in a process that has loaded libvips itself, it is a plain script that
+imports only matplotlib and pyvips (:mod:`thermovib.plotting.render_worker`), started with the
+caller's interpreter. Either talks over
 two pipes and ends by itself when the caller dies.
 """
 
@@ -27,12 +31,12 @@ import time
 import traceback
 import warnings
 from collections import deque
+from collections.abc import Iterable
 from concurrent.futures import CancelledError, Future
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
 
-from thermovib.plotting import Plot, pyplot, render_worker
+from thermovib.plotting import Plot, render_worker
 
 FORK_WORKER = sys.platform == "linux" and hasattr(os, "fork")
 """Whether the worker may be a fork of the caller (see the module docstring); else the script."""
@@ -49,7 +53,7 @@ START_TIMEOUT_S = 60.0
 
 @dataclass(frozen=True)
 class RenderedFigure:
-    """One figure drawn with a single layout pass: the PNG and SVG file contents."""
+    """One figure drawn once: the SVG, and the PNG rasterised from it (the file contents)."""
 
     png: bytes
     svg: bytes
@@ -64,38 +68,35 @@ class RenderingError(RuntimeError):
         self.name = name
 
 
-def render_figure(figure: Any, *, png_dpi: float) -> RenderedFigure:
-    """PNG and SVG of ``figure`` from one layout pass.
+def render_figures(plots: Iterable[tuple[str, Plot]], *, png_dpi: float) -> list[RenderedFigure]:
+    """SVG and PNG of each named plot, drawn by one worker process (each plot is closed).
 
     Parameters
     ----------
-    figure : matplotlib.figure.Figure
-        The figure; its layout engine is switched off after the PNG.
+    plots : iterable of (str, Plot)
+        The figures, each with the name its errors give.
     png_dpi : float
-        Resolution of the PNG [dots per inch].
+        Resolution of the PNGs [dots per inch].
 
     Returns
     -------
-    RenderedFigure
-        The bytes of both files.
+    list of RenderedFigure
+        The bytes of both files of each figure, in order.
+
+    Raises
+    ------
+    RenderingError
+        If a figure cannot be drawn.
 
     Notes
     -----
-    The PNG draw runs the layout engine once; the SVG is then drawn with that layout kept (the
-    layout is in figure-relative units, so it does not depend on the resolution).
-    The SVG holds no date and takes its element ids from a fixed salt, so the same figure gives
-    the same bytes.
+    Each figure is drawn once, by matplotlib, to SVG (its layout engine runs in that draw); the
+    PNG is that SVG rasterised by libvips. The SVG holds no date and takes its element ids from a
+    fixed salt, so the same figure gives the same bytes, and so does its PNG.
     """
-    return RenderedFigure(*render_worker.render_figure(figure, png_dpi=png_dpi))
-
-
-def render_pickled_figure(pickled: bytes, png_dpi: float) -> RenderedFigure:
-    """:func:`render_figure` of a pickled figure, which is closed afterwards (the worker's task)."""
-    figure = pickle.loads(pickled)
-    try:
-        return render_figure(figure, png_dpi=png_dpi)
-    finally:
-        pyplot().close(figure)
+    with BackgroundRenderer(png_dpi=png_dpi) as renderer:
+        futures = [(name, renderer.submit(name, plot)) for name, plot in plots]
+        return [renderer.result(name, future) for name, future in futures]
 
 
 _WORKER_ENDS: set[int] = set()
@@ -192,8 +193,12 @@ class _ForkedWorker:
 
 def _forkable() -> bool:
     """Whether the worker may be forked now: Linux, called from the main thread (no other thread
-    of the caller's can be inside a lock the child needs), matplotlib on a non-interactive backend."""
+    of the caller's can be inside a lock the child needs), libvips not loaded here (its threads
+    can leave a fork hung, see :mod:`thermovib.plotting.render_worker`), matplotlib on a
+    non-interactive backend."""
     if not FORK_WORKER or "matplotlib" not in sys.modules or threading.current_thread() is not threading.main_thread():
+        return False
+    if "pyvips" in sys.modules:
         return False
     return sys.modules["matplotlib"].get_backend().lower() in NON_INTERACTIVE_BACKENDS
 
@@ -216,7 +221,6 @@ class BackgroundRenderer:
         self._process: subprocess.Popen[bytes] | _ForkedWorker | None = None
         self._ends: tuple[int, ...] = ()  # this process's ends of the worker's pipes
         self._jobs: deque[tuple[Future[RenderedFigure], bytes]] = deque()
-        self._pickled: dict[Future[RenderedFigure], bytes] = {}
         self._ready = threading.Condition()
         self._closing = False
         self._dispatcher = threading.Thread(target=self._dispatch, name="figure renderer", daemon=True)
@@ -251,7 +255,7 @@ class BackgroundRenderer:
                     break
                 future, pickled = self._jobs.popleft()
                 if not future.set_running_or_notify_cancel():
-                    continue  # taken back by the caller
+                    continue  # cancelled: the renderer is stopping
                 process = self._process  # started by submit() with the job
             assert process is not None and process.stdin is not None and process.stdout is not None
             try:
@@ -292,28 +296,11 @@ class BackgroundRenderer:
                 raise RenderingError(name, "the renderer process died")
             self._start()  # now, so that the worker starts up while the caller goes on computing
             self._jobs.append((future, pickled))
-            self._pickled[future] = pickled
             self._ready.notify()
         return future
 
-    def take_back(self, name: str, future: Future[RenderedFigure]) -> RenderedFigure | None:
-        """Draw a submitted figure in this process if the worker has not started it, else None.
-
-        The caller has finished computing and its core is free: the figures at the end of the
-        queue are drawn here while the worker draws those at its front. A drawing error is a
-        :class:`RenderingError`, as in the worker.
-        """
-        pickled = self._pickled.pop(future, None)
-        if pickled is None or not future.cancel():
-            return None
-        try:
-            return render_pickled_figure(pickled, self.png_dpi)
-        except Exception as error:
-            raise RenderingError(name, error) from error
-
     def result(self, name: str, future: Future[RenderedFigure]) -> RenderedFigure:
         """The files of a submitted figure; :class:`RenderingError` if drawing failed or hung."""
-        self._pickled.pop(future, None)
         try:
             return future.result(timeout=RENDER_TIMEOUT_S)
         except TimeoutError as error:

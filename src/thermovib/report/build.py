@@ -11,11 +11,10 @@ is refused. A temporary folder left by a SIGKILL is removed by the next run only
 our marker and its PID is no longer alive; a previous report set aside by a replacement that was
 killed between its two renames is put back.
 
-Figures (laid out once, when created) are drawn to PNG and SVG by one background process while
-the next steps compute (:class:`thermovib.plotting.rendering.BackgroundRenderer`); once the last
-step has run, this process draws the figures the worker has not started, from the end of the
-queue. Both return bytes and every file is written here, into the temporary folder, so the rules
-above hold for figures as well.
+Figures (laid out once, when created) are drawn to SVG, and rasterised from it to PNG, by one
+background process while the next steps compute
+(:class:`thermovib.plotting.rendering.BackgroundRenderer`). It returns bytes and every file is
+written here, into the temporary folder, so the rules above hold for figures as well.
 """
 
 from __future__ import annotations
@@ -183,21 +182,7 @@ class _PendingFigures:
         self.queue.append((title, item, future))
 
     def write(self, *, wait: bool) -> None:
-        """Write the figures drawn so far (all of them if ``wait``); a drawing error is a ReportError.
-
-        With ``wait`` (every step has run), this process draws the figures the worker has not
-        started, from the end of the queue, while the worker goes on from its front.
-        """
-        if wait:
-            for title, item, future in reversed(self.queue):
-                try:
-                    rendered = self.renderer.take_back(item.name, future)
-                except RenderingError as error:
-                    raise ReportError(title, error) from error
-                if rendered is None:  # the worker has it: so has it every figure before
-                    break
-                _write_figure(self.workspace, item, rendered)
-            self.queue = [entry for entry in self.queue if not entry[2].cancelled()]
+        """Write the figures drawn so far (all of them if ``wait``); a drawing error is a ReportError."""
         while self.queue and (wait or self.queue[0][2].done()):
             title, item, future = self.queue.pop(0)
             try:

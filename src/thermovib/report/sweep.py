@@ -27,7 +27,7 @@ from thermovib.cases import case_from_mapping
 from thermovib.config import SECTIONS, SolarArray
 from thermovib.errors import InputError
 from thermovib.plotting import Plot
-from thermovib.plotting.rendering import render_figure
+from thermovib.plotting.rendering import render_figures
 from thermovib.plotting.sweep import plot_histogram, plot_sweep_contour, plot_sweep_scatter
 from thermovib.report.html import escape, inputs_html, number, page_head, table
 from thermovib.results import thermovib_version, to_json
@@ -385,13 +385,9 @@ def build_sweep_report(result: str | Path, out_dir: str | Path) -> Path:
         raise InputError(f"--out = {str(out_dir)!r}: exists and is not an empty folder; give a new or empty folder")
     frame = load(result)
     data = summary(frame)
-    rendered = []
-    for name, title, caption, plot in _report_figures(frame):
-        try:
-            files = render_figure(plot.figure, png_dpi=PNG_DPI)
-        finally:
-            plot.close()
-        rendered.append((name, title, caption, files))
+    figures = _report_figures(frame)
+    drawn = render_figures(((name, plot) for name, _, _, plot in figures), png_dpi=PNG_DPI)
+    rendered = [(name, title, caption, files) for (name, title, caption, _), files in zip(figures, drawn)]
     target.parent.mkdir(parents=True, exist_ok=True)
     workspace = Path(tempfile.mkdtemp(dir=target.parent, prefix=f".{target.name}.tmp-"))
     try:
