@@ -79,14 +79,13 @@ class _NoRenderer:
 
 
 class _UndrawnRenderer(_NoRenderer):
-    """The renderer's interface without drawing: each figure is pickled (as for the worker) and
-    closed, and its files are empty."""
+    """The renderer's interface without drawing: each figure is made as in the worker (the
+    function that makes it pickled, unpickled and called) and closed undrawn; its files are empty."""
 
-    def submit(self, name, plot):
+    def submit(self, name, draw):
         from thermovib.plotting.rendering import RenderedFigure  # thermovib after the BLAS settings above
 
-        pickle.dumps(plot.figure)
-        plot.close()
+        pickle.loads(pickle.dumps(draw))().close()
         future = Future()
         future.set_result(RenderedFigure(png=b"", svg=b""))
         return future

@@ -108,8 +108,6 @@ def _steps_on(array, *keys):
     for key, _title, step in STEPS:
         if key in keys:
             section = step(array, context)
-            for figure in section.figures:
-                figure.plot.close()
             context[key] = section.results
     return context
 
@@ -135,8 +133,6 @@ def test_report_on_an_orbit_without_night_says_where_the_response_starts():
     context = _steps_on(array, "environment")
     assert math.isnan(context["environment"]["front_end_of_eclipse_temperature_k"])
     response = {key: step for key, _title, step in STEPS}["response"](array, context)
-    for figure in response.figures:
-        figure.plot.close()
     assert response.results["radiation"]["initial_temperature_k"] == sunrise_temperature(array, default_orbit())
     assert "has no night" in response.html
 

@@ -27,8 +27,9 @@ def test_section_results_and_body(section):
 def test_section_figure_can_be_handed_to_the_renderer(section):
     (figure,) = section.figures
     assert len(figure.table) == REPORT_MODES
-    pickle.dumps(figure.plot.figure)  # the report's background renderer pickles every figure
-    figure.plot.close()
+    drawn = pickle.loads(pickle.dumps(figure.draw))()  # as the report's renderer process does
+    assert len(drawn.axes) == 6  # the first six FE modes
+    drawn.close()
 
 
 def test_step_runs_before_the_conclusions():

@@ -186,8 +186,6 @@ def test_the_eclipse_exit_section_runs_at_the_time_domain_sections_point(ssf):
     # while the time-domain section beside it used those settings and gamma = 0.
     options = dataclasses.replace(QUICK, response_solar_angle_deg=60.0, response_damping_ratio=0.01)
     section = eclipse_exit_step(ssf, {"options": options})
-    for figure in section.figures:
-        figure.plot.close()
     results = section.results
     assert (results["solar_angle_deg"], results["damping_ratio"], results["cant_angle_deg"]) == (60.0, 0.01, 0.0)
     assert "as the time-domain section" in section.html

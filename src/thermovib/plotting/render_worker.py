@@ -8,10 +8,13 @@ hang in the child (seen in 2 forks of 20), and the caller forks this worker.
 
 Run as a script (``python -P .../render_worker.py``), not imported as part of thermovib: it
 needs only matplotlib and pyvips, so it starts in the time they take to import instead of paying
-for thermovib, SciPy and the command-line interface as well. On Linux the caller forks instead and
-runs :func:`serve` in the child, which starts at once with matplotlib already imported. The parent writes ``(pickled figure,
-PNG resolution)`` pairs to its standard input and reads ``("ok", png, svg)`` or ``("error",
-"Type: message")`` from its standard output, one answer per figure. It ends when its standard
+for thermovib, SciPy and the command-line interface as well (a figure handed over as the function
+that makes it imports what that function needs when it is unpickled). On Linux the caller forks
+instead and runs :func:`serve` in the child, which starts at once with matplotlib already
+imported. The parent writes ``(pickled figure, PNG resolution)`` pairs to its standard input, the
+figure being a matplotlib figure or a function of no argument returning an object whose
+``figure`` attribute is one, and reads ``("ok", png, svg)`` or ``("error", "Type: message")``
+from its standard output, one answer per figure. It ends when its standard
 input is closed (the parent finished, or died: then the pipe closes by itself) or when its parent
 process is gone.
 """
@@ -115,6 +118,8 @@ def serve(requests: Any, answers: Any) -> None:
             return
         try:
             figure = pickle.loads(pickled)
+            if callable(figure):  # a function that makes the figure (see the module docstring)
+                figure = figure().figure
             try:
                 answer: tuple[Any, ...] = ("ok", *render_figure(figure, png_dpi=png_dpi))
             finally:

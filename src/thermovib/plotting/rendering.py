@@ -31,7 +31,7 @@ import time
 import traceback
 import warnings
 from collections import deque
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 from concurrent.futures import CancelledError, Future
 from dataclasses import dataclass
 from pathlib import Path
@@ -282,14 +282,20 @@ class BackgroundRenderer:
                 if future.set_running_or_notify_cancel():
                     future.set_exception(BrokenPipeError("the renderer process died"))
 
-    def submit(self, name: str, plot: Plot) -> Future[RenderedFigure]:
-        """Hand ``plot`` to the worker (the caller's copy is closed); the future gives its files."""
+    def submit(self, name: str, figure: Plot | Callable[[], Plot]) -> Future[RenderedFigure]:
+        """Hand a figure to the worker; the future gives its files.
+
+        ``figure`` is a drawn :class:`Plot` (pickled, and the caller's copy closed) or a picklable
+        function of no argument that makes one, which the worker calls: the figure is then built
+        there instead of in the caller.
+        """
         try:
-            pickled = pickle.dumps(plot.figure)
+            pickled = pickle.dumps(figure.figure if isinstance(figure, Plot) else figure)
         except Exception as error:
             raise RenderingError(name, error) from error
         finally:
-            plot.close()
+            if isinstance(figure, Plot):
+                figure.close()
         future: Future[RenderedFigure] = Future()
         with self._ready:
             if self._closing or not self._dispatcher.is_alive():

@@ -176,7 +176,7 @@ class _PendingFigures:
 
     def submit(self, title: str, item: Figure) -> None:
         try:
-            future = self.renderer.submit(item.name, item.plot)
+            future = self.renderer.submit(item.name, item.draw)
         except RenderingError as error:
             raise ReportError(title, error) from error
         self.queue.append((title, item, future))

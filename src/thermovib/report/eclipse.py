@@ -63,7 +63,7 @@ def eclipse_exit_step(array: SolarArray, context: dict[str, Any]) -> Section:
         "Eclipse exit: real against instant sunrise",
         f"Visible fraction of the solar disk through the exit penumbra ({math.degrees(result.orbit.beta_angle):.3g} deg beta) "
         "and the vibratory tip deflection it excites, with an instant sunrise delivering the same heat.",
-        result.plot(),
+        result.plot,
         result.to_table(),
     )
     return Section("eclipse_exit", title, data, [figure], body)

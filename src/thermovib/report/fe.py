@@ -111,7 +111,7 @@ def fe_step(array: SolarArray, context: dict[str, Any]) -> Section:
         "FE mode shapes of the whole array",
         "Blanket deflection of the first six FE modes (both blankets, truss on y = 0), each scaled to unit "
         "maximum; the title gives the family and the dominant blanket wave numbers (m, n).",
-        analysis.plot(),
+        analysis.plot,
         analysis.to_table(),
     )
     return Section("fe", "Model-form error: FE model of the whole array vs Eqs. 16, 18, 20", results, [figure], body)

@@ -16,12 +16,19 @@ from thermovib.results import Table
 
 @dataclass
 class Figure:
-    """One figure of the report: the drawing and the table of the data behind it."""
+    """One figure of the report: how to draw it and the table of the data behind it.
+
+    ``draw`` makes the figure: a function of no argument returning the :class:`Plot` (a result's
+    ``plot`` method, or a module-level function with its arguments bound by
+    :func:`functools.partial`). It is pickled and called by the report's renderer process, so
+    the figure is built there, beside the next step's computation, instead of in the report's
+    process.
+    """
 
     name: str
     title: str
     caption: str
-    plot: Plot
+    draw: Callable[[], Plot]
     table: Table
 
 

@@ -85,7 +85,7 @@ def sensitivity_step(array: SolarArray, context: dict[str, Any]) -> Section:
         "sensitivity_tornado",
         "Sensitivity of the flutter margin",
         "d ln(eta_cr/eta) / d ln(parameter) of the most influential parameters; CSV: every elasticity.",
-        result.plot(),
+        result.plot,
         result.to_table(),
     )
     return Section("sensitivity", "Sensitivities and the distance to flutter (beyond the paper)", data, [figure], body)

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import fields
+from functools import partial
 from typing import Any
 
 import numpy as np
@@ -22,7 +23,7 @@ from thermovib.errors import InputError
 from thermovib.geometry.shadow import member_shadow_factor, shadow_factor, shadow_family, shadow_profile
 from thermovib.parallel_member.response import thermal_response
 from thermovib.parallel_member.stability import stability_map
-from thermovib.plotting import Margins, new_axes
+from thermovib.plotting import Margins, Plot, new_axes
 from thermovib.plotting.shadow import plot_shadow_profiles
 from thermovib.report.comparison import compare_with_paper
 from thermovib.report.eclipse import eclipse_exit_step
@@ -88,7 +89,7 @@ def shadow_step(array: SolarArray, context: dict[str, Any]) -> Section:
         "fig03_shad",
         "Fig. 3: SHAD across a shadowed longeron",
         "Eq. 4 against y_p/d for several D/d at zero relative angle; the case's own D/d is included.",
-        plot_shadow_profiles(family),
+        partial(plot_shadow_profiles, family),
         data,
     )
     return Section("shadow", "Self-shadowing factor SHAD (Eqs. 2-4, Fig. 3)", results, [figure], body)
@@ -169,7 +170,7 @@ def modes_step(array: SolarArray, context: dict[str, Any]) -> Section:
                 f"Fig. {number_}: {family} modes",
                 f"First three {family} modes (Eqs. {15 if family == 'flexural' else 17}), truss and "
                 "blanket shapes along the array, each scaled to unit maximum.",
-                label.plot(),
+                label.plot,
                 label.shape_table(),
             )
         )
@@ -179,7 +180,7 @@ def modes_step(array: SolarArray, context: dict[str, Any]) -> Section:
             "fig09_blanket_modes",
             "Fig. 9: solar-blanket modes",
             "Lowest three membrane modes of Eq. 20 (y > 0 blanket; truss and spreader bar at rest).",
-            blanket.plot(),
+            blanket.plot,
             blanket.to_table(),
         )
     )
@@ -235,7 +236,7 @@ def frf_step(array: SolarArray, context: dict[str, Any]) -> Section:
         "fig10_frequency_response",
         "Fig. 10: frequency response to torsional base excitation",
         f"Elastic amplification theta_E/theta_0 at the tip and its maximum over x, zeta = {100 * damping:.3g} %.",
-        response.plot(),
+        response.plot,
         response.to_table(),
     )
     return Section("frf", "Forced torsional response (Eqs. 21-23, Fig. 10)", results, [figure], body)
@@ -270,6 +271,15 @@ def _cross_settings(context: dict[str, Any]) -> dict[str, Any]:
         "damping_ratio": options.excitation_damping_ratio,
         "tolerance_deg": options.tolerance_deg,
     }
+
+
+def _plot_rotation_readings(readings: dict[str, Any]) -> Plot:
+    """Fig. 11 for each rotation reading, side by side (drawn by the report's renderer process)."""
+    plot = new_axes(None, columns=2, figsize=(11, 4.2), sharey=True, margins=Margins(column_gap=0.45))
+    for ax, (rotation, history) in zip(plot.axes, readings.items()):
+        history.plot(ax=ax)
+        ax.set_title(f"{rotation} rotation", fontsize="small")
+    return plot
 
 
 def cross_shadow_step(array: SolarArray, context: dict[str, Any]) -> Section:
@@ -374,10 +384,6 @@ def cross_shadow_step(array: SolarArray, context: dict[str, Any]) -> Section:
         + table(["quantity", "total rotation", "elastic rotation"], rows, numeric={1, 2})
         + f'<p class="conclusion">{escape(results["conclusion"])}.</p>'
     )
-    plot = new_axes(None, columns=2, figsize=(11, 4.2), sharey=True, margins=Margins(column_gap=0.45))
-    for ax, (rotation, history) in zip(plot.axes, readings.items()):
-        history.plot(ax=ax)
-        ax.set_title(f"{rotation} rotation", fontsize="small")
     points = 51 if options_of(context).quick else 201
     tables = {rotation: history.shadow_table(points=points) for rotation, history in readings.items()}
     shadow_data = Table.of(
@@ -392,7 +398,7 @@ def cross_shadow_step(array: SolarArray, context: dict[str, Any]) -> Section:
         "Fig. 11: cross-member shadowing during torsional oscillation",
         "Shadowed region of the rear longeron in the (t/T_q, x/L) plane over one period, for the total and "
         "the elastic rotation reading.",
-        plot,
+        partial(_plot_rotation_readings, readings),
         shadow_data,
     )
     segment = thermal[decisive]
@@ -401,7 +407,7 @@ def cross_shadow_step(array: SolarArray, context: dict[str, Any]) -> Section:
         "Eq. 24: temperature of the longest-shadowed segment",
         f"Isothermal shadowed segment from the unshadowed equilibrium T_0 over one period ({decisive} reading); "
         "CSV: temperature drop along the shadowed sections.",
-        segment.plot(),
+        segment.plot,
         segment.to_table(),
     )
     return Section("cross_shadow", CROSS_TITLE, results, [fig11, fig24], body)
@@ -501,7 +507,7 @@ def flutter_step(array: SolarArray, context: dict[str, Any]) -> Section:
         "Fig. 12: stability boundaries",
         "eta_cr = 2 zeta/kappa for each damping ratio and the case's points for gamma = 0, theta_s = "
         f"{', '.join(f'{v:g}' for v in options.solar_angles_deg)} deg.",
-        fig12.plot(),
+        fig12.plot,
         fig12.to_table(),
     )
     return Section(
@@ -512,6 +518,16 @@ def flutter_step(array: SolarArray, context: dict[str, Any]) -> Section:
         body,
         warnings=[warning] if warning else [],
     )
+
+
+def _plot_orbit_temperatures(front: Any, rear: Any) -> Plot:
+    """The sunlit longeron's orbit temperature with the permanently shadowed one's (renderer process)."""
+    plot = front.plot()
+    ax = plot.ax
+    ax.plot(rear.time / 60.0, rear.temperature, color="C0", label="rear longeron, shadowed all day")
+    ax.set_ylim(min(rear.minimum_temperature, front.minimum_temperature) - 5, front.maximum_temperature + 5)
+    ax.legend(fontsize="small")
+    return plot
 
 
 def environment_step(array: SolarArray, context: dict[str, Any]) -> Section:
@@ -528,11 +544,6 @@ def environment_step(array: SolarArray, context: dict[str, Any]) -> Section:
         "front_temperature_range_k": [front.minimum_temperature, front.maximum_temperature],
         "rear_shadowed_temperature_range_k": [rear.minimum_temperature, rear.maximum_temperature],
     }
-    plot = front.plot()
-    ax = plot.ax
-    ax.plot(rear.time / 60.0, rear.temperature, color="C0", label="rear longeron, shadowed all day")
-    ax.set_ylim(min(rear.minimum_temperature, front.minimum_temperature) - 5, front.maximum_temperature + 5)
-    ax.legend(fontsize="small")
     body = (
         f"<p>Beyond the paper (Eq. 1 with Earth infrared and albedo): a {number(orbit.altitude / 1e3, 3)} km circular "
         f"orbit at &beta; = {number(math.degrees(orbit.beta_angle), 3)} deg, period {number(orbit.period / 60, 4)} min, "
@@ -551,7 +562,7 @@ def environment_step(array: SolarArray, context: dict[str, Any]) -> Section:
         "orbit_temperature",
         "Orbit temperature of the longerons",
         "Periodic temperature over one orbit of a sunlit and of a permanently shadowed longeron; eclipse shaded.",
-        plot,
+        partial(_plot_orbit_temperatures, front, rear),
         Table.of(
             [
                 ("time_s", "s", "time from orbit noon"),
@@ -631,7 +642,7 @@ def response_step(array: SolarArray, context: dict[str, Any]) -> Section:
         "Time-domain response after sunrise",
         "Tip displacement U(t) (radiation model) with its quasi-static part, and the vibratory part with "
         "the fitted envelope.",
-        radiating.plot(),
+        radiating.plot,
         data,
     )
     return Section(
