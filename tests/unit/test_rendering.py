@@ -265,3 +265,67 @@ def test_a_renderer_used_off_the_main_thread_starts_the_script(monkeypatch):
     worker.start()
     worker.join(timeout=120)
     assert outcome == {"png": outcome.get("png"), "forked": False} and outcome["png"][:4] == b"\x89PNG"
+
+
+class _Unreadable(Exception):
+    """An exception the parent cannot rebuild (its __init__ needs two arguments)."""
+
+    def __init__(self, first, second):
+        super().__init__(f"{first} {second}")
+
+
+def _raise_unreadable() -> None:
+    raise _Unreadable("cannot", "unpickle")
+
+
+@pytest.mark.usefixtures("worker_start")
+def test_a_function_handed_over_runs_in_the_worker_and_its_exception_comes_back(worker_start):
+    import functools
+    import json
+    import os
+
+    figure = _line_plot("after the calls")  # matplotlib imported: the worker may be forked
+    with BackgroundRenderer(png_dpi=DPI) as renderer:
+        ran = renderer.call("pid", os.getpid)
+        failed = renderer.call("fails", functools.partial(json.loads, "{"))
+        if worker_start == "fork":  # this test module can be unpickled in a fork, not in the script
+            unreadable = renderer.call("unreadable", _raise_unreadable)
+        drawn = renderer.submit("after", figure)
+        assert renderer.value("pid", ran) != os.getpid()
+        with pytest.raises(json.JSONDecodeError):
+            renderer.value("fails", failed)
+        if worker_start == "fork":
+            with pytest.raises(
+                rendering.BackgroundError, match=r"'unreadable' in the background process: _Unreadable: cannot unpickle"
+            ):
+                renderer.value("unreadable", unreadable)
+        assert renderer.result("after", drawn).png[:4] == b"\x89PNG"  # the worker went on
+        with pytest.raises(RenderingError, match="local"):
+            renderer.call("local", lambda: None)
+
+
+def _step_pid(array, context, key="fe"):
+    import os
+
+    from thermovib.report.model import Section
+
+    return Section(key, key, {"pid": os.getpid(), "seen": sorted(context)})
+
+
+@pytest.mark.skipif(not rendering.FORK_WORKER, reason="the script worker cannot unpickle this test module")
+def test_a_report_runs_its_independent_steps_in_the_second_process(ssf, tmp_path):
+    import functools
+    import json
+    import os
+
+    import matplotlib.pyplot  # noqa: F401  (imported, as in the command line: the worker is forked)
+
+    from thermovib.report.build import build_report
+    from thermovib.report.steps import INDEPENDENT_STEPS
+
+    assert "fe" in INDEPENDENT_STEPS
+    steps = [("fe", "independent", _step_pid), ("other", "in this process", functools.partial(_step_pid, key="other"))]
+    folder = build_report(ssf, tmp_path / "report", quiet=True, steps=steps)
+    results = json.loads((folder / "results.json").read_text(encoding="utf-8"))
+    assert results["fe"]["pid"] != os.getpid() and results["other"]["pid"] == os.getpid()
+    assert results["fe"]["seen"] == ["options", "report_name"]  # nothing of the earlier steps
