@@ -329,3 +329,25 @@ def test_a_report_runs_its_independent_steps_in_the_second_process(ssf, tmp_path
     results = json.loads((folder / "results.json").read_text(encoding="utf-8"))
     assert results["fe"]["pid"] != os.getpid() and results["other"]["pid"] == os.getpid()
     assert results["fe"]["seen"] == ["options", "report_name"]  # nothing of the earlier steps
+
+
+@pytest.mark.usefixtures("worker_start")
+def test_figures_not_started_move_to_a_second_worker_and_the_rest_come_from_the_first():
+    with BackgroundRenderer(png_dpi=DPI) as first, BackgroundRenderer(png_dpi=DPI) as second:
+        futures = [first.submit(f"figure {index}", _line_plot(f"figure {index}")) for index in range(6)]
+        moved = {}
+        for index in reversed(range(6)):
+            future = first.move(f"figure {index}", futures[index], second)
+            if future is None:
+                break
+            moved[index] = future
+        left = [index for index in range(6) if index not in moved]
+        assert left, "the first worker had started none"
+        assert moved, "the first worker had started all six (it draws one at a time)"
+        for index in left:
+            assert first.move(f"figure {index}", futures[index], second) is None  # it has it already
+            assert first.result(f"figure {index}", futures[index]).png[:8] == b"\x89PNG\r\n\x1a\n"
+        for index, future in moved.items():
+            assert futures[index].cancelled()
+            assert second.result(f"figure {index}", future).png[:8] == b"\x89PNG\r\n\x1a\n"
+    assert first._process.returncode == 0

@@ -204,6 +204,11 @@ class _ForkedWorker:
             self.returncode = os.waitstatus_to_exitcode(status)
 
 
+def forks() -> bool:
+    """Whether a worker started now is a fork of this process (no start-up), not the script."""
+    return _forkable()
+
+
 def _forkable() -> bool:
     """Whether the worker may be forked now: Linux, called from the main thread (no other thread
     of the caller's can be inside a lock the child needs), libvips not loaded here (its threads
@@ -235,6 +240,7 @@ class BackgroundRenderer:
         self._process: subprocess.Popen[bytes] | _ForkedWorker | None = None
         self._ends: tuple[int, ...] = ()  # this process's ends of the worker's pipes
         self._jobs: deque[tuple[Future[Any], str, bytes]] = deque()
+        self._waiting: dict[Future[Any], tuple[str, bytes]] = {}  # the jobs not yet sent, for move()
         self._ready = threading.Condition()
         self._closing = False
         self._dispatcher = threading.Thread(target=self._dispatch, name="figure renderer", daemon=True)
@@ -268,6 +274,7 @@ class BackgroundRenderer:
                 if not self._jobs:
                     break
                 future, kind, pickled = self._jobs.popleft()
+                self._waiting.pop(future, None)
                 if not future.set_running_or_notify_cancel():
                     continue  # cancelled: the renderer is stopping
                 process = self._process  # started by submit() with the job
@@ -335,6 +342,7 @@ class BackgroundRenderer:
                 raise RenderingError(name, "the renderer process died")
             self._start()  # now, so that the worker starts up while the caller goes on computing
             self._jobs.append((future, kind, pickled))
+            self._waiting[future] = (kind, pickled)
             self._ready.notify()
         return future
 
@@ -355,6 +363,19 @@ class BackgroundRenderer:
             raise BackgroundError(name, "the process died") from error
         except _WorkerError as error:
             raise BackgroundError(name, str(error)) from error
+
+    def move(self, name: str, future: Future[Any], other: BackgroundRenderer) -> Future[Any] | None:
+        """Hand a job this worker has not started to ``other``'s worker instead; None if it has.
+
+        For the end of a run: this process's core is free, so a second worker (a fork, which
+        starts at once) takes the jobs from the back of the queue while the first goes on from
+        its front.
+        """
+        with self._ready:
+            job = self._waiting.pop(future, None)
+            if job is None or not future.cancel():
+                return None
+        return other._queue(name, *job)
 
     def result(self, name: str, future: Future[RenderedFigure]) -> RenderedFigure:
         """The files of a submitted figure; :class:`RenderingError` if drawing failed or hung."""

@@ -43,7 +43,7 @@ from threadpoolctl import threadpool_limits
 
 from thermovib.config import SolarArray
 from thermovib.errors import InputError
-from thermovib.plotting.rendering import BackgroundRenderer, RenderedFigure, RenderingError
+from thermovib.plotting.rendering import BackgroundRenderer, RenderedFigure, RenderingError, forks
 from thermovib.report.html import render_page
 from thermovib.report.model import Figure, ReportError, ReportOptions, Section, Step
 from thermovib.report.steps import INDEPENDENT_STEPS, STEPS
@@ -185,7 +185,25 @@ class _PendingFigures:
         self.queue.append((title, item, future))
 
     def write(self, *, wait: bool) -> None:
-        """Write the figures drawn so far (all of them if ``wait``); a drawing error is a ReportError."""
+        """Write the figures drawn so far (all of them if ``wait``); a drawing error is a ReportError.
+
+        With ``wait`` (every step has run, this process's core is free), a second worker forked
+        now draws the figures the first has not started, one at a time from the end of the queue,
+        while the first goes on from its front.
+        """
+        if wait and forks():
+            with BackgroundRenderer(png_dpi=self.renderer.png_dpi) as second:
+                for index in reversed(range(len(self.queue))):
+                    title, item, future = self.queue[index]
+                    moved = self.renderer.move(item.name, future, second)
+                    if moved is None:  # the first worker has it: so has it every figure before
+                        break
+                    try:
+                        rendered = second.result(item.name, moved)
+                    except RenderingError as error:
+                        raise ReportError(title, error) from error
+                    _write_figure(self.workspace, item, rendered)
+                    del self.queue[index]
         while self.queue and (wait or self.queue[0][2].done()):
             title, item, future = self.queue.pop(0)
             try:
