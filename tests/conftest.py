@@ -93,17 +93,6 @@ class _UndrawnRenderer(_NoRenderer):
     def result(self, name, future):
         return future.result()
 
-    def call(self, name, function):
-        future = Future()
-        try:
-            future.set_result(pickle.loads(pickle.dumps(function))())
-        except Exception as error:
-            future.set_exception(error)
-        return future
-
-    def value(self, name, future):
-        return future.result()
-
 
 @pytest.fixture(scope="session")
 def undrawn_renderer():

@@ -11,17 +11,10 @@ needs only matplotlib and pyvips, so it starts in the time they take to import i
 for thermovib, SciPy and the command-line interface as well (a figure handed over as the function
 that makes it imports what that function needs when it is unpickled). On Linux the caller forks
 instead and runs :func:`serve` in the child, which starts at once with matplotlib already
-imported. The parent writes ``(kind, pickled job, PNG resolution)`` requests to its standard
-input and reads one answer each from its standard output:
-
-* ``"figure"``: the job is a matplotlib figure, or a function of no argument returning an object
-  whose ``figure`` attribute is one; the answer is ``("ok", png, svg)``.
-* ``"call"``: the job is a function of no argument, run here beside the parent's work (a
-  computation that needs nothing the parent computes meanwhile); the answer is ``("value",
-  result)``, or ``("raised", exception)`` with what it raised.
-
-A job that cannot be done, or whose result or exception cannot be sent back, is answered
-``("error", "Type: message")``. It ends when its standard
+imported. The parent writes ``(pickled figure, PNG resolution)`` pairs to its standard input, the
+figure being a matplotlib figure or a function of no argument returning an object whose
+``figure`` attribute is one, and reads ``("ok", png, svg)`` or ``("error", "Type: message")``
+from its standard output, one answer per figure. It ends when its standard
 input is closed (the parent finished, or died: then the pipe closes by itself) or when its parent
 process is gone.
 """
@@ -107,47 +100,33 @@ def main() -> None:
     serve(requests, answers)
 
 
-def _answer(kind: str, pickled: bytes, png_dpi: float) -> tuple[Any, ...]:
-    """The answer to one request (the module docstring)."""
-    import matplotlib.pyplot as plt
-
-    job = pickle.loads(pickled)
-    if kind == "call":
-        try:
-            value = job()
-        except Exception as error:
-            try:
-                pickle.loads(pickle.dumps(error))  # the parent must be able to read it
-            except Exception:
-                return ("error", f"{type(error).__name__}: {error}")
-            return ("raised", error)
-        return ("value", value)
-    figure = job().figure if callable(job) else job
-    try:
-        return ("ok", *render_figure(figure, png_dpi=png_dpi))
-    finally:
-        plt.close(figure)
-
-
 def serve(requests: Any, answers: Any) -> None:
-    """Read ``(kind, pickled job, PNG resolution)`` requests from ``requests`` and write one answer
-    each to ``answers`` until ``requests`` is closed (the worker's loop; matplotlib's backend is chosen).
+    """Read ``(pickled figure, PNG resolution)`` pairs from ``requests`` and write one answer each to
+    ``answers`` until ``requests`` is closed (the worker's loop; matplotlib's backend is chosen).
 
     Also run by a fork of the caller (:class:`thermovib.plotting.rendering.BackgroundRenderer`).
     """
     # Ctrl-C reaches the whole process group; the parent decides and stops the worker itself.
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     threading.Thread(target=_exit_with_parent, args=(os.getppid(),), daemon=True).start()
+    import matplotlib.pyplot as plt
+
     while True:
         try:
-            kind, pickled, png_dpi = pickle.load(requests)
+            pickled, png_dpi = pickle.load(requests)
         except EOFError:
             return
         try:
-            answer = pickle.dumps(_answer(kind, pickled, png_dpi), protocol=pickle.HIGHEST_PROTOCOL)
+            figure = pickle.loads(pickled)
+            if callable(figure):  # a function that makes the figure (see the module docstring)
+                figure = figure().figure
+            try:
+                answer: tuple[Any, ...] = ("ok", *render_figure(figure, png_dpi=png_dpi))
+            finally:
+                plt.close(figure)
         except Exception as error:
-            answer = pickle.dumps(("error", f"{type(error).__name__}: {error}"), protocol=pickle.HIGHEST_PROTOCOL)
-        answers.write(answer)
+            answer = ("error", f"{type(error).__name__}: {error}")
+        pickle.dump(answer, answers, protocol=pickle.HIGHEST_PROTOCOL)
         answers.flush()
 
 

@@ -35,7 +35,6 @@ from collections.abc import Callable, Iterable
 from concurrent.futures import CancelledError, Future
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
 
 from thermovib.plotting import Plot, render_worker
 
@@ -67,18 +66,6 @@ class RenderingError(RuntimeError):
         detail = error if isinstance(error, str) else f"{type(error).__name__}: {error}"
         super().__init__(" ".join(f"figure {name!r} could not be drawn: {detail}".split()))
         self.name = name
-
-
-class BackgroundError(RuntimeError):
-    """A function handed to the worker (:meth:`BackgroundRenderer.call`) gave no answer; one line."""
-
-    def __init__(self, name: str, detail: str):
-        super().__init__(" ".join(f"{name!r} in the background process: {detail}".split()))
-        self.name = name
-
-
-class _WorkerError(RuntimeError):
-    """The worker's answer to a job it could not do, or whose outcome it could not send back."""
 
 
 def render_figures(plots: Iterable[tuple[str, Plot]], *, png_dpi: float) -> list[RenderedFigure]:
@@ -222,8 +209,7 @@ def _forkable() -> bool:
 
 
 class BackgroundRenderer:
-    """One worker process that draws the figures handed to it, in order, and runs the functions
-    handed to it with :meth:`call` (computations the caller does not need meanwhile).
+    """One worker process that draws the figures handed to it, in order.
 
     Use as a context manager: leaving the block normally waits for the worker to finish; leaving
     it by an exception (a failed step, SIGTERM, Ctrl-C) stops the worker at once. The worker is
@@ -239,8 +225,8 @@ class BackgroundRenderer:
         self.png_dpi = png_dpi
         self._process: subprocess.Popen[bytes] | _ForkedWorker | None = None
         self._ends: tuple[int, ...] = ()  # this process's ends of the worker's pipes
-        self._jobs: deque[tuple[Future[Any], str, bytes]] = deque()
-        self._waiting: dict[Future[Any], tuple[str, bytes]] = {}  # the jobs not yet sent, for move()
+        self._jobs: deque[tuple[Future[RenderedFigure], bytes]] = deque()
+        self._waiting: dict[Future[RenderedFigure], bytes] = {}  # the figures not yet sent, for move()
         self._ready = threading.Condition()
         self._closing = False
         self._dispatcher = threading.Thread(target=self._dispatch, name="figure renderer", daemon=True)
@@ -273,14 +259,14 @@ class BackgroundRenderer:
                     self._ready.wait()
                 if not self._jobs:
                     break
-                future, kind, pickled = self._jobs.popleft()
+                future, pickled = self._jobs.popleft()
                 self._waiting.pop(future, None)
                 if not future.set_running_or_notify_cancel():
                     continue  # cancelled: the renderer is stopping
                 process = self._process  # started by submit() with the job
             assert process is not None and process.stdin is not None and process.stdout is not None
             try:
-                pickle.dump((kind, pickled, self.png_dpi), process.stdin, protocol=pickle.HIGHEST_PROTOCOL)
+                pickle.dump((pickled, self.png_dpi), process.stdin, protocol=pickle.HIGHEST_PROTOCOL)
                 process.stdin.flush()
                 answer = pickle.load(process.stdout)
             except Exception:
@@ -289,12 +275,8 @@ class BackgroundRenderer:
                 return
             if answer[0] == "ok":
                 future.set_result(RenderedFigure(answer[1], answer[2]))
-            elif answer[0] == "value":
-                future.set_result(answer[1])
-            elif answer[0] == "raised":
-                future.set_exception(answer[1])
             else:
-                future.set_exception(_WorkerError(answer[1]))
+                future.set_exception(RuntimeError(answer[1]))
         if self._process is not None and self._process.stdin is not None:
             _WORKER_ENDS.discard(self._ends[0])
             with contextlib.suppress(OSError):
@@ -303,7 +285,7 @@ class BackgroundRenderer:
     def _fail_pending(self) -> None:
         with self._ready:
             while self._jobs:
-                future, _, _ = self._jobs.popleft()
+                future, _ = self._jobs.popleft()
                 if future.set_running_or_notify_cancel():
                     future.set_exception(BrokenPipeError("the renderer process died"))
 
@@ -321,61 +303,33 @@ class BackgroundRenderer:
         finally:
             if isinstance(figure, Plot):
                 figure.close()
-        return self._queue(name, "figure", pickled)
+        return self._queue(name, pickled)
 
-    def call(self, name: str, function: Callable[[], Any]) -> Future[Any]:
-        """Run ``function`` (picklable, no argument) in the worker, after the jobs handed over before.
-
-        For a computation that needs nothing this process computes meanwhile: it then runs on the
-        worker's core while this process goes on. :meth:`value` gives its result.
-        """
-        try:
-            pickled = pickle.dumps(function)
-        except Exception as error:
-            raise RenderingError(name, error) from error
-        return self._queue(name, "call", pickled)
-
-    def _queue(self, name: str, kind: str, pickled: bytes) -> Future[Any]:
-        future: Future[Any] = Future()
+    def _queue(self, name: str, pickled: bytes) -> Future[RenderedFigure]:
+        future: Future[RenderedFigure] = Future()
         with self._ready:
             if self._closing or not self._dispatcher.is_alive():
                 raise RenderingError(name, "the renderer process died")
             self._start()  # now, so that the worker starts up while the caller goes on computing
-            self._jobs.append((future, kind, pickled))
-            self._waiting[future] = (kind, pickled)
+            self._jobs.append((future, pickled))
+            self._waiting[future] = pickled
             self._ready.notify()
         return future
 
-    def value(self, name: str, future: Future[Any]) -> Any:
-        """The result of a function handed to :meth:`call`; what it raised is raised here.
-
-        :class:`BackgroundError` if the worker died, hung, was stopped, or could not send the
-        result or the exception back.
-        """
-        try:
-            return future.result(timeout=RENDER_TIMEOUT_S)
-        except TimeoutError as error:
-            self.stop()
-            raise BackgroundError(name, f"no answer within {RENDER_TIMEOUT_S:g} s") from error
-        except CancelledError as error:
-            raise BackgroundError(name, "the process was stopped") from error
-        except BrokenPipeError as error:
-            raise BackgroundError(name, "the process died") from error
-        except _WorkerError as error:
-            raise BackgroundError(name, str(error)) from error
-
-    def move(self, name: str, future: Future[Any], other: BackgroundRenderer) -> Future[Any] | None:
-        """Hand a job this worker has not started to ``other``'s worker instead; None if it has.
+    def move(
+        self, name: str, future: Future[RenderedFigure], other: BackgroundRenderer
+    ) -> Future[RenderedFigure] | None:
+        """Hand a figure this worker has not started to ``other``'s worker instead; None if it has.
 
         For the end of a run: this process's core is free, so a second worker (a fork, which
-        starts at once) takes the jobs from the back of the queue while the first goes on from
+        starts at once) takes the figures from the back of the queue while the first goes on from
         its front.
         """
         with self._ready:
-            job = self._waiting.pop(future, None)
-            if job is None or not future.cancel():
+            pickled = self._waiting.pop(future, None)
+            if pickled is None or not future.cancel():
                 return None
-        return other._queue(name, *job)
+        return other._queue(name, pickled)
 
     def result(self, name: str, future: Future[RenderedFigure]) -> RenderedFigure:
         """The files of a submitted figure; :class:`RenderingError` if drawing failed or hung."""
@@ -399,7 +353,7 @@ class BackgroundRenderer:
     def stop(self) -> None:
         """Stop the worker now, dropping the figures not yet drawn."""
         with self._ready:
-            for future, _, _ in self._jobs:
+            for future, _ in self._jobs:
                 future.cancel()
         self._close()
         with self._ready:

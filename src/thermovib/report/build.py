@@ -11,12 +11,10 @@ is refused. A temporary folder left by a SIGKILL is removed by the next run only
 our marker and its PID is no longer alive; a previous report set aside by a replacement that was
 killed between its two renames is put back.
 
-Figures (laid out once, when created) are made, drawn to SVG and rasterised from it to PNG by one
+Figures (laid out once, when created) are drawn to SVG, and rasterised from it to PNG, by one
 background process while the next steps compute
-(:class:`thermovib.plotting.rendering.BackgroundRenderer`); the steps that need no earlier result
-(:data:`thermovib.report.steps.INDEPENDENT_STEPS`) run in that process too, first. It returns
-bytes and results, and every file is written here, into the temporary folder, so the rules above
-hold for figures as well.
+(:class:`thermovib.plotting.rendering.BackgroundRenderer`). It returns bytes and every file is
+written here, into the temporary folder, so the rules above hold for figures as well.
 """
 
 from __future__ import annotations
@@ -35,7 +33,6 @@ import tempfile
 import time
 from collections.abc import Callable, Sequence
 from concurrent.futures import Future
-from functools import partial
 from pathlib import Path
 from typing import Any
 
@@ -46,7 +43,7 @@ from thermovib.errors import InputError
 from thermovib.plotting.rendering import BackgroundRenderer, RenderedFigure, RenderingError, forks
 from thermovib.report.html import render_page
 from thermovib.report.model import Figure, ReportError, ReportOptions, Section, Step
-from thermovib.report.steps import INDEPENDENT_STEPS, STEPS
+from thermovib.report.steps import STEPS
 from thermovib.report.variants import report_name
 from thermovib.results import provenance, thermovib_version, to_json
 from thermovib.text import escape
@@ -217,12 +214,10 @@ class _Progress:
     def __init__(self, quiet: bool, total: int):
         self.quiet, self.total, self.start = quiet, total, time.perf_counter()
 
-    def step(self, index: int, title: str, seconds: float, *, waited: float | None = None) -> None:
-        """One line per step: its time, and for a step run beside the others how long it was waited for."""
+    def step(self, index: int, title: str, seconds: float) -> None:
         if not self.quiet:
-            beside = "" if waited is None else f" in the background, {waited:.2f} s waited for"
             print(
-                f"[{index}/{self.total}] {title}: {seconds:.2f} s{beside} (elapsed {time.perf_counter() - self.start:.1f} s)",
+                f"[{index}/{self.total}] {title}: {seconds:.2f} s (elapsed {time.perf_counter() - self.start:.1f} s)",
                 file=sys.stderr,
                 flush=True,
             )
@@ -230,13 +225,6 @@ class _Progress:
     def note(self, text: str) -> None:
         if not self.quiet:
             print(text, file=sys.stderr, flush=True)
-
-
-def _timed_step(function: Callable[..., Section], array: SolarArray, context: dict[str, Any]) -> tuple[Section, float]:
-    """``function(array, context)`` and the seconds it took (a step, here or in the renderer's process)."""
-    started = time.perf_counter()
-    section = function(array, context)
-    return section, time.perf_counter() - started
 
 
 def _raise_on_sigterm(signum, frame):  # pragma: no cover - exercised through a subprocess test
@@ -352,20 +340,10 @@ def build_report(
         # against it (the cross-member step took 19 s instead of 5.5 s with a busy second core).
         with threadpool_limits(limits=1, user_api="blas"), BackgroundRenderer(png_dpi=PNG_DPI) as renderer:
             pending = _PendingFigures(renderer, workspace)
-            # The independent steps run in the renderer's process from the start, before its figures
-            # (one that cannot be handed over, say a test's local function, runs here in its turn).
-            beside = {}
-            for key, title, function in steps:
-                if key in INDEPENDENT_STEPS:
-                    with contextlib.suppress(RenderingError):
-                        beside[key] = renderer.call(title, partial(_timed_step, function, array, dict(context)))
             for index, (key, title, function) in enumerate(steps, start=1):
                 started = time.perf_counter()
                 try:
-                    if key in beside:
-                        section, seconds = renderer.value(title, beside[key])
-                    else:
-                        section, seconds = _timed_step(function, array, context)
+                    section = function(array, context)
                 except Exception as error:  # any failure names its step, in one line
                     raise ReportError(title, error) from error
                 context[key] = section.results
@@ -378,8 +356,7 @@ def build_report(
                     files[item.name] = _figure_files(item.name)
                 sections.append(section)
                 pending.write(wait=False)
-                waited = time.perf_counter() - started
-                progress.step(index, title, seconds, waited=waited if key in beside else None)
+                progress.step(index, title, time.perf_counter() - started)
             started = time.perf_counter()
             pending.write(wait=True)
             progress.note(

@@ -803,7 +803,3 @@ STEPS: list[Step] = [
     ("conclusions", "conclusions", conclusions_step),
 ]
 """(key, progress title, function) of every report step, in order."""
-
-INDEPENDENT_STEPS = frozenset({"fe"})
-"""Keys of the steps that read nothing of the earlier steps' results (only ``context["options"]``
-and ``context["report_name"]``): the report runs them in its second process, beside the others."""
