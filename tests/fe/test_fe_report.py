@@ -32,9 +32,9 @@ def test_section_figure_can_be_handed_to_the_renderer(section):
     drawn.close()
 
 
-def test_step_runs_before_the_conclusions():
+def test_step_comes_right_after_the_modes_it_checks_and_before_the_conclusions():
     keys = [key for key, _, _ in STEPS]
-    assert keys.index("fe") == keys.index("conclusions") - 1
+    assert keys.index("fe") == keys.index("modes") + 1 and keys.index("fe") < keys.index("conclusions")
 
 
 def test_quick_runs_the_study_on_the_coarser_meshes(ssf, section):

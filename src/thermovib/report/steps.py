@@ -791,6 +791,7 @@ STEPS: list[Step] = [
     ("inputs", "case inputs", inputs_step),
     ("shadow", "shadowing factor (Fig. 3)", shadow_step),
     ("modes", "vibration modes (Figs. 7-9)", modes_step),
+    ("fe", "FE model and model-form error", fe_step),
     ("frf", "frequency response (Fig. 10)", frf_step),
     ("cross_shadow", "cross-member shadowing (Fig. 11, Eq. 24)", cross_shadow_step),
     ("flutter", "thermal flutter stability (Fig. 12)", flutter_step),
@@ -799,7 +800,8 @@ STEPS: list[Step] = [
     ("paper_comparison", "paper vs thermovib", comparison_step),
     ("sensitivity", "sensitivities and critical length", sensitivity_step),
     ("eclipse_exit", "eclipse exit (beyond the paper)", eclipse_exit_step),
-    ("fe", "FE model and model-form error", fe_step),
     ("conclusions", "conclusions", conclusions_step),
 ]
-"""(key, progress title, function) of every report step, in order."""
+"""(key, progress title, function) of every report step, in order. The FE model-form check comes
+right after the modes it checks; its figure, the dearest to draw, is then drawn while the later
+steps compute instead of after them."""
