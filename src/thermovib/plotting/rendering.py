@@ -2,11 +2,13 @@
 
 Drawing a figure is pure Python under the GIL (a thread rendering beside a computation made both
 slower: 7.1 s against 5.4 s one after the other, benchmarks/report.py machine), so the figures
-are pickled and drawn by one worker process. The worker draws each figure once, to SVG, and
-rasterises that SVG to the PNG with libvips (:mod:`thermovib.plotting.render_worker`); libvips is
-loaded in worker processes only, so this process stays safe to fork. The worker only returns
-bytes; every file is written by the caller, so a killed or interrupted run cannot leave files
-behind through the worker.
+are pickled (or the functions that make them) and drawn by a worker process. The worker draws
+each figure once, to SVG, and rasterises that SVG to the PNG with libvips
+(:mod:`thermovib.plotting.render_worker`); libvips is loaded in worker processes only, so this
+process stays safe to fork, and a caller whose core is free can fork a second worker and move
+the figures the first has not started to it (:meth:`BackgroundRenderer.move`). The worker only
+returns bytes; every file is written by the caller, so a killed or interrupted run cannot leave
+files behind through the worker.
 
 On Linux, with a non-interactive matplotlib backend (the command line's Agg), the worker is a fork
 of the caller made when the first figure is handed over: it has matplotlib imported already, so it
@@ -14,8 +16,7 @@ costs no start-up (a fresh interpreter importing matplotlib is about 1.3 s of CP
 figures waited for). Elsewhere (macOS, where forking a process that has loaded system frameworks
 is unsafe, and Windows), or in a process that has loaded libvips itself, it is a plain script that
 imports only matplotlib and pyvips (:mod:`thermovib.plotting.render_worker`), started with the
-caller's interpreter. Either talks over
-two pipes and ends by itself when the caller dies.
+caller's interpreter. Either talks over two pipes and ends by itself when the caller dies.
 """
 
 from __future__ import annotations
