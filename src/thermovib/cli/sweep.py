@@ -9,6 +9,7 @@ from pathlib import Path
 from thermovib.cli._common import add_json_option, emit, table
 from thermovib.errors import InputError
 from thermovib.sweep.reference import help_text
+from thermovib.sweep.runner import run_sweep
 from thermovib.sweep.spec import load_spec
 
 
@@ -62,8 +63,6 @@ def register(subparsers) -> None:
 
 
 def _run(arguments) -> int:
-    from thermovib.sweep.runner import run_sweep  # here: every other command starts without the runner
-
     spec = load_spec(arguments.spec, case=arguments.case)
     if arguments.format is not None:
         spec = replace(spec, format=arguments.format)

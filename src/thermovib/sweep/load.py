@@ -24,6 +24,7 @@ from typing import Any
 
 from thermovib.errors import InputError
 from thermovib.evaluation import OUTPUTS, STATUSES
+from thermovib.sweep.runner import sidecar
 from thermovib.sweep.spec import SPEC_PARAMETERS
 
 _BASE_COLUMNS = {
@@ -37,8 +38,6 @@ _MODE_COLUMN = re.compile(r"(flexural|torsional)_(\d+)_hz")
 
 def sidecar_path(path: str | Path) -> Path:
     """The metadata file beside the CSV result ``path`` (``<path>.meta.json``)."""
-    from thermovib.sweep.runner import sidecar  # here: the runner (asyncio, logging) is for sweeps only
-
     return sidecar(Path(path))  # the runner's own rule, so the two cannot drift apart
 
 
