@@ -16,8 +16,9 @@ import pytest
 
 PACKAGE = Path(__file__).resolve().parents[2] / "src" / "thermovib"
 MODULES = sorted(PACKAGE.rglob("*.py"))
-LAZY_PACKAGES = ("matplotlib", "pyarrow", "pandas", "dask", "distributed", "tqdm", "importlib.metadata")
-"""External packages a function may import when it first needs them (optional or slow to import)."""
+LAZY_PACKAGES = ("matplotlib", "pyarrow", "pandas", "dask", "distributed", "tqdm", "importlib.metadata", "pyvips")
+"""External packages a function may import when it first needs them (optional or slow to import;
+pyvips only in the renderer process: libvips must stay out of a process that forks)."""
 
 
 def _tree(path: Path) -> ast.Module:
