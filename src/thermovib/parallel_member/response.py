@@ -517,6 +517,25 @@ def integrate_with_restarts(rhs, initial, time, breakpoints, rtol, atol, model) 
     return out
 
 
+def _longeron_temperature_map(nodes: int) -> np.ndarray:
+    """The radiation model's state to the longeron temperatures and differences, as one matrix.
+
+    The state is (u, v, then T_f and Delta T at the ``nodes`` nodes, vibrating system then
+    quasi-static); its image, read as shape (3, 2, nodes), is T_f, T_r = T_f - Delta T (the rear
+    longeron, Eq. 26) and Delta T, each of both systems at the nodes. The entries are 0 and +-1, so
+    the product is exact whatever the summation order: T_r rounded once, as T_f - Delta T is.
+    """
+    columns = 2 + np.arange(4 * nodes).reshape(2, 2, nodes)  # state index of (system, T_f or Delta T, node)
+    front, difference = columns[:, 0], columns[:, 1]
+    system, node = np.indices((2, nodes))
+    mapping = np.zeros((3, 2, nodes, 2 + 4 * nodes))
+    mapping[0, system, node, front] = 1.0
+    mapping[1, system, node, front] = 1.0
+    mapping[1, system, node, difference] = -1.0
+    mapping[2, system, node, difference] = 1.0
+    return mapping.reshape(6 * nodes, 2 + 4 * nodes)
+
+
 def integrated_response(
     model, array, reduction, point, coupling, time, gamma, shad, start, rtol, nodes, *, visible=None, breakpoints=()
 ):
@@ -544,21 +563,34 @@ def integrated_response(
     n = nodes
 
     omega_squared = omega0**2
-    # Both systems (vibrating, quasi-static) at once: their forces are one matrix-vector product,
-    # their node angles one outer product, written into a fresh output array (no temporaries).
+    # Both systems (vibrating, quasi-static) at once: their forces are one matrix-vector product, their
+    # node angles one outer product. The right-hand side is called some 30,000 times a response on
+    # arrays so small that numpy's cost per call, not the arithmetic, is most of its cost: so it makes
+    # few calls, on contiguous arrays, into work arrays allocated here once. Only ``derivative`` is
+    # returned (the integrator keeps it), fresh at each call; the work arrays are overwritten.
+    displacements = np.empty((2, 1))  # U, U_qs: the tip displacement of each system
+    angles = np.empty((2, n))  # theta_s - N_b'(x_j) U of each system at each node
+    node_angles = angles.reshape(2 * n)
     if model == "nonlinear":
         heating_gain = -coupling  # Eq. (31d) with M_T = C h (Eq. 29): F = -C sum_j w_j N_b''(x_j) h_j
+        size = 2 + 2 * n
 
         def rhs(t, y):
             # State: u, v, then the heating h of the n nodes (vibrating), then h quasi-static.
-            forces = heating_gain * (y[2:].reshape(2, n) @ curvature_weights)
-            displacement = np.array((y[0], forces[1] / stiffness))
-            derivative = np.empty(2 + 2 * n)
-            derivative[0] = y[1]
-            derivative[1] = -damping * y[1] - omega_squared * y[0] + forces[0] / mass
-            np.cos(theta - np.multiply.outer(displacement, slope), out=derivative[2:].reshape(2, n))
+            # sum_j w_j N_b''(x_j) h_j of each system (Eq. 31d)
+            integral, quasi_integral = np.dot(y[2:].reshape(2, n), curvature_weights).tolist()
+            position, velocity = y[:2].tolist()
+            displacements[0, 0] = position
+            displacements[1, 0] = heating_gain * quasi_integral / stiffness  # U_qs = F_qs / K
+            np.multiply(displacements, slope, out=angles)
+            np.subtract(theta, angles, out=angles)
+            derivative = np.empty(size)
+            derivative[0] = velocity
+            derivative[1] = -damping * velocity - omega_squared * position + heating_gain * integral / mass
+            heating = derivative[2:]
+            np.cos(node_angles, out=heating)  # h' = cos(theta_s - N_b' U) (Eq. 29)
             if visible is not None:
-                derivative[2:] *= visible(t)
+                heating *= visible(t)
             return derivative
 
         initial = np.zeros(2 + 2 * n)
@@ -568,22 +600,31 @@ def integrated_response(
         heating_per_flux, cooling = thermal.balance_coefficients(array)
         heating_gain = heating_per_flux * flux  # alpha q_s / (rho c d): heating at normal incidence [K/s]
         compliance = 1.0 / stiffness
+        size = 2 + 4 * n
+        absorbed = thermal.absorbed_fractions(shad, 3)  # (1, SHAD) on the longeron axis of ``temperatures``
+        temperature_map = _longeron_temperature_map(n)
+        gathered = np.empty(6 * n)  # temperature_map @ y: T_f, T_r, Delta T, each of (system, node)
+        temperatures, differences = gathered.reshape(3, 2, n)[:2], gathered.reshape(3, 2, n)[2]
+        rates = np.empty((2, 2, n))  # T_f', T_r' (then system, node), then T_f', (Delta T)'
+        front_rates, rear_rates = rates
 
         def rhs(t, y):
             # State: u, v, then T_f and Delta T at the n nodes, vibrating system then quasi-static.
-            temperatures = y[2:].reshape(2, 2, n)
-            front, difference = temperatures[:, 0], temperatures[:, 1]
-            forces = difference @ moment_weights
-            displacement = np.array((y[0], forces[1] * compliance))
-            heating = np.cos(theta - displacement[:, None] * slope)  # q_n / q_s (Eq. 25)
+            np.dot(temperature_map, y, out=gathered)
+            force, quasi_force = np.dot(differences, moment_weights).tolist()  # F, F_qs (Eqs. 28, 31d)
+            position, velocity = y[:2].tolist()
+            displacements[0, 0] = position
+            displacements[1, 0] = quasi_force * compliance  # U_qs = F_qs / K
+            np.multiply(displacements, slope, out=angles)
+            np.subtract(theta, angles, out=angles)
+            heating = np.cos(angles)  # q_n / q_s (Eq. 25)
             heating *= heating_gain if visible is None else heating_gain * visible(t)
-            front_rate, rear_rate = thermal.balance_rates(heating, front, front - difference, cooling, shad)
-            derivative = np.empty(2 + 4 * n)
-            derivative[0] = y[1]
-            derivative[1] = -damping * y[1] - omega_squared * y[0] + forces[0] / mass
-            rates = derivative[2:].reshape(2, 2, n)
-            rates[:, 0] = front_rate
-            np.subtract(front_rate, rear_rate, out=rates[:, 1])  # Eq. (26)
+            thermal.balance_rates(heating, temperatures, cooling, absorbed, out=rates)
+            np.subtract(front_rates, rear_rates, out=rear_rates)  # Eq. (26): (Delta T)' = T_f' - T_r'
+            derivative = np.empty(size)
+            derivative[0] = velocity
+            derivative[1] = -damping * velocity - omega_squared * position + force / mass
+            derivative[2:].reshape(2, 2, n)[...] = rates.transpose(1, 0, 2)  # to (system, T_f or Delta T, node)
             return derivative
 
         initial = np.concatenate(([0.0, 0.0], np.full(n, start), np.zeros(n), np.full(n, start), np.zeros(n)))

@@ -190,14 +190,17 @@ def longeron_heating_rates(array: SolarArray, front, rear, normal_flux, shadow_f
     shadow_factor : float
         SHAD of the rear longeron [-].
     """
-    heating, cooling = balance_coefficients(array)
-    return balance_rates(
-        heating * np.asarray(normal_flux, dtype=float),
+    heating_per_flux, cooling = balance_coefficients(array)
+    front, rear, heating = np.broadcast_arrays(
         np.asarray(front, dtype=float),
         np.asarray(rear, dtype=float),
-        cooling,
-        shadow_factor,
+        heating_per_flux * np.asarray(normal_flux, dtype=float),
     )
+    temperatures = np.stack((front, rear))
+    front_rate, rear_rate = balance_rates(
+        heating, temperatures, cooling, absorbed_fractions(shadow_factor, temperatures.ndim)
+    )
+    return front_rate, rear_rate
 
 
 def balance_coefficients(array: SolarArray) -> tuple[float, float]:
@@ -207,29 +210,53 @@ def balance_coefficients(array: SolarArray) -> tuple[float, float]:
     return longeron.absorptivity / capacity, 4.0 * STEFAN_BOLTZMANN * longeron.emissivity / capacity
 
 
-def balance_rates(heating, front, rear, cooling: float, shadow_factor: float):
-    """The two longeron energy balances behind Eq. (26), on arrays as they are [K/s].
+def absorbed_fractions(shadow_factor: float, ndim: int = 1) -> np.ndarray:
+    """(1, SHAD): the fractions of the front longeron's normal flux absorbed by the front and the
+    rear longeron (Eq. 26), on the first of ``ndim`` axes.
+
+    Shaped (2, 1, ..., 1) to broadcast along the longeron axis of the temperatures of
+    :func:`balance_rates`.
+    """
+    return np.reshape((1.0, float(shadow_factor)), (2,) + (1,) * (ndim - 1))
+
+
+def balance_rates(heating, temperatures, cooling: float, absorbed, out=None):
+    """The two longeron energy balances behind Eq. (26), front and rear at once [K/s].
 
     dT_f/dt = (alpha q_n - 4 sigma epsilon T_f^4) / (rho c d) and
-    dT_r/dt = (SHAD alpha q_n - 4 sigma epsilon T_r^4) / (rho c d): the kernel of
-    :func:`longeron_heating_rates`, called as it is by the coupled model's right-hand side
-    (:func:`thermovib.parallel_member.response.integrated_response`), some 30,000 times a
-    response; so T^4 is two squarings (a third of the cost of a general power on small arrays).
+    dT_r/dt = (SHAD alpha q_n - 4 sigma epsilon T_r^4) / (rho c d), with the two longerons
+    stacked on the first axis: the kernel of :func:`longeron_heating_rates`, called as it is by
+    the coupled model's right-hand side
+    (:func:`thermovib.parallel_member.response.integrated_response`) some 30,000 times a
+    response, on arrays so small that numpy's cost per call dominates. Hence one pass per
+    operation over both longerons, results written into ``out``, and T^4 as two squarings (a
+    third of the cost of a general power on small arrays).
 
     Parameters
     ----------
     heating : numpy.ndarray
         alpha q_n / (rho c d), the absorbed normal flux on the front longeron over its heat
-        capacity per area [K/s].
-    front, rear : numpy.ndarray
-        T_f, T_r [K].
+        capacity per area [K/s]; of the shape of ``temperatures[0]``.
+    temperatures : numpy.ndarray
+        T_f and T_r stacked on the first axis [K]: ``temperatures[0]`` is T_f,
+        ``temperatures[1]`` is T_r.
     cooling : float
         4 sigma epsilon / (rho c d) [1/(K^3 s)] (see :func:`balance_coefficients`).
-    shadow_factor : float
-        SHAD of the rear longeron [-].
+    absorbed : numpy.ndarray
+        (1, SHAD), the fractions of alpha q_n each longeron absorbs, shaped to broadcast along
+        the first axis of ``temperatures``: :func:`absorbed_fractions`.
+    out : numpy.ndarray, optional
+        Array of the shape of ``temperatures`` (it may be ``temperatures`` itself) for the result.
+
+    Returns
+    -------
+    numpy.ndarray
+        dT_f/dt and dT_r/dt, stacked like ``temperatures`` (``out`` if given).
     """
-    front_rate = heating - cooling * np.square(np.square(front))
-    return front_rate, shadow_factor * heating - cooling * np.square(np.square(rear))
+    emission = np.square(temperatures, out=out)
+    np.square(emission, out=emission)
+    np.multiply(emission, cooling, out=emission)  # 4 sigma epsilon T^4 / (rho c d)
+    return np.subtract(np.multiply(heating, absorbed), emission, out=emission)
 
 
 def check_times(time: Any) -> np.ndarray:
