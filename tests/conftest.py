@@ -93,6 +93,9 @@ class _UndrawnRenderer(_NoRenderer):
     def result(self, name, future):
         return future.result()
 
+    def move(self, name, future, other):
+        return None  # every figure is done when handed over: none is left to move
+
 
 @pytest.fixture(scope="session")
 def undrawn_renderer():

@@ -4,8 +4,8 @@ Each report costs seconds, so the cases run with ``ReportOptions(quick=True)`` (
 shorter response): the verdicts checked here do not depend on that resolution. Drawing the
 thirteen figures (PNG and SVG) is most of a report's cost, so it is done for the cases marked
 DRAWN, which between them take each figure through its different paths (cross-member section
-not applicable, applicable; stable and fluttering truss); the other cases create and pickle
-every figure, as the report does before handing it to the renderer, but draw none.
+not applicable, applicable; stable and fluttering truss); the other cases make every figure
+from its pickled ``Figure.draw``, as the renderer process does, but draw none.
 """
 
 import json

@@ -287,3 +287,72 @@ def test_figures_not_started_move_to_a_second_worker_and_the_rest_come_from_the_
             assert futures[index].cancelled()
             assert second.result(f"figure {index}", future).png[:8] == b"\x89PNG\r\n\x1a\n"
     assert first._process.returncode == 0
+
+
+def test_forkability_is_decided_without_choosing_a_backend(monkeypatch):
+    """On a desktop, choosing a backend would load a window toolkit and then refuse the fork."""
+    import matplotlib
+
+    from thermovib import plotting
+
+    asked = []
+    real = matplotlib.get_backend
+
+    def spy(*args, **kwargs):
+        asked.append(kwargs.get("auto_select", True))
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(matplotlib, "get_backend", spy)
+    monkeypatch.setattr(rendering, "FORK_WORKER", True)
+    assert rendering._forkable() and asked and not any(asked)
+    monkeypatch.setattr(rendering, "chosen_backend", lambda: None)  # nothing chosen yet
+    assert rendering._forkable()
+    monkeypatch.setattr(rendering, "chosen_backend", lambda: "tkagg")
+    assert not rendering._forkable()
+    chosen = []
+    monkeypatch.setattr(plotting, "chosen_backend", lambda: None)
+    monkeypatch.setattr(matplotlib, "use", chosen.append)
+    monkeypatch.delenv("MPLBACKEND", raising=False)
+    plotting.pyplot()
+    assert chosen == ["Agg"]
+
+
+@pytest.mark.usefixtures("worker_start")
+def test_a_figure_the_second_renderer_cannot_take_stays_with_the_first():
+    with BackgroundRenderer(png_dpi=DPI) as first:
+        futures = [first.submit(f"figure {index}", _line_plot(f"figure {index}")) for index in range(3)]
+        closed = BackgroundRenderer(png_dpi=DPI)
+        closed.__exit__(None, None, None)
+        with pytest.raises(RenderingError, match="died"):
+            first.move("figure 2", futures[2], closed)
+        assert not futures[2].cancelled()
+        assert all(first.result(f"figure {index}", future).png for index, future in enumerate(futures))
+
+
+def _half_made_figure():
+    new_axes(figsize=(2.0, 2.0))
+    raise ValueError("failed after making its figure")
+
+
+def test_the_worker_closes_what_a_failed_figure_function_made(monkeypatch):
+    import io
+    import pickle
+    import signal
+
+    import matplotlib.pyplot as plt
+
+    requests = io.BytesIO()
+    for _ in range(3):
+        pickle.dump((pickle.dumps(_half_made_figure), DPI), requests)
+    requests.seek(0)
+    answers = io.BytesIO()
+    before = set(plt.get_fignums())
+    previous = signal.getsignal(signal.SIGINT)
+    try:
+        render_worker.serve(requests, answers)  # here, in this process: the loop of the worker
+    finally:
+        signal.signal(signal.SIGINT, previous)
+    answers.seek(0)
+    replies = [pickle.load(answers) for _ in range(3)]
+    assert all(reply == ("error", "ValueError: failed after making its figure") for reply in replies)
+    assert set(plt.get_fignums()) <= before

@@ -20,17 +20,30 @@ FIGURE_FORMATS = ("png", "pdf", "svg")
 """File formats :meth:`Plot.save` writes (by the file name's suffix)."""
 
 
+NON_INTERACTIVE_BACKENDS = ("agg", "svg", "pdf", "ps", "cairo")
+"""matplotlib backends with no window system (nothing a forked process could share with its parent)."""
+
+
+def chosen_backend() -> str | None:
+    """matplotlib's backend in lower case if one has been chosen, else None, without choosing one.
+
+    ``matplotlib.get_backend()`` would choose one, and where a display is available it picks an
+    interactive backend and loads its window toolkit.
+    """
+    import matplotlib
+
+    try:
+        backend = matplotlib.get_backend(auto_select=False)
+    except TypeError:  # matplotlib before 3.10
+        backend = matplotlib.rcParams._get_backend_or_none()  # type: ignore[attr-defined]
+    return None if backend is None else str(backend).lower()
+
+
 def pyplot() -> Any:
     """matplotlib.pyplot with the non-interactive Agg backend unless one was chosen (MPLBACKEND)."""
     import matplotlib
 
-    if not os.environ.get("MPLBACKEND") and matplotlib.get_backend().lower() not in (
-        "agg",
-        "svg",
-        "pdf",
-        "ps",
-        "cairo",
-    ):
+    if not os.environ.get("MPLBACKEND") and chosen_backend() not in NON_INTERACTIVE_BACKENDS:
         matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 

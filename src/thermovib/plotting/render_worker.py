@@ -8,8 +8,9 @@ hang in the child (seen in 2 forks of 20), and the caller forks this worker.
 
 Run as a script (``python -P .../render_worker.py``), not imported as part of thermovib: it
 needs only matplotlib and pyvips, so it starts in the time they take to import instead of paying
-for thermovib, SciPy and the command-line interface as well (a figure handed over as the function
-that makes it imports what that function needs when it is unpickled). On Linux the caller forks
+for thermovib, SciPy and the command-line interface as well; a figure handed over as the function
+that makes it imports that function's module (which must be importable by name, not ``__main__``)
+and what it needs when it is unpickled. On Linux the caller forks
 instead and runs :func:`serve` in the child, which starts at once with matplotlib already
 imported. The parent writes ``(pickled figure, PNG resolution)`` pairs to its standard input, the
 figure being a matplotlib figure or a function of no argument returning an object whose
@@ -120,12 +121,11 @@ def serve(requests: Any, answers: Any) -> None:
             figure = pickle.loads(pickled)
             if callable(figure):  # a function that makes the figure (see the module docstring)
                 figure = figure().figure
-            try:
-                answer: tuple[Any, ...] = ("ok", *render_figure(figure, png_dpi=png_dpi))
-            finally:
-                plt.close(figure)
+            answer: tuple[Any, ...] = ("ok", *render_figure(figure, png_dpi=png_dpi))
         except Exception as error:
             answer = ("error", f"{type(error).__name__}: {error}")
+        finally:
+            plt.close("all")  # this figure, or what a function that failed half-way had made
         pickle.dump(answer, answers, protocol=pickle.HIGHEST_PROTOCOL)
         answers.flush()
 

@@ -37,13 +37,11 @@ from concurrent.futures import CancelledError, Future
 from dataclasses import dataclass
 from pathlib import Path
 
-from thermovib.plotting import Plot, render_worker
+from thermovib.plotting import NON_INTERACTIVE_BACKENDS, Plot, chosen_backend, pyplot, render_worker
 
 FORK_WORKER = sys.platform == "linux" and hasattr(os, "fork")
 """Whether the worker may be a fork of the caller (see the module docstring); else the script."""
 
-NON_INTERACTIVE_BACKENDS = ("agg", "svg", "pdf", "ps", "cairo")
-"""matplotlib backends with no window system state a fork could share with its parent."""
 
 RENDER_TIMEOUT_S = 600.0
 """Longest wait for one figure [s] before the renderer is declared hung."""
@@ -200,13 +198,12 @@ def forks() -> bool:
 def _forkable() -> bool:
     """Whether the worker may be forked now: Linux, called from the main thread (no other thread
     of the caller's can be inside a lock the child needs), libvips not loaded here (its threads
-    can leave a fork hung, see :mod:`thermovib.plotting.render_worker`), matplotlib on a
-    non-interactive backend."""
-    if not FORK_WORKER or "matplotlib" not in sys.modules or threading.current_thread() is not threading.main_thread():
+    can leave a fork hung, see :mod:`thermovib.plotting.render_worker`), and matplotlib on a
+    non-interactive backend or none chosen yet (asked without choosing one: on a desktop that would
+    load a window toolkit)."""
+    if not FORK_WORKER or threading.current_thread() is not threading.main_thread() or "pyvips" in sys.modules:
         return False
-    if "pyvips" in sys.modules:
-        return False
-    return sys.modules["matplotlib"].get_backend().lower() in NON_INTERACTIVE_BACKENDS
+    return "matplotlib" not in sys.modules or chosen_backend() in (None, *NON_INTERACTIVE_BACKENDS)
 
 
 class BackgroundRenderer:
@@ -237,6 +234,7 @@ class BackgroundRenderer:
         """The worker process, started on the first call (with ``self._ready`` held)."""
         if self._process is None:
             if _forkable():
+                pyplot()  # Agg chosen and pyplot imported once here, for every worker forked from this process
                 with contextlib.suppress(
                     OSError, RuntimeError
                 ):  # no fork (out of memory, Python 3.12+ refusing): the script
@@ -263,7 +261,7 @@ class BackgroundRenderer:
                 future, pickled = self._jobs.popleft()
                 self._waiting.pop(future, None)
                 if not future.set_running_or_notify_cancel():
-                    continue  # cancelled: the renderer is stopping
+                    continue  # cancelled: the renderer is stopping, or the figure was moved
                 process = self._process  # started by submit() with the job
             assert process is not None and process.stdin is not None and process.stdout is not None
             try:
@@ -326,11 +324,14 @@ class BackgroundRenderer:
         starts at once) takes the figures from the back of the queue while the first goes on from
         its front.
         """
-        with self._ready:
-            pickled = self._waiting.pop(future, None)
-            if pickled is None or not future.cancel():
+        with self._ready:  # held: the dispatcher cannot start the figure meanwhile
+            pickled = self._waiting.get(future)
+            if pickled is None:
                 return None
-        return other._queue(name, pickled)
+            moved = other._queue(name, pickled)  # first: if ``other`` cannot take it, it stays here
+            del self._waiting[future]
+            future.cancel()
+        return moved
 
     def result(self, name: str, future: Future[RenderedFigure]) -> RenderedFigure:
         """The files of a submitted figure; :class:`RenderingError` if drawing failed or hung."""

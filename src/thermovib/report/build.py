@@ -11,10 +11,11 @@ is refused. A temporary folder left by a SIGKILL is removed by the next run only
 our marker and its PID is no longer alive; a previous report set aside by a replacement that was
 killed between its two renames is put back.
 
-Figures (laid out once, when created) are drawn to SVG, and rasterised from it to PNG, by one
+Figures (laid out once, when created) are made, drawn to SVG and rasterised from it to PNG by a
 background process while the next steps compute
-(:class:`thermovib.plotting.rendering.BackgroundRenderer`). It returns bytes and every file is
-written here, into the temporary folder, so the rules above hold for figures as well.
+(:class:`thermovib.plotting.rendering.BackgroundRenderer`); after the last step a second one,
+forked then, takes over the figures the first has not started. They return bytes and every file
+is written here, into the temporary folder, so the rules above hold for figures as well.
 """
 
 from __future__ import annotations
@@ -168,7 +169,8 @@ def _write_figure(workspace: Path, item: Figure, rendered: RenderedFigure) -> No
 
 
 class _PendingFigures:
-    """Figures handed to the renderer, written to the workspace as they come back, in order."""
+    """Figures handed to the renderer, written to the workspace as they come back (in order while
+    the steps run)."""
 
     def __init__(self, renderer: BackgroundRenderer, workspace: Path):
         self.renderer, self.workspace = renderer, workspace
@@ -192,10 +194,10 @@ class _PendingFigures:
             with BackgroundRenderer(png_dpi=self.renderer.png_dpi) as second:
                 for index in reversed(range(len(self.queue))):
                     title, item, future = self.queue[index]
-                    moved = self.renderer.move(item.name, future, second)
-                    if moved is None:  # the first worker has it: so has it every figure before
-                        break
                     try:
+                        moved = self.renderer.move(item.name, future, second)
+                        if moved is None:  # the first worker has it: so has it every figure before
+                            break
                         rendered = second.result(item.name, moved)
                     except RenderingError as error:
                         raise ReportError(title, error) from error

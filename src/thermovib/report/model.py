@@ -22,7 +22,8 @@ class Figure:
     ``plot`` method, or a module-level function with its arguments bound by
     :func:`functools.partial`). It is pickled and called by the report's renderer process, so
     the figure is built there, beside the next step's computation, instead of in the report's
-    process.
+    process. Where that process is a fresh interpreter (not a fork: macOS, Windows, a report
+    built off the main thread) the function's module must be importable there by name.
     """
 
     name: str
