@@ -123,9 +123,9 @@ def test_libvips_is_never_loaded_here_and_a_process_that_has_it_does_not_fork(mo
     render_figures([("line", _line_plot("no libvips here"))], png_dpi=DPI)
     assert "pyvips" not in sys.modules
     monkeypatch.setattr(rendering, "FORK_WORKER", True)
-    assert rendering._forkable()
+    assert rendering.forks()
     monkeypatch.setitem(sys.modules, "pyvips", types.ModuleType("pyvips"))
-    assert not rendering._forkable()
+    assert not rendering.forks()
 
 
 @pytest.mark.usefixtures("worker_start")
@@ -304,11 +304,11 @@ def test_forkability_is_decided_without_choosing_a_backend(monkeypatch):
 
     monkeypatch.setattr(matplotlib, "get_backend", spy)
     monkeypatch.setattr(rendering, "FORK_WORKER", True)
-    assert rendering._forkable() and asked and not any(asked)
+    assert rendering.forks() and asked and not any(asked)
     monkeypatch.setattr(rendering, "chosen_backend", lambda: None)  # nothing chosen yet
-    assert rendering._forkable()
+    assert rendering.forks()
     monkeypatch.setattr(rendering, "chosen_backend", lambda: "tkagg")
-    assert not rendering._forkable()
+    assert not rendering.forks()
     chosen = []
     monkeypatch.setattr(plotting, "chosen_backend", lambda: None)
     monkeypatch.setattr(matplotlib, "use", chosen.append)

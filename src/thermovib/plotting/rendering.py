@@ -191,16 +191,13 @@ class _ForkedWorker:
 
 
 def forks() -> bool:
-    """Whether a worker started now is a fork of this process (no start-up), not the script."""
-    return _forkable()
+    """Whether a worker started now is a fork of this process (no start-up), not the script.
 
-
-def _forkable() -> bool:
-    """Whether the worker may be forked now: Linux, called from the main thread (no other thread
-    of the caller's can be inside a lock the child needs), libvips not loaded here (its threads
-    can leave a fork hung, see :mod:`thermovib.plotting.render_worker`), and matplotlib on a
-    non-interactive backend or none chosen yet (asked without choosing one: on a desktop that would
-    load a window toolkit)."""
+    It is on Linux, called from the main thread (no other thread of the caller's can be inside a
+    lock the child needs), with libvips not loaded here (its threads can leave a fork hung, see
+    :mod:`thermovib.plotting.render_worker`), and matplotlib on a non-interactive backend or none
+    chosen yet (asked without choosing one: on a desktop that would load a window toolkit).
+    """
     if not FORK_WORKER or threading.current_thread() is not threading.main_thread() or "pyvips" in sys.modules:
         return False
     return "matplotlib" not in sys.modules or chosen_backend() in (None, *NON_INTERACTIVE_BACKENDS)
@@ -224,7 +221,6 @@ class BackgroundRenderer:
         self._process: subprocess.Popen[bytes] | _ForkedWorker | None = None
         self._ends: tuple[int, ...] = ()  # this process's ends of the worker's pipes
         self._jobs: deque[tuple[Future[RenderedFigure], bytes]] = deque()
-        self._waiting: dict[Future[RenderedFigure], bytes] = {}  # the figures not yet sent, for move()
         self._ready = threading.Condition()
         self._closing = False
         self._dispatcher = threading.Thread(target=self._dispatch, name="figure renderer", daemon=True)
@@ -233,7 +229,7 @@ class BackgroundRenderer:
     def _start(self) -> subprocess.Popen[bytes] | _ForkedWorker:
         """The worker process, started on the first call (with ``self._ready`` held)."""
         if self._process is None:
-            if _forkable():
+            if forks():
                 pyplot()  # Agg chosen and pyplot imported once here, for every worker forked from this process
                 with contextlib.suppress(
                     OSError, RuntimeError
@@ -259,7 +255,6 @@ class BackgroundRenderer:
                 if not self._jobs:
                     break
                 future, pickled = self._jobs.popleft()
-                self._waiting.pop(future, None)
                 if not future.set_running_or_notify_cancel():
                     continue  # cancelled: the renderer is stopping, or the figure was moved
                 process = self._process  # started by submit() with the job
@@ -311,7 +306,6 @@ class BackgroundRenderer:
                 raise RenderingError(name, "the renderer process died")
             self._start()  # now, so that the worker starts up while the caller goes on computing
             self._jobs.append((future, pickled))
-            self._waiting[future] = pickled
             self._ready.notify()
         return future
 
@@ -325,11 +319,11 @@ class BackgroundRenderer:
         its front.
         """
         with self._ready:  # held: the dispatcher cannot start the figure meanwhile
-            pickled = self._waiting.get(future)
-            if pickled is None:
+            job = next((job for job in self._jobs if job[0] is future), None)
+            if job is None:
                 return None
-            moved = other._queue(name, pickled)  # first: if ``other`` cannot take it, it stays here
-            del self._waiting[future]
+            moved = other._queue(name, job[1])  # first: if ``other`` cannot take it, it stays here
+            self._jobs.remove(job)
             future.cancel()
         return moved
 
