@@ -157,6 +157,15 @@ def integer(value: Any, name: str, minimum: int, maximum: int | None = None) -> 
     return int(value)
 
 
+def choice(value: Any, name: str, choices: Iterable[str]) -> Any:
+    """``value`` if it is one of ``choices``, else an InputError naming the field and the choices."""
+    choices = tuple(choices)
+    if value not in choices:
+        allowed = f"must be one of {', '.join(choices)}"
+        raise InputError(f"{name} = {value!r}: {allowed}", field=name, value=value, allowed=allowed)
+    return value
+
+
 def checked(value: Any, name: str, rule: str, unit: str = "") -> float:
     """``value`` as a float after the finite-number check and ``rule``; InputError naming ``name``."""
     result = number(value, name)

@@ -355,13 +355,7 @@ def _check_question(array: SolarArray, parameter: str, criterion: str) -> None:
             value=parameter,
             allowed=f"must be one of {', '.join(PARAMETERS)}",
         )
-    if criterion not in CRITERIA:
-        raise InputError(
-            f"criterion = {criterion!r}: must be one of {', '.join(CRITERIA)}",
-            field="criterion",
-            value=criterion,
-            allowed=f"must be one of {', '.join(CRITERIA)}",
-        )
+    validation.choice(criterion, "criterion", CRITERIA)
     if array.preload == "equilibrium" and parameter == "truss.axial_load":
         raise InputError(
             "truss.axial_load: cannot be the parameter with preload = 'equilibrium' (P = 2 b F_x); "

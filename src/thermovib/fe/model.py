@@ -77,13 +77,7 @@ class Structure:
     @classmethod
     def of_array(cls, array: SolarArray, diagnostic: str = "none") -> Structure:
         """The array's structure, with one idealisation of :data:`DIAGNOSTICS` switched."""
-        if diagnostic not in DIAGNOSTICS:
-            raise InputError(
-                f"diagnostic = {diagnostic!r}: must be one of {', '.join(DIAGNOSTICS)}",
-                field="diagnostic",
-                value=diagnostic,
-                allowed=f"must be one of {', '.join(DIAGNOSTICS)}",
-            )
+        validation.choice(diagnostic, "diagnostic", DIAGNOSTICS)
         truss, blanket, bar = array.truss, array.blanket, array.spreader_bar
         return cls(
             length=truss.length,
